@@ -1,0 +1,87 @@
+"""Compile generated C into a shared library, cached by content hash.
+
+The cache directory is ``$CRANE_SIM_CACHE`` or ``~/.cache/crane-sim``. The key
+is the SHA-256 of the source, the compiler command and its version, so any
+change of either recompiles and nothing else does. Two processes compiling
+the same model at once both succeed: each compiles into its own temporary
+file and moves it into place atomically (``os.replace``); the loser's move
+simply replaces an identical file.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from .generate import GeneratedSource
+
+CFLAGS = ("-O2", "-fPIC", "-shared", "-std=c99")
+
+
+class CompilerUnavailable(RuntimeError):
+    """No working C compiler on this machine."""
+
+
+@dataclass(frozen=True)
+class Library:
+    """A compiled model library."""
+
+    path: Path
+    from_cache: bool
+    compile_s: float
+
+
+def cache_dir() -> Path:
+    d = Path(os.environ.get("CRANE_SIM_CACHE", Path.home() / ".cache" / "crane-sim"))
+    d.mkdir(parents=True, exist_ok=True)
+    return d
+
+
+def find_compiler() -> str | None:
+    """The C compiler to use: ``$CC``, else cc, gcc or clang on PATH."""
+    for c in (os.environ.get("CC"), "cc", "gcc", "clang"):
+        if c and shutil.which(c):
+            return shutil.which(c)
+    return None
+
+
+@functools.cache
+def _compiler_version(cc: str) -> str:
+    try:
+        return subprocess.run([cc, "--version"], capture_output=True, text=True, timeout=30).stdout.splitlines()[0]
+    except (OSError, subprocess.SubprocessError, IndexError):
+        return "unknown"
+
+
+def build(src: GeneratedSource) -> Library:
+    """Return the shared library for ``src``, compiling it only if not cached."""
+    import time
+
+    cc = find_compiler()
+    if cc is None:
+        raise CompilerUnavailable("no C compiler found (set $CC or install gcc)")
+    key = hashlib.sha256("\0".join([src.digest, cc, _compiler_version(cc), *CFLAGS]).encode()).hexdigest()[:24]
+    d = cache_dir()
+    lib = d / f"{src.model}_{key}.so"
+    if lib.exists():
+        return Library(lib, True, 0.0)
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory(dir=d, prefix=".build-") as tmp:
+        c_file = Path(tmp) / f"{src.model}.c"
+        c_file.write_text(src.source)
+        out = Path(tmp) / "lib.so"
+        proc = subprocess.run([cc, *CFLAGS, str(c_file), "-o", str(out), "-lm"], capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise CompilerUnavailable(f"{cc} failed on {src.model}: {proc.stderr.strip()[:2000]}")
+        os.replace(out, lib)
+        # Keep the source beside the library for readers and for export.
+        src_tmp = Path(tmp) / "src.c"
+        src_tmp.write_text(src.source)
+        os.replace(src_tmp, lib.with_suffix(".c"))
+    return Library(lib, False, time.perf_counter() - t0)

@@ -1,0 +1,322 @@
+"""Where the DAE is assembled: components + connections -> one system.
+
+One assembly path serves every configuration (quarter truck, crane, truck and
+semi-trailer). It joins components by the report's force/velocity convention
+(section 3.2): a body hands each connected port the position and velocity of
+its point; the component hands back the force it exerts on the body, and the
+body sums the forces of everything attached to a point.
+
+The result is one explicit ODE in the fixed form used everywhere:
+
+    dx/dt = f(x, u, p)        y = g(x, u, p)
+
+with ``x`` the named states, ``u`` the road velocity under every tire (m/s),
+``p`` the runtime parameters (stay inputs of the generated code) and ``y`` the
+outputs: tire forces first, then port (connection) forces, then the rest.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .core.component import Component
+from .core.constants import SHARED
+from .core.errors import InputError, ModelError
+from .core.variables import Parameter
+
+
+@dataclass(frozen=True)
+class Connection:
+    """Attach port ``"component.port"`` to body point ``"body.point"``."""
+
+    port: str
+    point: str
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A named entry of x, u, p or y of the assembled system (SI units)."""
+
+    name: str
+    unit: str
+    description: str
+    nominal: float = 1.0
+    kind: str = "other"
+
+
+@dataclass(frozen=True, eq=False)
+class System:
+    """An assembled model: symbolic, named, ready for equilibrium, codegen, linearisation."""
+
+    name: str
+    components: tuple[Component, ...]
+    connections: tuple[Connection, ...]
+    x: ca.SX
+    u: ca.SX
+    p: ca.SX
+    ode: ca.SX
+    y: ca.SX
+    energy: ca.SX
+    states: tuple[Variable, ...]
+    inputs: tuple[Variable, ...]
+    parameters: tuple[Parameter, ...]
+    parameter_names: tuple[str, ...]
+    outputs: tuple[Variable, ...]
+    tire_outputs: tuple[int, ...]
+    tire_x: tuple[float, ...]
+    static_fixed: tuple[tuple[int, float], ...]
+    static_residuals: ca.SX
+    derived_parameters: tuple[int, ...]
+
+    # ---- sizes and lookups -------------------------------------------------
+    @property
+    def nx(self) -> int:
+        return self.x.numel()
+
+    @property
+    def nu(self) -> int:
+        return self.u.numel()
+
+    @property
+    def np(self) -> int:
+        return self.p.numel()
+
+    @property
+    def state_names(self) -> list[str]:
+        return [s.name for s in self.states]
+
+    @property
+    def output_names(self) -> list[str]:
+        return [o.name for o in self.outputs]
+
+    @property
+    def tire_names(self) -> list[str]:
+        return [self.outputs[i].name for i in self.tire_outputs]
+
+    def state_index(self, name: str) -> int:
+        return _index(self.state_names, name, "state")
+
+    def output_index(self, name: str) -> int:
+        return _index(self.output_names, name, "output")
+
+    def parameter_index(self, name: str) -> int:
+        return _index(list(self.parameter_names), name, "parameter")
+
+    def default_parameters(self) -> np.ndarray:
+        """Default runtime parameter vector (SI)."""
+        return np.array([p.default for p in self.parameters], dtype=float)
+
+    def parameter_vector(self, overrides: dict[str, float] | None = None, base: np.ndarray | None = None) -> np.ndarray:
+        """Parameter vector with ``overrides`` {full name: value} applied and range-checked."""
+        p = self.default_parameters() if base is None else np.array(base, dtype=float)
+        for name, value in (overrides or {}).items():
+            i = self.parameter_index(name)
+            par = self.parameters[i]
+            if par.derived:
+                raise InputError(name, value, "not settable: solved at static equilibrium")
+            p[i] = par.check(value, name)
+        return p
+
+    # ---- CasADi functions (named inputs/outputs, fixed argument order) -----
+    def ode_function(self) -> ca.Function:
+        return ca.Function(f"{self.name}_ode", [self.x, self.u, self.p], [self.ode], ["x", "u", "p"], ["ode"])
+
+    def output_function(self) -> ca.Function:
+        return ca.Function(f"{self.name}_out", [self.x, self.u, self.p], [self.y], ["x", "u", "p"], ["y"])
+
+    def energy_function(self) -> ca.Function:
+        return ca.Function(f"{self.name}_energy", [self.x, self.u, self.p], [self.energy], ["x", "u", "p"], ["energy"])
+
+    def connection_table(self) -> str:
+        """Human-readable table of every connection and every unconnected body point."""
+        rows = [f"{'port':<32} -> point"]
+        rows += [f"{c.port:<32} -> {c.point}" for c in self.connections]
+        used = {c.point for c in self.connections}
+        free = [f"{c.name}.{pt.name}" for c in self.components for pt in c.points if f"{c.name}.{pt.name}" not in used]
+        if free:
+            rows.append("unconnected body points (no force): " + ", ".join(free))
+        return "\n".join(rows)
+
+    def summary(self) -> str:
+        return (
+            f"system {self.name}: {self.nx} states, {self.nu} road inputs, {self.np} parameters, "
+            f"{len(self.outputs)} outputs ({len(self.tire_outputs)} tires)"
+        )
+
+
+def _index(names: Sequence[str], name: str, what: str) -> int:
+    try:
+        return list(names).index(name)
+    except ValueError:
+        close = [n for n in names if name.split(".")[-1] in n][:8]
+        raise InputError(what, name, f"a {what} of this model, e.g. {close or list(names)[:8]}") from None
+
+
+def assemble(name: str, components: Iterable[Component], connections: Iterable[Connection | tuple[str, str]]) -> System:
+    """Join ``components`` by ``connections`` into one :class:`System`.
+
+    Raises :class:`ModelError` for duplicate names, unknown or unconnected
+    ports, ports connected twice, or a body point whose motion depends on an
+    input (which would make an algebraic loop).
+    """
+    comps = tuple(components)
+    conns = tuple(c if isinstance(c, Connection) else Connection(*c) for c in connections)
+    by_name: dict[str, Component] = {}
+    for c in comps:
+        if c.name in by_name:
+            raise ModelError(f"two components are named {c.name!r}")
+        if "." in c.name:
+            raise ModelError(f"component name {c.name!r} must not contain '.'")
+        by_name[c.name] = c
+
+    def split(ref: str) -> tuple[Component, str]:
+        comp, _, local = ref.partition(".")
+        if comp not in by_name or not local:
+            raise ModelError(f"connection names {ref!r}: no component {comp!r} (components: {sorted(by_name)})")
+        return by_name[comp], local
+
+    # Internal symbols that must disappear after substitution.
+    port_syms, force_syms = [], []
+    for c in comps:
+        for pt in c.ports:
+            port_syms += [pt.position, pt.velocity]
+        for pt in c.points:
+            force_syms.append(pt.force)
+    internal = ca.vertcat(*(port_syms + force_syms)) if port_syms or force_syms else ca.SX(0, 1)
+
+    # Ports -> body point motion.
+    motion_from, motion_to = [], []
+    point_forces: dict[tuple[str, str], list[ca.SX]] = {}
+    connected: dict[str, str] = {}
+    for conn in conns:
+        pc, pname = split(conn.port)
+        bc, bname = split(conn.point)
+        try:
+            port = pc.port(pname)
+        except KeyError as e:
+            raise ModelError(str(e.args[0])) from None
+        try:
+            point = bc.point(bname)
+        except KeyError as e:
+            raise ModelError(str(e.args[0])) from None
+        if conn.port in connected:
+            raise ModelError(f"port {conn.port} is connected twice ({connected[conn.port]} and {conn.point})")
+        if internal.numel() and (ca.depends_on(point.position, internal) or ca.depends_on(point.velocity, internal)):
+            raise ModelError(f"point {conn.point} moves with an input: algebraic loop")
+        connected[conn.port] = conn.point
+        motion_from += [port.position, port.velocity]
+        motion_to += [point.position, point.velocity]
+        point_forces.setdefault((bc.name, bname), []).append(pc.sides * port.force)
+    missing = [f"{c.name}.{p.name}" for c in comps for p in c.ports if f"{c.name}.{p.name}" not in connected]
+    if missing:
+        raise ModelError(f"unconnected ports: {', '.join(missing)}")
+
+    def sub_motion(e: ca.SX) -> ca.SX:
+        return ca.substitute(e, ca.vertcat(*motion_from), ca.vertcat(*motion_to)) if motion_from else e
+
+    force_from, force_to = [], []
+    for c in comps:
+        for pt in c.points:
+            fs = point_forces.get((c.name, pt.name), [])
+            force_from.append(pt.force)
+            force_to.append(sub_motion(sum(fs[1:], fs[0])) if fs else ca.SX(0))
+
+    def resolve(e: ca.SX) -> ca.SX:
+        e = sub_motion(e)
+        if force_from:
+            e = ca.substitute(e, ca.vertcat(*force_from), ca.vertcat(*force_to))
+        return e
+
+    # States, inputs, parameters.
+    states, xs, odes, fixed = [], [], [], []
+    inputs, us, tire_x = [], [], []
+    outputs, ys, tire_out = [], [], []
+    residuals, energy = [], ca.SX(0)
+    params: list[Parameter] = []
+    pnames: list[str] = []
+    seen: dict[int, int] = {}
+    shared_ids = {id(s.sym): s for s in SHARED}
+
+    for c in comps:
+        for s, d in zip(c.states, c.derivatives):
+            states.append(Variable(f"{c.name}.{s.name}", s.unit, s.description, s.nominal, s.kind))
+            xs.append(s.sym)
+            odes.append(d)
+        fixed_local = dict(c.static_fixed)
+        for local, value in fixed_local.items():
+            names = [s.name for s in c.states]
+            if local not in names:
+                raise ModelError(f"component {c.name}: static_fixed names unknown state {local!r}")
+        for i, s in enumerate(c.states):
+            if s.name in fixed_local:
+                fixed.append((len(xs) - len(c.states) + i, float(fixed_local[s.name])))
+        for t in c.tires:
+            inputs.append(Variable(f"{c.name}.{t.name}.v_road", "m/s", f"road velocity under {c.name}.{t.name}", 0.1, "road"))
+            us.append(t.road_velocity)
+            tire_x.append(t.x_m)
+        for par in c.parameters:
+            key = id(par.sym)
+            if key in seen:
+                continue
+            seen[key] = len(params)
+            params.append(par)
+            pnames.append(par.name if key in shared_ids else f"{c.name}.{par.name}")
+        residuals += list(c.static_residuals)
+        energy = energy + c.sides * c.energy
+
+    for c in comps:
+        for t in c.tires:
+            tire_out.append(len(ys))
+            outputs.append(Variable(f"{c.name}.{t.name}", "N", f"force of {c.name}.{t.name} on the road", 1e4, "tire_force"))
+            ys.append(c.sides * t.force)
+    for c in comps:
+        for pt in c.ports:
+            outputs.append(Variable(f"{c.name}.{pt.name}.force", "N", f"force of {c.name} on {connected[c.name + '.' + pt.name]}", 1e4, "connection_force"))
+            ys.append(c.sides * pt.force)
+        for oname, unit, expr in c.outputs:
+            outputs.append(Variable(f"{c.name}.{oname}", unit, f"{c.name} {oname}", 1.0, "other"))
+            ys.append(expr)
+
+    x = ca.vertcat(*xs)
+    u = ca.vertcat(*us) if us else ca.SX(0, 1)
+    p = ca.vertcat(*[q.sym for q in params])
+    ode = resolve(ca.vertcat(*odes))
+    y = resolve(ca.vertcat(*ys))
+    energy = resolve(energy)
+    res = resolve(ca.vertcat(*residuals)) if residuals else ca.SX(0, 1)
+
+    if internal.numel() and ca.depends_on(ca.vertcat(ode, y, energy, res), internal):
+        raise ModelError(f"system {name}: port or point symbols left after assembly (unconnected point used?)")
+    check = ca.Function("check", [x, u, p], [ode, y, energy, res], {"allow_free": True})
+    if check.has_free():
+        free = [str(s) for s in check.free_sx()]
+        raise ModelError(f"system {name}: symbols that are neither state, input nor parameter: {free[:10]}")
+
+    derived = tuple(i for i, q in enumerate(params) if q.derived)
+    if len(derived) != res.numel():
+        raise ModelError(f"system {name}: {len(derived)} derived parameters but {res.numel()} static residuals")
+    return System(
+        name=name,
+        components=comps,
+        connections=conns,
+        x=x,
+        u=u,
+        p=p,
+        ode=ode,
+        y=y,
+        energy=energy,
+        states=tuple(states),
+        inputs=tuple(inputs),
+        parameters=tuple(params),
+        parameter_names=tuple(pnames),
+        outputs=tuple(outputs),
+        tire_outputs=tuple(tire_out),
+        tire_x=tuple(tire_x),
+        static_fixed=tuple(fixed),
+        static_residuals=res,
+        derived_parameters=derived,
+    )

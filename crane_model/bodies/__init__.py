@@ -1,0 +1,1 @@
+"""Rigid bodies: carrier, dolly, quarter-truck block (heave, optionally pitch)."""

@@ -1,0 +1,139 @@
+"""The component: the unit every sub-model is written as.
+
+A component declares, symbolically in CasADi SX:
+
+* its **states** with their time derivatives (``derivatives``),
+* its **parameters** (runtime inputs of the generated code, with units),
+* **ports**: connection points on the body above. The body hands the port its
+  vertical position and velocity (input symbols); the component hands back
+  the vertical force it exerts *on the body* at that point (upward positive).
+  This is the report's force/velocity convention (section 3.2).
+* **points**: connection points a *body* offers. The body computes their
+  position and velocity from its states and receives the total force applied
+  there (an input symbol).
+* **tires**: contacts with the road. Each tire takes the road's vertical
+  velocity under it as an input (the road elevation is integrated as a state
+  of the component) and outputs the force on the road (>= 0 with lift-off).
+* **static relations**: states whose equilibrium value is prescribed (road
+  states are 0) and residuals that fix *derived* parameters (an
+  accumulator's gas charge, set so its gas volume is the static volume).
+* its stored **energy** (kinetic + elastic + gravity + gas), for tests.
+
+Nothing else lives here: assembly, code generation, solving and
+post-processing are elsewhere. ``sides = 2`` marks a per-side sub-model
+(air ride, hydro-pneumatic) carried for both sides of the pitch-plane model:
+the assembly doubles its forces, tire forces and energy (report 3.9).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+
+from .variables import Parameter, State
+
+
+@dataclass(frozen=True)
+class Port:
+    """Where a component attaches to a body point.
+
+    Attributes:
+        name: local name (``"top"``, ``"pin"``, ``"bag"``).
+        position: input symbol, vertical displacement of the body point (m, up).
+        velocity: input symbol, its vertical velocity (m/s, up).
+        force: expression, vertical force this component exerts on the body (N, up).
+    """
+
+    name: str
+    position: ca.SX
+    velocity: ca.SX
+    force: ca.SX
+
+
+@dataclass(frozen=True)
+class Point:
+    """A connection point offered by a body.
+
+    Attributes:
+        name: local name (``"axle_1"``, ``"pin"``).
+        position: expression of the body's states (m, up).
+        velocity: expression of the body's states (m/s, up).
+        force: input symbol, total vertical force applied at this point (N, up).
+        x_m: longitudinal position behind the body's reference (m); metadata
+            for drawing and road delays.
+    """
+
+    name: str
+    position: ca.SX
+    velocity: ca.SX
+    force: ca.SX
+    x_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class Tire:
+    """A tire contact with the road.
+
+    Attributes:
+        name: local name (``"tire_1"``).
+        road_velocity: input symbol, vertical road velocity under the tire (m/s).
+        force: expression, vertical force of the tire on the road (N, >= 0).
+        deflection: expression, tire compression (m, positive compressed).
+        x_m: longitudinal position behind the vehicle's front axle (m), set by
+            the vehicle builder; used for road delays (report Eq. 4.2).
+    """
+
+    name: str
+    road_velocity: ca.SX
+    force: ca.SX
+    deflection: ca.SX
+    x_m: float = 0.0
+
+
+@dataclass(frozen=True)
+class Component:
+    """An immutable sub-model. See the module docstring for the contract."""
+
+    name: str
+    kind: str
+    states: tuple[State, ...]
+    derivatives: tuple[ca.SX, ...]
+    parameters: tuple[Parameter, ...]
+    ports: tuple[Port, ...] = ()
+    points: tuple[Point, ...] = ()
+    tires: tuple[Tire, ...] = ()
+    outputs: tuple[tuple[str, str, ca.SX], ...] = ()
+    static_fixed: tuple[tuple[str, float], ...] = ()
+    static_residuals: tuple[ca.SX, ...] = ()
+    energy: ca.SX = field(default_factory=lambda: ca.SX(0))
+    sides: int = 1
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        if len(self.states) != len(self.derivatives):
+            raise ValueError(f"component {self.name}: {len(self.states)} states but {len(self.derivatives)} derivatives")
+        derived = [p for p in self.parameters if p.derived]
+        if len(derived) != len(self.static_residuals):
+            raise ValueError(
+                f"component {self.name}: {len(derived)} derived parameters but {len(self.static_residuals)} static residuals"
+            )
+
+    def port(self, name: str) -> Port:
+        for p in self.ports:
+            if p.name == name:
+                return p
+        raise KeyError(f"component {self.name} has no port {name!r}; ports: {[p.name for p in self.ports]}")
+
+    def point(self, name: str) -> Point:
+        for p in self.points:
+            if p.name == name:
+                return p
+        raise KeyError(f"component {self.name} has no point {name!r}; points: {[p.name for p in self.points]}")
+
+    def __repr__(self) -> str:
+        return (
+            f"Component(name={self.name!r}, kind={self.kind!r}, states={[s.name for s in self.states]}, "
+            f"ports={[p.name for p in self.ports]}, points={[p.name for p in self.points]}, "
+            f"tires={[t.name for t in self.tires]}, sides={self.sides})"
+        )

@@ -1,0 +1,22 @@
+"""Parameters shared by every component of a system (one symbol each).
+
+The assembly recognises them by symbol identity, so every component that uses
+gravity uses the same runtime parameter ``g``.
+"""
+
+from __future__ import annotations
+
+from .variables import param
+
+GRAVITY = param("g", "m/s^2", 9.81, "gravitational acceleration", positive=True)
+P_ATM = param("p_atm", "Pa", 101325.0, "atmospheric pressure (gas laws use absolute pressure)", nonnegative=True)
+LIFT_OFF = param(
+    "lift_off",
+    "1",
+    1.0,
+    "1: a tire cannot pull (force >= 0, it lifts off); 0: linear tire that can pull",
+    lower=0.0,
+    upper=1.0,
+)
+
+SHARED = (GRAVITY, P_ATM, LIFT_OFF)

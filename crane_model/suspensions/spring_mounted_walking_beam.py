@@ -1,0 +1,43 @@
+"""Spring-mounted walking beam (report 7.5): the beam's pin replaced by a spring and damper.
+
+Same topology as :mod:`.walking_beam`; only the mount law differs: the beam
+centre hangs from the body by a spring k_m and viscous damper b_m.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import casadi as ca
+
+from ..core.component import Component
+from ..core.variables import Parameter
+from ..laws.spring_damper import spring_damper_force, spring_energy
+from .walking_beam import build_walking_beam
+
+#: Mount defaults: report Table F.4 (AK printed as 5.20E+02 N/m, read 5.2E+05
+#: N/m, SPEC erratum 9; B_BD in N s/m).
+MOUNT_PARAMETERS = {
+    "k_m": dict(unit="N/m", default=5.2e5, description="mount spring stiffness", positive=True),
+    "b_m": dict(unit="N*s/m", default=6.34e3, description="mount damping", nonnegative=True),
+}
+
+
+def spring_mount(q: ca.SX, q_rate: ca.SX, P: dict[str, Parameter]) -> tuple[ca.SX, ca.SX]:
+    """Spring-damper mount: force on the body (N, up) and spring energy (J)."""
+    return spring_damper_force(q, q_rate, P["k_m"].sym, P["b_m"].sym), spring_energy(q, P["k_m"].sym)
+
+
+def build_spring_mounted_walking_beam(
+    name: str, params: Mapping[str, float] | None = None, *, tire_x: tuple[float, float] = (0.0, 1.52)
+) -> Component:
+    """Spring-mounted walking-beam tandem; ``tire_x`` as in :func:`build_walking_beam`."""
+    return build_walking_beam(
+        name,
+        params,
+        tire_x=tire_x,
+        mount=spring_mount,
+        mount_parameters=MOUNT_PARAMETERS,
+        kind="spring_mounted_walking_beam",
+        description="walking-beam tandem on a spring and damper (report 7.5)",
+    )

@@ -1,0 +1,98 @@
+"""Walking-beam tandem (report 3.5) and its mount laws.
+
+Topology: a rigid beam (mass M_b including both axles, pitch inertia I_b
+about its centre) carries two axles at +-L/2 from its centre; the centre is
+attached to the body point ``top``. The classic walking beam is pinned there;
+the report replaces the pin by a stiff spring kappa = 1e10 N/m (the faithful
+mode). The spring-mounted walking beam (report 7.5) replaces the pin spring by
+a spring k_m and damper b_m (see ``spring_mounted_walking_beam``).
+
+States: beam centre position z (m, up), velocity v, beam pitch theta (rad,
+positive when the front axle rises), pitch rate w, and one road state per
+tire. Front axle position z + L/2 theta; rear z - L/2 theta.
+
+Equations (Newton-Euler on the beam, compression positive):
+    M_b dv/dt = F_t1 + F_t2 - F_mount - M_b g
+    I_b dw/dt = L/2 (F_t1 - F_t2)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+
+import casadi as ca
+
+from ..core.component import Component, Port
+from ..core.constants import GRAVITY, LIFT_OFF
+from ..core.params import make_parameters
+from ..core.variables import Parameter, state
+from ..laws.spring_damper import spring_energy
+from ..laws.tire import tire_contact
+
+#: Beam and tire defaults: report Appendix E.1 and E.3 (steering axles,
+#: wide-based single tires). E.3's inertia unit "kg" is kg m^2 (erratum 10 style).
+BEAM_PARAMETERS = {
+    "M_b": dict(unit="kg", default=1380.0, description="beam mass including both axles", positive=True),
+    "I_b": dict(unit="kg*m^2", default=742.0, description="beam pitch inertia about its centre", positive=True),
+    "L": dict(unit="m", default=1.52, description="axle spacing (beam span)", positive=True),
+    "k_t": dict(unit="N/m", default=1.225e6, description="tire stiffness per axle", positive=True),
+    "b_t": dict(unit="N*s/m", default=1.05e3, description="tire damping per axle", nonnegative=True),
+}
+
+PIN_PARAMETERS = {
+    "kappa": dict(unit="N/m", default=1e10, description="stiff spring standing for the beam's pin (report 3.5)", positive=True),
+}
+
+#: A mount law: (deflection, rate, parameters) -> (force on the body (N, up), stored energy (J)).
+MountLaw = Callable[[ca.SX, ca.SX, dict[str, Parameter]], tuple[ca.SX, ca.SX]]
+
+
+def pin_mount(q: ca.SX, q_rate: ca.SX, P: dict[str, Parameter]) -> tuple[ca.SX, ca.SX]:
+    """The beam pin as a stiff spring (no damping)."""
+    kappa = P["kappa"].sym
+    return kappa * q, spring_energy(q, kappa)
+
+
+def build_walking_beam(
+    name: str,
+    params: Mapping[str, float] | None = None,
+    *,
+    tire_x: tuple[float, float] = (0.0, 1.52),
+    mount: MountLaw = pin_mount,
+    mount_parameters: Mapping[str, dict] = PIN_PARAMETERS,
+    kind: str = "walking_beam",
+    description: str = "walking-beam tandem pinned to the body (report 3.5)",
+) -> Component:
+    """Walking-beam tandem; ``tire_x`` are front and rear tire distances behind the front axle (m)."""
+    P = make_parameters(name, {**BEAM_PARAMETERS, **mount_parameters}, params)
+    M_b, I_b, L, k_t, b_t = (P[n].sym for n in ("M_b", "I_b", "L", "k_t", "b_t"))
+    g = GRAVITY.sym
+
+    z = state("z", "m", 0.01, "beam centre vertical position", kind="position")
+    v = state("v", "m/s", 0.1, "beam centre vertical velocity", kind="velocity")
+    th = state("theta", "rad", 0.01, "beam pitch, front axle up positive", kind="position")
+    w = state("w", "rad/s", 0.1, "beam pitch rate", kind="velocity")
+    top_z, top_v = ca.SX.sym(f"{name}.top.z"), ca.SX.sym(f"{name}.top.v")
+
+    z1, v1 = z.sym + L / 2 * th.sym, v.sym + L / 2 * w.sym
+    z2, v2 = z.sym - L / 2 * th.sym, v.sym - L / 2 * w.sym
+    road1, u1, t1, e1 = tire_contact("tire_1", z1, v1, k_t, b_t, tire_x[0])
+    road2, u2, t2, e2 = tire_contact("tire_2", z2, v2, k_t, b_t, tire_x[1])
+
+    q_m = z.sym - top_z
+    f_m, mount_energy = mount(q_m, v.sym - top_v, P)
+
+    energy = 0.5 * M_b * v.sym**2 + 0.5 * I_b * w.sym**2 + M_b * g * z.sym + mount_energy + e1 + e2
+    return Component(
+        name=name,
+        kind=kind,
+        states=(z, v, th, w, road1, road2),
+        derivatives=(v.sym, (t1.force + t2.force - f_m) / M_b - g, w.sym, L / 2 * (t1.force - t2.force) / I_b, u1, u2),
+        parameters=tuple(P.values()) + (GRAVITY, LIFT_OFF),
+        ports=(Port("top", top_z, top_v, f_m),),
+        tires=(t1, t2),
+        outputs=(("mount_force", "N", f_m),),
+        static_fixed=((road1.name, 0.0), (road2.name, 0.0)),
+        energy=energy,
+        description=description,
+    )
