@@ -56,7 +56,7 @@ def _stamp(system: System, model: str) -> str:
         "inputs u:",
         *[f"  u[{i}] {v.name} [{v.unit}]" for i, v in enumerate(system.inputs)],
         "parameters p:",
-        *[f"  p[{i}] {n} [{q.unit}] default {q.default:g}: {q.description}" for i, (n, q) in enumerate(zip(system.parameter_names, system.parameters))],
+        *[f"  p[{i}] {n} [{q.unit}]: {q.description}" for i, (n, q) in enumerate(zip(system.parameter_names, system.parameters))],
         "outputs y:",
         *[f"  y[{i}] {o.name} [{o.unit}]" for i, o in enumerate(system.outputs)],
     ]

@@ -105,7 +105,9 @@ def solve_equilibrium(
             break
     if not np.isfinite(norm) or norm > tol:
         raise SolverError(f"static equilibrium of {system.name} did not converge: residual {norm:.3g} after {it} iterations")
-    x = w[: system.nx]
+    x = w[: system.nx].copy()
+    for i, value in system.static_fixed:
+        x[i] = value  # exact (Newton leaves round-off in these decoupled rows)
     p_out = p.copy()
     p_out[derived] = w[system.nx :]
     y = np.asarray(system.output_function()(x, np.zeros(system.nu), p_out)).ravel()

@@ -9,7 +9,9 @@ when its hold times fall on the grid). Tire i sees the front axle's profile
 delayed by its distance behind the front axle over the speed (report Eq. 4.2).
 
 CVODES integrates the compiled right-hand side with its compiled sparse
-Jacobian; CasADi restarts it at each grid point where the input changes.
+Jacobian and is restarted at every grid point, where the input may jump (a
+jump of road velocity is a jump of tire damper force: stepping over it would
+cost CVODES many failed steps).
 """
 
 from __future__ import annotations
@@ -115,7 +117,7 @@ def integrate(
     dt = float(t[1] - t[0])
     if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
         raise InputError("t", "grid", "an evenly spaced time grid")
-    key = (n, dt, float(t[0]), rtol, atol, max_step)
+    key = (n, dt, rtol, atol, max_step)
     F = model._integrators.get(key)
     if F is None:
         X = ca.MX.sym("x", system.nx)
@@ -125,18 +127,21 @@ def integrate(
         opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 100000}
         if max_step:
             opts["max_step_size"] = max_step
-        F = ca.integrator(f"{model.system.name}_sim", "cvodes", dae, float(t[0]), [float(tk) for tk in t[1:]], opts)
+        # One interval per CVODES solve, chained by mapaccum: the solver starts
+        # afresh at every input change instead of stepping over a discontinuity.
+        step = ca.integrator(f"{system.name}_step", "cvodes", dae, 0.0, dt, opts)
+        F = step.mapaccum(f"{system.name}_sim", n, ["x0"], ["xf"])
         model._integrators[key] = F
     t0 = time.perf_counter()
     try:
-        r = F(x0=x0, p=p, u=u)
+        r = F(x0=x0, p=np.tile(np.reshape(p, (-1, 1)), (1, n)), u=u)
     except RuntimeError as e:
         raise SolverError(f"CVODES failed on {system.name}: {str(e).splitlines()[-1][:300]}") from None
     wall = time.perf_counter() - t0
     xs = np.hstack([np.reshape(x0, (-1, 1)), np.asarray(r["xf"])])
     u_out = np.hstack([u, u[:, -1:]]) if n else np.zeros((system.nu, 1))
     ys = np.asarray(model.out.map(n + 1)(xs, u_out, np.tile(np.reshape(p, (-1, 1)), (1, n + 1))))
-    return xs, ys, dict(F.stats()), wall
+    return xs, ys, {"intervals": n, "solver": "cvodes (BDF, Newton, restarted per interval)"}, wall
 
 
 def simulate(

@@ -25,13 +25,14 @@ from ..core.variables import state
 from ..laws.spring_damper import spring_damper_force, spring_energy
 from ..laws.tire import tire_contact
 
-#: Defaults: report Appendix E.1 (wide-based single tire, steering axle) and E.2.
+#: Defaults per axle (both sides): report Appendix E.1 (two wide-based singles,
+#: 2 x 1.225e6 N/m = Table F.1's K_TIREC; steering axle) and E.2.
 PARAMETERS = {
     "m_a": dict(unit="kg", default=635.0, description="unsprung axle mass", positive=True),
     "k_s": dict(unit="N/m", default=5.2e5, description="leaf spring stiffness", positive=True),
     "b_s": dict(unit="N*s/m", default=6.34e3, description="suspension damping", nonnegative=True),
-    "k_t": dict(unit="N/m", default=1.225e6, description="tire stiffness (all tires of the axle)", positive=True),
-    "b_t": dict(unit="N*s/m", default=1.05e3, description="tire damping", nonnegative=True),
+    "k_t": dict(unit="N/m", default=2.45e6, description="tire stiffness of the axle (both sides)", positive=True),
+    "b_t": dict(unit="N*s/m", default=2.1e3, description="tire damping of the axle (both sides)", nonnegative=True),
 }
 
 

@@ -15,11 +15,11 @@ from ..core.variables import Parameter
 from ..laws.spring_damper import spring_damper_force, spring_energy
 from .walking_beam import build_walking_beam
 
-#: Mount defaults: report Table F.4 (AK printed as 5.20E+02 N/m, read 5.2E+05
-#: N/m, SPEC erratum 9; B_BD in N s/m).
+#: Mount defaults: report Table F.4, K_BD = 4.0e6 N/m and B_BD = 8.0e4 (printed
+#: "N/m", read N s/m: SPEC erratum 9).
 MOUNT_PARAMETERS = {
-    "k_m": dict(unit="N/m", default=5.2e5, description="mount spring stiffness", positive=True),
-    "b_m": dict(unit="N*s/m", default=6.34e3, description="mount damping", nonnegative=True),
+    "k_m": dict(unit="N/m", default=4.0e6, description="mount spring stiffness (Table F.4 K_BD)", positive=True),
+    "b_m": dict(unit="N*s/m", default=8.0e4, description="mount damping (Table F.4 B_BD)", nonnegative=True),
 }
 
 

@@ -29,14 +29,14 @@ from ..core.variables import Parameter, state
 from ..laws.spring_damper import spring_energy
 from ..laws.tire import tire_contact
 
-#: Beam and tire defaults: report Appendix E.1 and E.3 (steering axles,
-#: wide-based single tires). E.3's inertia unit "kg" is kg m^2 (erratum 10 style).
+#: Beam and tire defaults per tandem (both sides): report Appendix E.1 and E.3
+#: (steering axles, two wide-based singles per axle = Table F.1's K_TIREC). E.3's inertia unit "kg" is kg m^2 (erratum 10 style).
 BEAM_PARAMETERS = {
     "M_b": dict(unit="kg", default=1380.0, description="beam mass including both axles", positive=True),
     "I_b": dict(unit="kg*m^2", default=742.0, description="beam pitch inertia about its centre", positive=True),
     "L": dict(unit="m", default=1.52, description="axle spacing (beam span)", positive=True),
-    "k_t": dict(unit="N/m", default=1.225e6, description="tire stiffness per axle", positive=True),
-    "b_t": dict(unit="N*s/m", default=1.05e3, description="tire damping per axle", nonnegative=True),
+    "k_t": dict(unit="N/m", default=2.45e6, description="tire stiffness of one axle (both sides)", positive=True),
+    "b_t": dict(unit="N*s/m", default=2.1e3, description="tire damping of one axle (both sides)", nonnegative=True),
 }
 
 PIN_PARAMETERS = {

@@ -1,0 +1,202 @@
+"""The boom tool (the report's boom frequency program): summary, mode plots, CLI.
+
+``crane-sim boom PRESET_OR_FILE [--json] [--plot FILE] [--cutoff HZ] [--elements N] [--rigid]``
+prints the boom's mass, free-free and supported bending frequencies, static
+support forces and the finite-element model itself (nodes, elements, pins)
+so that anyone can rebuild it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from crane_model.core.errors import CraneSimError
+
+from .defaults import MODAL_CUTOFF_HZ
+from .fe_model import BoomFE
+from .modal import ModalBoom, free_frequencies_hz, modal_reduce, supported_frequencies_hz
+from .presets import load_boom
+from .statics import support_forces
+
+MIN_LISTED_FREQUENCIES = 3
+"""Frequency lists hold every frequency up to the cut-off, and at least this many."""
+
+
+def _listed(freqs: np.ndarray, cutoff_hz: float) -> list[float]:
+    n = max(MIN_LISTED_FREQUENCIES, int(np.sum(freqs <= cutoff_hz)))
+    return [float(f) for f in freqs[:n]]
+
+
+def summary(boom: BoomFE, modal: ModalBoom) -> dict[str, Any]:
+    """Everything the boom tool reports, as JSON-ready data (SI units).
+
+    Keys: ``mass_kg`` (boom without load block and lumped masses), ``total_mass_kg``,
+    ``free_free_hz`` / ``supported_hz`` (bending frequencies up to the cut-off, at
+    least three; supported = ``w = 0`` at carrier pin and dolly), ``support_forces_N``
+    (``carrier_pin``, ``dolly``: upward force of each support on the boom),
+    ``modal`` (kept modes), and the model: ``nodes_m``, ``elements`` (``nodes`` [i, j],
+    ``A1``, ``A2``, ``I1``, ``I2``, ``E``, ``rho``), ``tip_mass_kg``, ``tip_node``,
+    ``carrier_node``, ``dolly_node``, ``pins``, ``lumped``, ``g``.
+    """
+    cutoff = MODAL_CUTOFF_HZ if modal.cutoff_hz is None else modal.cutoff_hz
+    return {
+        "name": boom.name,
+        "mass_kg": boom.mass_kg,
+        "total_mass_kg": boom.total_mass_kg,
+        "length_m": boom.length_m,
+        "free_free_hz": _listed(free_frequencies_hz(boom), cutoff),
+        "supported_hz": _listed(supported_frequencies_hz(boom), cutoff),
+        "support_forces_N": support_forces(boom),
+        "modal": {
+            "cutoff_hz": modal.cutoff_hz,
+            "rigid": modal.rigid,
+            "n_modes": modal.n_modes,
+            "frequencies_hz": [float(f) for f in modal.frequencies_hz],
+            "supported_hz": [float(f) for f in modal.supported_hz(MIN_LISTED_FREQUENCIES)],
+            "zeta": [float(z) for z in modal.zeta],
+        },
+        "nodes_m": list(boom.nodes_m),
+        "elements": [
+            {"nodes": [e.i, e.j], "A1": e.A1, "A2": e.A2, "I1": e.I1, "I2": e.I2, "E": e.E, "rho": e.rho}
+            for e in boom.elements
+        ],
+        "tip_mass_kg": boom.tip_mass_kg,
+        "tip_node": boom.tip_node,
+        "carrier_node": boom.carrier_node,
+        "dolly_node": boom.dolly_node,
+        "pins": [list(p) for p in boom.pins],
+        "lumped": [{"node": m.node, "mass_kg": m.mass_kg, "inertia_kgm2": m.inertia_kgm2} for m in boom.lumped],
+        "g": boom.g,
+    }
+
+
+def _element_curve(boom: BoomFE, k: int, shape: np.ndarray, points: int = 9) -> tuple[np.ndarray, np.ndarray]:
+    """Hermite-interpolated deflection along element ``k`` for a global shape vector."""
+    e = boom.elements[k]
+    L = boom.element_length(k)
+    d = shape[boom.element_dofs(k)]
+    s = np.linspace(0.0, 1.0, points)
+    N = np.column_stack([1 - 3 * s**2 + 2 * s**3, L * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, L * (-(s**2) + s**3)])
+    return boom.nodes_m[e.i] + s * L, N @ d
+
+
+def plot_modes(boom: BoomFE, modal: ModalBoom, path: str | Path, max_modes: int = 6) -> Path:
+    """Plot the kept mode shapes (vertical displacement along the boom) to an image file.
+
+    Bending modes are shown (the rigid heave and pitch modes for a rigid boom), each
+    normalised to a peak |w| of 1, with its frequency in the legend; carrier pin,
+    dolly and tip are marked. Returns the path written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cols = list(range(2, modal.n_modes)) or [0, 1]
+    cols = cols[:max_modes]
+    fig, axes = plt.subplots(len(cols), 1, figsize=(8, 1.9 * len(cols) + 0.8), sharex=True, squeeze=False)
+    w_dofs = [boom.dof(n, "w") for n in range(boom.n_nodes)]
+    for ax, c in zip(axes[:, 0], cols):
+        shape = modal.phi[:, c] / np.max(np.abs(modal.phi[w_dofs, c]))
+        kind = "bending" if c >= 2 else ("heave" if c == 0 else "pitch")
+        for k in range(len(boom.elements)):
+            x, w = _element_curve(boom, k, shape)
+            ax.plot(x, w, color="C0", lw=1.5, label=f"mode {c + 1} ({kind}): {modal.frequencies_hz[c]:.2f} Hz" if k == 0 else None)
+        for node, label, marker in ((boom.carrier_node, "carrier pin", "^"), (boom.dolly_node, "dolly", "s"), (boom.tip_node, "tip (load block)", "o")):
+            ax.plot(boom.nodes_m[node], shape[boom.dof(node, "w")], marker, color="C3" if marker != "o" else "k", ls="none", label=label)
+        ax.axhline(0.0, color="0.7", lw=0.8)
+        ax.set_ylabel("w (normalised)")
+        ax.legend(loc="best", fontsize=7)
+    axes[-1, 0].set_xlabel("x from carrier pin (m)")
+    fig.suptitle(f"Free-free boom modes: {boom.name or 'boom'}")
+    fig.tight_layout()
+    out = Path(path)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
+def format_table(data: dict[str, Any]) -> str:
+    """Readable text table of a :func:`summary`."""
+    def hz(values: list[float]) -> str:
+        return ", ".join(f"{v:.2f}" for v in values)
+
+    sf = data["support_forces_N"]
+    modal = data["modal"]
+    lines = [
+        f"boom                  {data['name']}",
+        f"length                {data['length_m']:.3f} m",
+        f"mass (no load block)  {data['mass_kg']:.1f} kg",
+        f"load block            {data['tip_mass_kg']:.1f} kg at node {data['tip_node']} (x = {data['nodes_m'][data['tip_node']]:.3f} m)",
+        f"carrier pin           node {data['carrier_node']} (x = {data['nodes_m'][data['carrier_node']]:.3f} m)",
+        f"dolly                 node {data['dolly_node']} (x = {data['nodes_m'][data['dolly_node']]:.3f} m)",
+        f"nodes / elements      {len(data['nodes_m'])} / {len(data['elements'])}, pins {len(data['pins'])}",
+        f"free-free bending     {hz(data['free_free_hz'])} Hz",
+        f"supported bending     {hz(data['supported_hz'])} Hz  (w = 0 at carrier pin and dolly)",
+        f"support force carrier {sf['carrier_pin']:12.1f} N  (upward on the boom)",
+        f"support force dolly   {sf['dolly']:12.1f} N  (upward on the boom)",
+        f"modal model           {modal['n_modes']} modes ({_modal_note(modal)})",
+    ]
+    if modal["supported_hz"]:
+        lines.append(f"modal model supported {hz(modal['supported_hz'])} Hz  (what the kept modes reproduce)")
+    return "\n".join(lines)
+
+
+def _modal_note(modal: dict[str, Any]) -> str:
+    if modal["rigid"]:
+        return "rigid boom: heave and pitch only"
+    if modal["n_modes"] == 2:
+        return f"cut-off {modal['cutoff_hz']:g} Hz: no bending mode below it, the boom acts rigid"
+    return f"cut-off {modal['cutoff_hz']:g} Hz, bending damping ratio {modal['zeta'][2]:g}"
+
+
+class _ArgumentError(Exception):
+    pass
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, no usage dump
+        raise _ArgumentError(message)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="crane-sim boom", description="Boom frequencies, support forces and finite-element model.")
+    p.add_argument("boom", metavar="PRESET_OR_FILE", help="boom preset name or boom TOML file")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    p.add_argument("--plot", metavar="FILE", help="write the mode shapes to an image file (png, pdf, svg)")
+    p.add_argument("--cutoff", metavar="HZ", type=float, default=MODAL_CUTOFF_HZ, help="modal cut-off frequency, Hz (default 25)")
+    p.add_argument("--elements", metavar="N", type=int, default=None, help="number of elements (mesh refinement)")
+    p.add_argument("--rigid", action="store_true", help="rigid boom: keep only the two rigid-body modes")
+    return p
+
+
+def run(argv: list[str]) -> int:
+    """Run ``crane-sim boom`` with ``argv`` (the arguments after ``boom``); returns the exit code."""
+    try:
+        args = _parser().parse_args(argv)
+        boom = load_boom(args.boom, elements=args.elements)
+        modal = modal_reduce(boom, cutoff_hz=args.cutoff, rigid=args.rigid)
+        data = summary(boom, modal)
+        if args.plot:
+            data["plot"] = str(plot_modes(boom, modal, args.plot))
+    except SystemExit as exc:  # --help
+        return int(exc.code or 0)
+    except (_ArgumentError, CraneSimError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"error: cannot write {exc.filename}: {exc.strerror}", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(data))
+    else:
+        print(format_table(data))
+        if args.plot:
+            print(f"mode plot             {data['plot']}")
+    return 0

@@ -1,0 +1,1 @@
+"""Post-processing and result files: statistics, tables, atomic writers."""

@@ -1,0 +1,203 @@
+"""Measured road profile from a data file (report Chapter 4.4).
+
+File format: a text file with one elevation (m) per line, samples equally
+spaced by ``spacing`` m along the road (Caltrans data: 0.064 m). Blank lines
+and lines starting with ``#`` are skipped; anything else that is not one
+finite number is an error naming the file and line.
+
+The profile is interpolated in space by a cubic spline
+(``scipy.interpolate.CubicSpline``, not-a-knot) and differentiated
+analytically, so elevation and velocity are consistent. As in the report,
+**one extra point is added before the first sample and one after the last,
+each with the same elevation as its neighbour** (at x = -spacing and
+x = L + spacing). This end padding pulls the spline's slope at the two ends
+towards zero; without it the free (not-a-knot) end of the spline gives a
+spurious road velocity at the start (report Figs. 4.9-4.10). The padded
+points are not road: the usable length is ``L = (N - 1) * spacing``.
+
+The elevation fed to the vehicle is relative to the first sample
+(``y(x) - y(0)``): the vehicle stands in equilibrium on the first sample's
+level until ``start_time`` (the report integrates the road velocity from
+zero, which is the same thing).
+
+A cubic spline reproduces waves with at least 3 samples per cycle (report
+Figs. 4.7-4.8), so the highest road frequency the file carries at speed V is
+about ``V / (3 * spacing)`` Hz (Eq. 4.18: 78 Hz at 15 m/s for 6.4 cm).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from crane_model.core.errors import InputError
+
+from .base import check_finite, check_nonnegative, check_positive
+
+#: Caltrans profile sample spacing used in the report, m (6.4 cm = 0.21 ft).
+DEFAULT_SPACING = 0.064
+
+#: Fewest samples a profile file must hold.
+MIN_SAMPLES = 4
+
+
+def load_profile(path: str | Path) -> np.ndarray:
+    """Read a single-column profile file; return elevations (m) as a 1-D array.
+
+    Raises InputError naming the file and line for a non-numeric line, more
+    than one number on a line, NaN/inf, or fewer than 4 samples.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise InputError("road.file", str(p), "an existing profile file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError("road.file", str(p), f"a readable text file ({exc.__class__.__name__})") from None
+    values: list[float] = []
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        s = line.strip()
+        if not s or s.startswith("#"):
+            continue
+        field = f"road.file {p}:{lineno}"
+        parts = s.replace(",", " ").split()
+        if len(parts) != 1:
+            raise InputError(field, s, "one elevation in m per line (single column)")
+        try:
+            v = float(parts[0])
+        except ValueError:
+            raise InputError(field, s, "a number (elevation in m)") from None
+        if not math.isfinite(v):
+            raise InputError(field, s, "a finite number (elevation in m), not NaN or inf")
+        values.append(v)
+    if len(values) < MIN_SAMPLES:
+        raise InputError(
+            f"road.file {p}", f"{len(values)} samples", f">= {MIN_SAMPLES} elevation samples"
+        )
+    return np.asarray(values, dtype=float)
+
+
+class ProfileRoad:
+    """Road from equally spaced elevation samples, cubic spline in space.
+
+    Args:
+        elevations: samples, m (>= 4, finite).
+        spacing: distance between samples, m (> 0).
+        speed: forward speed, m/s (> 0).
+        start_time: time the front axle starts onto the first sample, s.
+        padding: add the report's end points (default True); False uses the
+            bare not-a-knot spline.
+        name: label; default ``"profile <N> samples @ <spacing> m"``.
+        source: file the samples came from (for messages), or None.
+    """
+
+    def __init__(
+        self,
+        elevations: np.ndarray,
+        spacing: float,
+        speed: float,
+        *,
+        start_time: float = 1.0,
+        padding: bool = True,
+        name: str | None = None,
+        source: str | Path | None = None,
+    ) -> None:
+        y = np.asarray(elevations, dtype=float).ravel()
+        where = f"road.file {source}" if source is not None else "road.elevations"
+        if y.size < MIN_SAMPLES:
+            raise InputError(where, f"{y.size} samples", f">= {MIN_SAMPLES} elevation samples")
+        if not np.all(np.isfinite(y)):
+            raise InputError(where, "NaN or inf", "finite elevations in m")
+        self.spacing = check_positive("road.spacing_m", spacing, "m")
+        self.speed = check_positive("speed", speed, "m/s")
+        self.start_time = check_nonnegative("start_time", start_time, "s")
+        self.padding = bool(padding)
+        self.source = None if source is None else str(source)
+        self.samples = y.copy()
+        #: usable road length, m
+        self.length = (y.size - 1) * self.spacing
+        x = self.spacing * np.arange(y.size)
+        if self.padding:
+            x = np.concatenate(([-self.spacing], x, [self.length + self.spacing]))
+            y = np.concatenate(([y[0]], y, [y[-1]]))
+        self._spline = CubicSpline(x, y - self.samples[0])
+        self._dspline = self._spline.derivative()
+        self.end_time = self.start_time + self.length / self.speed
+        label = Path(self.source).name if self.source else "profile"
+        self.name = name or f"profile {label} ({self.samples.size} samples @ {self.spacing:g} m)"
+
+    @classmethod
+    def from_file(
+        cls,
+        path: str | Path,
+        spacing: float = DEFAULT_SPACING,
+        *,
+        speed: float,
+        start_time: float = 1.0,
+        padding: bool = True,
+    ) -> "ProfileRoad":
+        """Load ``path`` (see :func:`load_profile`) with sample ``spacing`` (m)."""
+        return cls(
+            load_profile(path), spacing, speed, start_time=start_time, padding=padding, source=path
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"ProfileRoad(<{self.samples.size} samples>, spacing={self.spacing!r}, speed={self.speed!r}, "
+            f"start_time={self.start_time!r}, padding={self.padding!r}, source={self.source!r})"
+        )
+
+    @property
+    def max_frequency(self) -> float:
+        """Highest road frequency (Hz) the samples carry at this speed: V / (3 spacing)."""
+        return self.speed / (3.0 * self.spacing)
+
+    def _x(self, t: np.ndarray) -> np.ndarray:
+        if t.size and np.nanmax(t) > self.end_time * (1 + 1e-12) + 1e-12:
+            raise InputError(
+                "t", float(np.nanmax(t)),
+                f"<= {self.end_time:g} s: the profile ({self.length:g} m) ends there at {self.speed:g} m/s",
+            )
+        return np.maximum(t - self.start_time, 0.0) * self.speed
+
+    def elevation(self, t: np.ndarray) -> np.ndarray:
+        """Elevation (m) relative to the first sample under the front axle at ``t`` (s)."""
+        tt = np.asarray(t, dtype=float)
+        return np.where(tt <= self.start_time, 0.0, self._spline(self._x(tt)))
+
+    def velocity(self, t: np.ndarray) -> np.ndarray:
+        """Road velocity (m/s): speed * spline slope; 0 before start, right-continuous."""
+        tt = np.asarray(t, dtype=float)
+        return np.where(tt < self.start_time, 0.0, self.speed * self._dspline(self._x(tt)))
+
+    def breakpoints(self, t0: float, t1: float) -> np.ndarray:
+        """The only velocity jump is at start_time (s); returned if in [t0, t1]."""
+        s = self.start_time
+        return np.array([s]) if t0 <= s <= t1 else np.empty(0)
+
+    def required_length(self, duration: float) -> float:
+        """Road length (m) the front axle covers in a run of ``duration`` s."""
+        d = check_finite("duration", duration, "a finite number of s")
+        return self.speed * max(d - self.start_time, 0.0)
+
+    def check_covers(self, duration: float, max_delay: float) -> None:
+        """Raise InputError if the profile is shorter than the front axle's travel.
+
+        Needed length = speed * (duration - start_time). Tires behind the
+        front axle (delay up to ``max_delay`` s, checked >= 0) read road the
+        front axle has already passed, so they need no extra length.
+        """
+        check_nonnegative("max_delay", max_delay, "s")
+        need = self.required_length(duration)
+        if need > self.length * (1 + 1e-12) + 1e-12:
+            src = self.source or "profile"
+            raise InputError(
+                "road.file", src,
+                f"a profile of at least {need:.1f} m for {duration:g} s at {self.speed:g} m/s "
+                f"from start_time {self.start_time:g} s; it has {self.length:.1f} m "
+                f"({self.samples.size} samples @ {self.spacing:g} m): use a longer file, "
+                f"a shorter duration (<= {self.end_time:.2f} s) or a lower speed",
+            )

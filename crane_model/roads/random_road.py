@@ -1,0 +1,200 @@
+"""Random road from a white-noise slope (report Chapter 4.3).
+
+The road velocity ``dy/dt`` under the front axle is white noise: from
+``start_time`` on it holds a value drawn from the uniform distribution on
+``[-B, B]`` for ``dt = 1 / f_max`` seconds, then draws the next. The
+elevation is its integral, a piecewise-linear function of time that is exact
+everywhere (no numerical integration).
+
+Derivation (report Eqs. 4.3-4.16, "p" in the scanned text is pi):
+
+* displacement spectral density ``S_y(w) = A V / (2 w^2)`` (4.3), so the
+  velocity spectral density is flat, ``S_y'(w) = w^2 S_y(w) = A V / 2`` (4.5);
+* the spectral density is defined as ``S(w) = 1/(2 pi) * integral R(tau)
+  exp(-i w tau) dtau`` over ``-inf..inf`` (4.6), i.e. **two-sided over w
+  (rad/s)**; the held white noise has the triangular autocorrelation of
+  Fig. 4.1 with area ``sigma^2 dt`` (4.7), so ``sigma^2 dt / (2 pi) = A V / 2``
+  (4.8) and ``sigma^2 = pi A V / dt`` (4.9);
+* a uniform variable on ``[-B, B]`` has variance ``B^2 / 3`` (4.14-4.15), so
+  ``B = sqrt(3 pi A V / dt)`` (4.16).
+
+The held process's exact two-sided spectrum is
+``A V / (2 w^2) * sinc^2(w dt / 2)`` (sinc(u) = sin(u)/u): equal to Eq. 4.3
+well below ``f_max`` (within 3 % below ``f_max / 10``), see
+:meth:`RandomRoad.exact_psd`.
+
+Same seed -> identical road (and the first holds of a longer road equal a
+shorter road's); a different seed -> a different road.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from crane_model.core.errors import InputError
+
+from .base import check_finite, check_nonnegative, check_positive, check_seed
+
+#: Report Table 4.1 road roughness parameter A (m).
+ROUGHNESS_A: dict[str, float] = {
+    "good": 4.0e-6,
+    "average": 1.6e-5,
+    "poor": 6.4e-5,
+}
+
+#: Default highest road frequency of interest (Hz), report Fig. 4.4.
+DEFAULT_F_MAX = 150.0
+
+#: Largest roughness parameter accepted (m); ISO 8608 class H is 1.65e-2 m.
+A_MAX = 0.1
+
+
+def roughness_to_A(roughness: str | float) -> float:
+    """Roughness parameter A (m) from ``'good'|'average'|'poor'`` or a number in m."""
+    if isinstance(roughness, str):
+        key = roughness.strip().lower()
+        if key in ROUGHNESS_A:
+            return ROUGHNESS_A[key]
+        try:
+            roughness = float(key)
+        except ValueError:
+            raise InputError(
+                "road.roughness", roughness, f"one of {sorted(ROUGHNESS_A)} or a number A in m"
+            ) from None
+    allowed = f"'good' | 'average' | 'poor' or a number 0 < A <= {A_MAX} m"
+    a = check_finite("road.roughness", roughness, allowed)
+    if not 0.0 < a <= A_MAX:
+        raise InputError("road.roughness", roughness, allowed)
+    return a
+
+
+def slope_bound(A: float, speed: float, dt: float) -> float:
+    """Half-width B (m/s) of the uniform road velocity, Eq. 4.16: sqrt(3 pi A V / dt).
+
+    Args:
+        A: roughness parameter, m.
+        speed: forward speed V, m/s.
+        dt: hold time 1 / f_max, s.
+    """
+    return math.sqrt(3.0 * math.pi * A * speed / dt)
+
+
+def random_seed() -> int:
+    """A fresh seed (0 <= seed < 2**31) from OS entropy, to be recorded for reproduction."""
+    return int(np.random.SeedSequence().entropy % (2**31))
+
+
+class RandomRoad:
+    """White-noise-slope random road, exact piecewise-linear elevation in time.
+
+    Args:
+        A: roughness parameter, m (report Table 4.1: good 4e-6, average
+            1.6e-5, poor 6.4e-5).
+        speed: forward speed V, m/s (> 0).
+        seed: seed of ``numpy.random.default_rng``; ``None`` draws a fresh one
+            (stored in :attr:`seed`, so the road can be reproduced).
+        f_max: highest road frequency of interest, Hz; the slope is held for
+            ``dt = 1 / f_max`` s (default 150 Hz, report Fig. 4.4).
+        start_time: time the front axle starts onto the road, s (>= 0).
+        end_time: last time the road must cover under the front axle, s.
+        name: label; default ``"random A=<A> m seed=<seed>"``.
+    """
+
+    def __init__(
+        self,
+        A: float,
+        speed: float,
+        *,
+        seed: int | None,
+        f_max: float = DEFAULT_F_MAX,
+        start_time: float = 1.0,
+        end_time: float,
+        name: str | None = None,
+    ) -> None:
+        allowed_a = f"a number 0 < A <= {A_MAX} m"
+        self.A = check_finite("road.roughness", A, allowed_a)
+        if not 0.0 < self.A <= A_MAX:
+            raise InputError("road.roughness", A, allowed_a)
+        self.speed = check_positive("speed", speed, "m/s")
+        self.f_max = check_positive("road.f_max", f_max, "Hz")
+        self.start_time = check_nonnegative("start_time", start_time, "s")
+        end = check_finite("duration", end_time, "a finite number of s")
+        seed = check_seed("seed", seed)
+        self.seed = random_seed() if seed is None else seed
+        self.dt = 1.0 / self.f_max
+        self.B = slope_bound(self.A, self.speed, self.dt)
+        n = max(1, math.ceil((end - self.start_time) / self.dt - 1e-9))
+        rng = np.random.default_rng(self.seed)
+        #: held road velocities (m/s), one per hold interval
+        self.velocities = rng.uniform(-self.B, self.B, size=n)
+        #: hold boundaries (s): start_time + k dt, k = 0..n
+        self.knots = self.start_time + self.dt * np.arange(n + 1)
+        #: elevation at the knots (m)
+        self.knot_elevations = np.concatenate(([0.0], np.cumsum(self.velocities * self.dt)))
+        self._v_ext = np.append(self.velocities, 0.0)  # index n: the end knot itself
+        self.end_time = float(self.knots[-1])
+        self.name = name or f"random A={self.A:.3g} m seed={self.seed}"
+
+    def __repr__(self) -> str:
+        return (
+            f"RandomRoad(A={self.A!r}, speed={self.speed!r}, seed={self.seed!r}, "
+            f"f_max={self.f_max!r}, start_time={self.start_time!r}, end_time={self.end_time!r})"
+        )
+
+    # -- evaluation ---------------------------------------------------------
+
+    def _index(self, t: np.ndarray) -> np.ndarray:
+        if t.size and np.nanmax(t) > self.end_time * (1 + 1e-12) + 1e-12:
+            raise InputError(
+                "t", float(np.nanmax(t)),
+                f"<= {self.end_time:g} s: the random road was generated up to there "
+                "(raise the duration)",
+            )
+        k = np.searchsorted(self.knots, t, side="right") - 1
+        return np.clip(k, 0, self.velocities.size)
+
+    def elevation(self, t: np.ndarray) -> np.ndarray:
+        """Elevation (m) under the front axle at times ``t`` (s), any shape; 0 before start."""
+        tt = np.asarray(t, dtype=float)
+        k = self._index(tt)
+        y = self.knot_elevations[k] + self._v_ext[k] * (tt - self.knots[k])
+        return np.where(tt <= self.start_time, 0.0, y)
+
+    def velocity(self, t: np.ndarray) -> np.ndarray:
+        """Held road velocity (m/s) at ``t`` (s), right-continuous; 0 before start."""
+        tt = np.asarray(t, dtype=float)
+        k = self._index(tt)
+        return np.where(tt < self.start_time, 0.0, self.velocities[np.minimum(k, self.velocities.size - 1)])
+
+    def breakpoints(self, t0: float, t1: float) -> np.ndarray:
+        """Hold boundaries (s) in [t0, t1]: start_time + k / f_max."""
+        k = self.knots
+        return k[(k >= t0) & (k <= t1)].copy()
+
+    def check_covers(self, duration: float, max_delay: float) -> None:
+        """Raise InputError if the generated road ends before ``duration`` (s).
+
+        The front axle travels furthest; tires behind it (``max_delay`` s,
+        checked >= 0) read road the front axle has already passed.
+        """
+        check_nonnegative("max_delay", max_delay, "s")
+        d = check_finite("duration", duration, "a finite number of s")
+        if d > self.end_time * (1 + 1e-12) + 1e-12:
+            raise InputError(
+                "duration", duration,
+                f"<= {self.end_time:g} s: the random road was generated up to there",
+            )
+
+    # -- spectra ------------------------------------------------------------
+
+    def target_psd(self, w: np.ndarray) -> np.ndarray:
+        """Report Eq. 4.3, ``A V / (2 w^2)``: two-sided displacement PSD over w, m^2/(rad/s)."""
+        ww = np.asarray(w, dtype=float)
+        return self.A * self.speed / (2.0 * ww**2)
+
+    def exact_psd(self, w: np.ndarray) -> np.ndarray:
+        """Exact two-sided displacement PSD (m^2/(rad/s)) of the held process at w (rad/s)."""
+        ww = np.asarray(w, dtype=float)
+        return self.target_psd(ww) * np.sinc(ww * self.dt / (2.0 * np.pi)) ** 2

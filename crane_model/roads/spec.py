@@ -1,0 +1,201 @@
+"""Build a road from a CLI string or a configuration (TOML) table.
+
+Strings (``--road``):
+
+==========================  ===============================================
+``good|average|poor``       random road, report Table 4.1 roughness A
+``1.6e-5``                  random road with this roughness A (m)
+``iso:C``                   ISO 8608 class C by the white-noise slope method
+``iso:C:spectral``          ISO 8608 class C by the sum-of-cosines method
+``sine:F,AMP[,STOP]``       sine, F Hz, AMP m, optional stop time STOP s
+``profile.txt``             measured profile, spacing 0.064 m (Caltrans)
+``profile.txt@0.1``         measured profile, spacing 0.1 m
+==========================  ===============================================
+
+Tables (``[road]`` in a configuration file), chosen by ``type``::
+
+    {type = "random",  roughness = "average" | 1.6e-5, f_max = 150, seed = 1}
+    {type = "iso8608", class = "C", method = "slope" | "spectral", f_max = 150, seed = 1}
+    {type = "sine",    frequency_hz = 2.0, amplitude_m = 0.01, stop_s = 5.0}
+    {type = "profile", file = "road.txt", spacing_m = 0.064, padding = true}
+
+A ``seed`` argument (``--seed``) overrides a table's ``seed``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from crane_model.core.errors import InputError
+
+from .base import Road, check_finite, check_nonnegative, check_positive, check_seed
+from .iso8608 import ISO_METHODS, make_iso_road
+from .profile_road import DEFAULT_SPACING, ProfileRoad
+from .random_road import DEFAULT_F_MAX, ROUGHNESS_A, RandomRoad, roughness_to_A
+from .sine_road import SineRoad
+
+#: What a road string may be (used in error messages).
+ROAD_STRINGS = (
+    "good | average | poor | a roughness A in m (e.g. 1.6e-5) | iso:A..H[:slope|:spectral] "
+    "| sine:F_HZ,AMP_M[,STOP_S] | an existing profile file [FILE@SPACING_M]"
+)
+
+#: Keys each road table type accepts (besides ``type``).
+TABLE_KEYS: dict[str, tuple[str, ...]] = {
+    "random": ("roughness", "f_max", "seed"),
+    "iso8608": ("class", "method", "f_max", "seed"),
+    "sine": ("frequency_hz", "amplitude_m", "stop_s"),
+    "profile": ("file", "spacing_m", "padding"),
+}
+
+_REQUIRED: dict[str, tuple[str, ...]] = {
+    "random": ("roughness",),
+    "iso8608": ("class",),
+    "sine": ("frequency_hz", "amplitude_m"),
+    "profile": ("file",),
+}
+
+
+def make_road(
+    spec: str | Mapping[str, Any],
+    *,
+    speed: float,
+    duration: float,
+    seed: int | None,
+    start_time: float = 1.0,
+    base_dir: str | Path | None = None,
+) -> Road:
+    """Road for a run of ``duration`` s at ``speed`` m/s, the front axle starting at ``start_time`` s.
+
+    Args:
+        spec: a road string or table (see module docstring).
+        speed: forward speed, m/s (> 0).
+        duration: run length, s (> 0), on the same clock as start_time.
+        seed: rng seed for random roads (None: a fresh seed, kept in ``road.seed``).
+        start_time: s (>= 0), the vehicle rests in equilibrium before it.
+        base_dir: directory relative profile paths are resolved against
+            (the configuration file's folder); default the working directory.
+
+    Raises:
+        InputError: bad spec, bad numbers, missing or malformed file, or a
+            profile too short for the run.
+    """
+    v = check_positive("speed", speed, "m/s")
+    dur = check_positive("duration", duration, "s")
+    t0 = check_nonnegative("start_time", start_time, "s")
+    seed = check_seed("seed", seed)
+    base = Path(base_dir) if base_dir is not None else None
+    if isinstance(spec, str):
+        road = _from_string(spec, v, dur, seed, t0, base)
+    elif isinstance(spec, Mapping):
+        road = _from_table(spec, v, dur, seed, t0, base)
+    else:
+        raise InputError("road", spec, ROAD_STRINGS + " or a road table with 'type'")
+    road.check_covers(dur, 0.0)
+    return road
+
+
+# --------------------------------------------------------------------------
+
+def _random(A: float, v: float, dur: float, seed: int | None, t0: float, f_max: float = DEFAULT_F_MAX) -> RandomRoad:
+    return RandomRoad(A, v, seed=seed, f_max=f_max, start_time=t0, end_time=dur)
+
+
+def _resolve(path: str, base: Path | None) -> Path:
+    p = Path(path).expanduser()
+    if not p.is_absolute() and base is not None:
+        p = base / p
+    return p
+
+
+def _from_string(spec: str, v: float, dur: float, seed: int | None, t0: float, base: Path | None) -> Road:
+    s = spec.strip()
+    low = s.lower()
+    if not s:
+        raise InputError("road", spec, ROAD_STRINGS)
+    if low in ROUGHNESS_A:
+        return _random(ROUGHNESS_A[low], v, dur, seed, t0)
+    try:
+        number = float(s)
+    except ValueError:
+        number = None
+    if number is not None:
+        return _random(roughness_to_A(number), v, dur, seed, t0)
+    if low.startswith(("iso:", "iso8608:")):
+        parts = s.split(":")
+        if len(parts) not in (2, 3):
+            raise InputError("road", spec, "iso:A..H or iso:A..H:slope|spectral")
+        method = parts[2] if len(parts) == 3 else "slope"
+        if method.strip().lower() not in ISO_METHODS:
+            raise InputError("road", spec, "iso:A..H or iso:A..H:slope|spectral")
+        return make_iso_road(parts[1], speed=v, seed=seed, end_time=dur, start_time=t0, method=method)
+    if low.startswith("sine:"):
+        fields = [f.strip() for f in s[5:].split(",")]
+        if len(fields) not in (2, 3) or any(not f for f in fields):
+            raise InputError("road", spec, "sine:F_HZ,AMP_M or sine:F_HZ,AMP_M,STOP_S")
+        f = check_finite("road.frequency_hz", fields[0], "a number > 0 Hz")
+        amp = check_finite("road.amplitude_m", fields[1], "a number > 0 m")
+        stop = check_finite("road.stop_s", fields[2], "a time in s") if len(fields) == 3 else None
+        return SineRoad(f, amp, v, start_time=t0, stop_s=stop)
+    path, spacing = s, DEFAULT_SPACING
+    if "@" in s:
+        head, _, tail = s.rpartition("@")
+        try:
+            spacing = float(tail)
+        except ValueError:
+            spacing = None  # type: ignore[assignment]
+        if spacing is not None:
+            path = head
+        else:
+            spacing = DEFAULT_SPACING
+    p = _resolve(path, base)
+    if not p.is_file():
+        looks_like_path = p.suffix != "" or "/" in path or "\\" in path
+        if looks_like_path:
+            raise InputError("road.file", str(p), "an existing profile file (not found)")
+        raise InputError("road", spec, ROAD_STRINGS)
+    return ProfileRoad.from_file(p, spacing, speed=v, start_time=t0)
+
+
+def _from_table(table: Mapping[str, Any], v: float, dur: float, seed: int | None, t0: float, base: Path | None) -> Road:
+    kind = table.get("type")
+    if kind not in TABLE_KEYS:
+        raise InputError("road.type", kind, " | ".join(TABLE_KEYS))
+    allowed = TABLE_KEYS[kind]
+    problems = []
+    unknown = sorted(k for k in table if k != "type" and k not in allowed)
+    if unknown:
+        problems.append(f"unknown key(s) {unknown}")
+    missing = [k for k in _REQUIRED[kind] if k not in table]
+    if missing:
+        problems.append(f"missing key(s) {missing}")
+    if problems:
+        raise InputError(
+            f"road ({kind})", "; ".join(problems), f"keys {list(allowed)} (required {list(_REQUIRED[kind])})"
+        )
+    if "seed" in table and seed is None:
+        seed = check_seed("road.seed", table["seed"])
+    f_max = table.get("f_max", DEFAULT_F_MAX)
+    if kind == "random":
+        return _random(roughness_to_A(table["roughness"]), v, dur, seed, t0, f_max)
+    if kind == "iso8608":
+        return make_iso_road(
+            table["class"], speed=v, seed=seed, end_time=dur, start_time=t0,
+            method=table.get("method", "slope"), f_max=f_max,
+        )
+    if kind == "sine":
+        return SineRoad(
+            table["frequency_hz"], table["amplitude_m"], v, start_time=t0, stop_s=table.get("stop_s")
+        )
+    padding = table.get("padding", True)
+    if not isinstance(padding, bool):
+        raise InputError("road.padding", padding, "true or false")
+    file = table["file"]
+    if not isinstance(file, (str, Path)):
+        raise InputError("road.file", file, "a path to a profile file")
+    return ProfileRoad.from_file(
+        _resolve(str(file), base), table.get("spacing_m", DEFAULT_SPACING),
+        speed=v, start_time=t0, padding=padding,
+    )

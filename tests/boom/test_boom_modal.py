@@ -1,0 +1,104 @@
+"""Modal reduction: normalisation, rigid modes, cut-off, damping, connection rows, scaling."""
+
+import numpy as np
+import pytest
+
+from crane_model.boom.modal import free_frequencies_hz, modal_reduce, supported_frequencies_hz
+from crane_model.boom.scaling import first_bending_hz, scale_to_frequency
+from crane_model.core.errors import InputError
+
+
+@pytest.fixture
+def tm9120(preset):
+    return preset("telescoping-tm9120")
+
+
+@pytest.fixture
+def lattice(preset):
+    return preset("lattice-8470")
+
+
+@pytest.mark.parametrize("cutoff", [25.0, 100.0])
+def test_modes_are_mass_normalised_and_diagonalise_k(tm9120, cutoff):
+    m = modal_reduce(tm9120, cutoff_hz=cutoff)
+    np.testing.assert_allclose(m.phi.T @ tm9120.M @ m.phi, np.eye(m.n_modes), atol=1e-9)
+    kk = m.phi.T @ tm9120.K @ m.phi
+    scale = np.max(m.omega**2)
+    np.testing.assert_allclose(kk, np.diag(m.omega**2), atol=1e-8 * scale)
+    assert np.all(m.bending_hz <= cutoff) and m.bending_hz.size > 0
+    np.testing.assert_allclose(m.bending_hz, free_frequencies_hz(tm9120, m.n_modes - 2), rtol=1e-10)
+
+
+def test_rigid_modes_are_exact_heave_and_pitch(tm9120):
+    m = modal_reduce(tm9120)
+    rig = m.phi[:, :2]
+    assert np.abs(tm9120.K @ rig).max() < 1e-6 * np.abs(tm9120.K).max() * np.abs(rig).max()
+    w = np.array([m.node_rows(n)[:2] for n in range(tm9120.n_nodes)])
+    # heave: equal displacement everywhere; pitch: linear in x
+    np.testing.assert_allclose(w[:, 0], w[0, 0], rtol=1e-12)
+    x = np.array(tm9120.nodes_m)
+    np.testing.assert_allclose(np.polyfit(x, w[:, 1], 1, full=True)[1], 0.0, atol=1e-20)
+    # heave modal mass is the total mass: phi_heave = 1 / sqrt(m_total)
+    assert w[0, 0] ** -2 == pytest.approx(tm9120.total_mass_kg, rel=1e-12)
+
+
+def test_rigid_option_keeps_only_two_modes(lattice):
+    m = modal_reduce(lattice, rigid=True)
+    assert m.n_modes == 2 and m.rigid
+    np.testing.assert_array_equal(m.omega, [0.0, 0.0])
+    np.testing.assert_array_equal(m.zeta, [0.0, 0.0])
+
+
+def test_damping_on_bending_modes_only(tm9120):
+    m = modal_reduce(tm9120, zeta=0.05)
+    assert list(m.zeta[:2]) == [0.0, 0.0]
+    assert np.all(m.zeta[2:] == 0.05)
+    with pytest.raises(InputError) as err:
+        modal_reduce(tm9120, zeta=-0.1)
+    assert err.value.field == "zeta"
+
+
+def test_modal_gravity_and_node_rows(tm9120):
+    m = modal_reduce(tm9120)
+    np.testing.assert_allclose(m.modal_gravity, m.phi.T @ tm9120.F_g)
+    # heave modal gravity: -g m_total / sqrt(m_total)
+    assert m.modal_gravity[0] == pytest.approx(-tm9120.g * np.sqrt(tm9120.total_mass_kg), rel=1e-12)
+    # a unit upward force at the dolly: modal force = row; static response of the supported
+    # boom is reproduced by the modes (virtual work, reciprocity: row_a . (row_b / omega^2) symmetric)
+    row = m.node_rows(tm9120.dolly_node)
+    eta = np.zeros(m.n_modes)
+    eta[3] = 1.0
+    assert row @ eta == pytest.approx(m.phi[tm9120.dof(tm9120.dolly_node, "w"), 3])
+
+
+def test_reduced_model_converges_to_supported_frequency(tm9120, lattice):
+    for boom in (tm9120, lattice):
+        full = supported_frequencies_hz(boom, 1)[0]
+        errors = [abs(modal_reduce(boom, cutoff_hz=c).supported_hz(1)[0] / full - 1.0) for c in (50.0, 200.0, 2000.0)]
+        assert errors[-1] < 2e-3 and errors[0] > errors[-1]
+    # the lattice boom's first free-free bending mode is above 25 Hz: the default cut-off keeps none
+    assert modal_reduce(lattice).n_modes == 2
+
+
+@pytest.mark.parametrize("which", ["supported", "free"])
+def test_scale_to_frequency(lattice, which):
+    for target in (4.0, 14.0):
+        scaled = scale_to_frequency(lattice, target, which)
+        assert first_bending_hz(scaled, which) == pytest.approx(target, rel=1e-7)
+        factor = scaled.elements[0].E / lattice.elements[0].E
+        # frequencies scale with sqrt(E): every mode moves by the same factor
+        np.testing.assert_allclose(
+            supported_frequencies_hz(scaled, 3), np.sqrt(factor) * supported_frequencies_hz(lattice, 3), rtol=1e-9
+        )
+        assert scaled.mass_kg == lattice.mass_kg
+
+
+def test_mechanism_is_reported():
+    from crane_model.boom.fe_model import BeamElement, BoomFE
+    from crane_model.core.errors import ModelError
+
+    # two beams joined by a pin only: the second one can rotate freely
+    els = [BeamElement(0, 1, 0.01, 0, 1e-3, 0, 2e11, 7850), BeamElement(2, 3, 0.01, 0, 1e-3, 0, 2e11, 7850)]
+    boom = BoomFE(nodes_m=[0, 2, 2, 4], elements=els, tip_mass_kg=0, tip_node=3, carrier_node=0, dolly_node=3, pins=[(1, 2)])
+    with pytest.raises(ModelError):
+        modal_reduce(boom)

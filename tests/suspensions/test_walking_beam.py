@@ -1,0 +1,41 @@
+"""Walking beam: decoupled pitch (wheel-hop) frequency, bounce on the tires, statics."""
+
+import numpy as np
+
+from crane_model.linear import linearize, modes
+from model_fixtures import beam_tandem
+
+
+def test_beam_pitch_is_one_dof_closed_form():
+    kt, L, Ib = 2.45e6, 1.52, 742.0
+    s = beam_tandem(b_t=0.0, I_b=Ib, k_t=kt, L=L)
+    f = [md.freq_hz for md in modes(linearize(s))]
+    expected = np.sqrt(2 * kt * (L / 2) ** 2 / Ib) / (2 * np.pi)
+    assert min(abs(fi - expected) for fi in f) < 1e-9 * expected
+
+
+def test_bounce_on_tires_with_stiff_pin():
+    kt = 2.45e6
+    s = beam_tandem(mass=8880.0, b_t=0.0)
+    f = sorted(md.freq_hz for md in modes(linearize(s)))
+    rigid = np.sqrt(2 * kt / (8880.0 + 1380.0)) / (2 * np.pi)
+    # pin spring 1e10 N/m: the bounce equals the rigid-pin value to ~1e-4
+    np.testing.assert_allclose(f[0], rigid, rtol=1e-3)
+
+
+def test_spring_mounted_beam_bounce_closed_form():
+    from crane_model.assembly import assemble
+    from crane_model.bodies.rigid_body import build_rigid_body
+    from crane_model.suspensions.spring_mounted_walking_beam import build_spring_mounted_walking_beam
+
+    M, Mb, km, kt = 8880.0, 1380.0, 4.0e6, 2.45e6
+    body = build_rigid_body("body", M, None, {"pin": 0.0})
+    beam = build_spring_mounted_walking_beam("tandem", {"b_m": 0.0, "b_t": 0.0})
+    s = assemble("smwb", [body, beam], [("tandem.top", "body.pin")])
+    f = sorted(md.freq_hz for md in modes(linearize(s)))
+    K = 2 * kt
+    a, b, c = M * Mb, -(M * (km + K) + Mb * km), km * K
+    w2 = np.sort(np.roots([a, b, c]).real)
+    heave = np.sqrt(w2) / (2 * np.pi)
+    for h in heave:
+        assert min(abs(fi - h) for fi in f) < 1e-9 * h

@@ -1,0 +1,63 @@
+"""Time domain: compiled CVODES vs scipy Radau, equilibrium holding, lift-off."""
+
+import numpy as np
+import pytest
+
+from codegen import compile_system
+from crane_model.core.errors import InputError
+from crane_model.equilibrium import solve_equilibrium
+from crane_model.reference import integrate_scipy
+from crane_model.simulate import integrate, road_inputs, simulate, time_grid
+from model_fixtures import beam_tandem, leaf_tandem
+
+
+def sine(amp: float, freq: float, start: float = 0.2):
+    return lambda t: np.where(t > start, amp * np.sin(2 * np.pi * freq * (t - start)), 0.0)
+
+
+@pytest.mark.parametrize("make", [leaf_tandem, beam_tandem], ids=["leaf", "walking_beam"])
+def test_compiled_cvodes_matches_scipy_radau(make):
+    s = make()
+    model = compile_system(s)
+    eq = solve_equilibrium(s)
+    t = time_grid(1.0, 2e-3)
+    u = road_inputs(s, sine(0.005, 3.0), t, speed=20.0)
+    x, y, _, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12)
+    xr, yr = integrate_scipy(s, t, u, eq.x, eq.p, method="Radau", rtol=1e-10, atol=1e-13)
+    idx = list(s.tire_outputs)
+    err = np.max(np.abs(y[idx] - yr[idx]), axis=1) / eq.tire_forces
+    assert np.all(err < 1e-6), err
+    assert np.ptp(y[idx[0]]) > 0.05 * eq.tire_forces[0]  # the road really excited it
+
+
+@pytest.mark.parametrize("make", [leaf_tandem, beam_tandem], ids=["leaf", "walking_beam"])
+def test_equilibrium_holds_one_second(make):
+    s = make()
+    res = simulate(compile_system(s), lambda t: np.zeros_like(t), speed=20.0, duration=1.0, dt=1e-2)
+    pos = [i for i, v in enumerate(s.states) if v.kind == "position"]
+    drift = np.max(np.abs(res.x[pos] - res.x[pos, :1]))
+    assert drift < 1e-9, drift
+
+
+def test_tire_never_pulls_on_a_violent_road():
+    s = leaf_tandem()
+    res = simulate(compile_system(s), sine(0.06, 9.0), speed=20.0, duration=1.5, dt=1e-3)
+    F = res.tire_forces
+    assert F.min() >= 0.0
+    assert np.mean(F == 0.0) > 0.01  # it did lift off
+    assert F.max() > 2 * res.equilibrium.tire_forces.max()
+
+
+def test_rear_tire_sees_front_road_delayed():
+    s = leaf_tandem()
+    t = time_grid(2.0, 1e-3)
+    u = road_inputs(s, sine(0.01, 2.0), t, speed=15.2)  # delay 0.1 s = 100 samples
+    np.testing.assert_allclose(u[1, 100:], u[0, :-100], atol=1e-12)
+
+
+def test_bad_speed_and_duration():
+    s = leaf_tandem()
+    with pytest.raises(InputError, match="speed"):
+        road_inputs(s, sine(0.01, 1.0), time_grid(1.0, 0.01), speed=-1.0)
+    with pytest.raises(InputError, match="duration"):
+        time_grid(float("nan"), 0.01)
