@@ -28,6 +28,7 @@ from codegen.model import CompiledModel
 from .assembly import System
 from .core.errors import InputError, SolverError
 from .equilibrium import Equilibrium, solve_equilibrium
+from .roads.base import Road, interval_mean_velocities
 
 
 @dataclass(frozen=True)
@@ -70,21 +71,25 @@ class SimulationResult:
         return self.x[self.system.state_index(name)]
 
 
-def road_inputs(system: System, elevation: Callable[[np.ndarray], np.ndarray], t: np.ndarray, speed: float) -> np.ndarray:
+def road_inputs(system: System, road: Road | Callable[[np.ndarray], np.ndarray], t: np.ndarray, speed: float) -> np.ndarray:
     """Interval-mean road velocity under every tire, shape (nu, len(t) - 1).
 
-    ``elevation(t)`` is the road elevation under the front axle at times t (m).
+    ``road`` is a :class:`~crane_model.roads.base.Road` or any function
+    ``elevation(t)`` giving the road under the front axle at times t (m).
     """
     if not (np.isfinite(speed) and speed > 0):
         raise InputError("speed", speed, "a finite speed > 0 m/s")
-    dt = np.diff(t)
-    u = np.empty((system.nu, len(t) - 1))
-    for i, x_tire in enumerate(system.tire_x):
-        y = np.asarray(elevation(t - x_tire / speed), dtype=float)
-        if y.shape != t.shape or not np.all(np.isfinite(y)):
-            raise InputError("road", "elevation", "finite elevations for every sample time")
-        u[i] = np.diff(y) / dt
+    if not hasattr(road, "elevation"):
+        road = _ElevationFunction(road)
+    u = interval_mean_velocities(road, t, np.asarray(system.tire_x, dtype=float) / speed)
+    if not np.all(np.isfinite(u)):
+        raise InputError("road", "elevation", "finite elevations for every sample time")
     return u
+
+
+@dataclass(frozen=True)
+class _ElevationFunction:
+    elevation: Callable[[np.ndarray], np.ndarray]
 
 
 def time_grid(duration: float, dt: float) -> np.ndarray:
@@ -146,7 +151,7 @@ def integrate(
 
 def simulate(
     model: CompiledModel,
-    elevation: Callable[[np.ndarray], np.ndarray],
+    road: Road | Callable[[np.ndarray], np.ndarray],
     *,
     speed: float,
     duration: float,
@@ -158,12 +163,12 @@ def simulate(
     """Drive ``model`` at ``speed`` (m/s) for ``duration`` (s) over a road.
 
     Starts at rest in static equilibrium for parameters ``p`` (defaults if
-    None). ``elevation(t)`` gives the road under the front axle (m) and must be
-    0 while the vehicle stands still.
+    None). ``road`` (a Road, or a function elevation(t) under the front axle,
+    m) must be 0 while the vehicle stands still.
     """
     system = model.system
     eq = solve_equilibrium(system, p)
     t = time_grid(duration, dt)
-    u = road_inputs(system, elevation, t, speed)
+    u = road_inputs(system, road, t, speed)
     x, y, stats, wall = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol)
     return SimulationResult(system, t, x, y, u, eq.p, eq, stats, wall, model.backend)

@@ -15,7 +15,18 @@ def sine(amp: float, freq: float, start: float = 0.2):
     return lambda t: np.where(t > start, amp * np.sin(2 * np.pi * freq * (t - start)), 0.0)
 
 
-@pytest.mark.parametrize("make", [leaf_tandem, beam_tandem], ids=["leaf", "walking_beam"])
+def smwb_tandem():
+    from crane_model.assembly import assemble
+    from crane_model.bodies.rigid_body import build_rigid_body
+    from crane_model.suspensions.spring_mounted_walking_beam import build_spring_mounted_walking_beam
+
+    body = build_rigid_body("body", 8880.0, None, {"pin": 0.0})
+    return assemble("qt_smwb_test", [body, build_spring_mounted_walking_beam("tandem")], [("tandem.top", "body.pin")])
+
+
+# The pinned walking beam is left out here: its undamped 460 Hz pin mode (kappa = 1e10 N/m)
+# makes scipy's Radau take minutes at rtol 1e-10; it is covered by the equilibrium and lift-off runs.
+@pytest.mark.parametrize("make", [leaf_tandem, smwb_tandem], ids=["leaf", "spring_mounted_walking_beam"])
 def test_compiled_cvodes_matches_scipy_radau(make):
     s = make()
     model = compile_system(s)

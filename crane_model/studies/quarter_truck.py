@@ -243,6 +243,7 @@ def plot_comparison(results: list[QuarterTruckResult], path: str, labels: list[s
         axes[1].plot(r.freq_hz, r.response_rear / 1e3, label=lab)
     for ax, which in zip(axes, ("front axle", "rear axle")):
         ax.set_xlabel("frequency (Hz)")
+        ax.set_yscale("log")
         ax.set_title(f"{which}: tire force / road velocity")
         ax.grid(True, alpha=0.3)
     axes[0].set_ylabel("|F_tire / v_road| (kN s/m)")

@@ -1,0 +1,94 @@
+"""The modal boom as a CasADi component (report 2.4.3, Eq. 2.19).
+
+States: the modal coordinates ``eta_k`` (m sqrt(kg), mass-normalised modes)
+and their rates. With ``phi.T M phi = I`` the modal equations are
+
+    eta'' = -omega^2 eta - 2 zeta omega eta' + (g / g0) phi.T F_g + sum_n phi_n.T F_n
+
+where ``phi_n = node_rows(n)`` is the row of ``phi`` for the vertical
+displacement of node ``n``, ``F_n`` the vertical force (N, up) applied there by
+whatever is attached (carrier pin, dolly pin, a rigidly fixed dolly's
+suspension), ``F_g`` the finite-element gravity vector computed with ``g0``
+(``boom.g``) and ``g`` the runtime gravity parameter. The boom's gravity is
+kept in the modal equations (instead of the report's equivalent support
+forces, Eq. 2.22-2.25) so the static support forces follow from the
+assembled equilibrium and can be checked against
+:func:`crane_model.boom.statics.support_forces`.
+
+Points (for pins and suspensions) sit at chosen nodes: position
+``phi_n @ eta`` (m, up, from the unloaded configuration), velocity
+``phi_n @ eta'``; ``x_m`` is the node's x along the boom (m from the carrier
+pin). A load block, lumped dolly masses and inertias are already in the
+finite-element model. Bending-mode damping is the runtime parameter
+``zeta`` (one ratio for every kept bending mode; rigid modes undamped).
+
+Energy: kinetic 0.5 |eta'|^2, strain 0.5 sum omega_k^2 eta_k^2, gravity
+-(g / g0) modal_gravity . eta (the work of the weights).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import casadi as ca
+import numpy as np
+
+from ..core.component import Component, Point
+from ..core.constants import GRAVITY
+from ..core.errors import InputError
+from ..core.params import make_parameters
+from ..core.variables import state
+from .modal import ModalBoom
+
+
+def build_boom(name: str, modal: ModalBoom, points: Mapping[str, int], *, description: str = "") -> Component:
+    """Component of ``modal`` with body points ``{point name: node index}``.
+
+    Args:
+        name: component name.
+        modal: the mass-normalised modal model (``modal_reduce``).
+        points: connection points at boom nodes (0-based node indices).
+        description: free text.
+    """
+    if not points:
+        raise InputError(f"{name}.points", dict(points), "at least one boom node to connect to")
+    boom = modal.boom
+    for pt, node in points.items():
+        if not (isinstance(node, (int, np.integer)) and 0 <= int(node) < boom.n_nodes):
+            raise InputError(f"{name}.points.{pt}", node, f"a node index in [0, {boom.n_nodes - 1}]")
+    n = modal.n_modes
+    bending = [k for k in range(n) if modal.omega[k] > 0.0]
+    zeta0 = float(modal.zeta[bending[0]]) if bending else 0.0
+    specs = {"zeta": dict(unit="1", default=zeta0, description=f"{name} modal damping ratio of the bending modes", lower=0.0, upper=0.99)}
+    P = make_parameters(name, specs, None) if bending else {}
+    g, g0 = GRAVITY.sym, float(boom.g)
+
+    etas = [state(f"eta_{k + 1}", "m*kg^0.5", 1.0, f"modal coordinate {k + 1} ({modal.frequencies_hz[k]:.3g} Hz)", kind="position") for k in range(n)]
+    rates = [state(f"deta_{k + 1}", "m*kg^0.5/s", 1.0, f"rate of modal coordinate {k + 1}", kind="velocity") for k in range(n)]
+    eta = ca.vertcat(*[s.sym for s in etas])
+    deta = ca.vertcat(*[s.sym for s in rates])
+
+    omega = ca.DM(np.asarray(modal.omega, dtype=float))
+    is_bending = ca.DM([1.0 if modal.omega[k] > 0.0 else 0.0 for k in range(n)])
+    zeta = P["zeta"].sym * is_bending if bending else ca.DM.zeros(n)
+    mg = ca.DM(np.asarray(modal.modal_gravity, dtype=float))
+
+    pts, force = [], ca.SX.zeros(n)
+    for pt, node in points.items():
+        row = ca.DM(modal.node_rows(int(node)))
+        f = ca.SX.sym(f"{name}.{pt}.F")
+        pts.append(Point(pt, ca.dot(row, eta), ca.dot(row, deta), f, x_m=float(boom.nodes_m[int(node)])))
+        force = force + row * f
+
+    acc = -(omega**2) * eta - 2 * zeta * omega * deta + (g / g0) * mg + force
+    energy = 0.5 * ca.sumsqr(deta) + 0.5 * ca.sumsqr(omega * eta) - (g / g0) * ca.dot(mg, eta)
+    return Component(
+        name=name,
+        kind="modal_boom",
+        states=tuple(etas) + tuple(rates),
+        derivatives=tuple(rates[k].sym for k in range(n)) + tuple(acc[k] for k in range(n)),
+        parameters=tuple(P.values()) + (GRAVITY,),
+        points=tuple(pts),
+        energy=energy,
+        description=description or f"modal boom {boom.name}: {n} modes ({'rigid' if modal.rigid else f'cut-off {modal.cutoff_hz:g} Hz'})",
+    )

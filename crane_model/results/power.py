@@ -1,0 +1,61 @@
+"""Share of dynamic road power per axle, per group and per frequency band (report Tables 7.1-7.5).
+
+The power of an axle is the area under the power spectral density of its
+dynamic tire force (force minus its mean, Welch estimate), i.e. its variance.
+Shares are fractions (0-1) of the total over all axles; ``below_5hz`` is, per
+axle, the fraction of that axle's power in 0-5 Hz (sprung-mass bounce) as
+opposed to above 5 Hz (wheel hop).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.signal import welch
+
+
+@dataclass(frozen=True)
+class ForcePSD:
+    """Welch PSD of each axle's dynamic tire force: freq (Hz), psd (N^2/Hz), shape (n_axles, n_freq)."""
+
+    freq_hz: np.ndarray
+    psd: np.ndarray
+
+
+def force_psd(t: np.ndarray, forces: np.ndarray, *, skip_s: float = 1.0, segment_s: float = 8.0) -> ForcePSD:
+    """PSD of (force - mean) per row of ``forces`` sampled at times ``t`` (s), after ``skip_s``."""
+    keep = t >= skip_s
+    f = forces[:, keep]
+    fs = 1.0 / float(t[1] - t[0])
+    nper = int(min(f.shape[1], max(16, round(segment_s * fs))))
+    freq, psd = welch(f - f.mean(axis=1, keepdims=True), fs=fs, nperseg=nper, axis=1, detrend=False)
+    return ForcePSD(freq, psd)
+
+
+def power_shares(
+    psd: ForcePSD, groups: list[str], suspension_groups: list[str], *, split_hz: float = 5.0
+) -> dict:
+    """Power shares as in report Tables 7.1-7.5.
+
+    Args:
+        psd: per-axle PSD.
+        groups: per axle, its vehicle part ("carrier", "dolly", "truck", "trailer").
+        suspension_groups: per axle, its suspension group label.
+
+    Returns:
+        ``{"axles": [...], "groups": {label: share}, <part>: share, ..., "below_5hz": [...]}``.
+    """
+    df = np.gradient(psd.freq_hz)
+    power = (psd.psd * df).sum(axis=1)
+    total = power.sum()
+    share = power / total if total > 0 else np.full_like(power, np.nan)
+    low = (psd.psd[:, psd.freq_hz < split_hz] * df[psd.freq_hz < split_hz]).sum(axis=1)
+    out: dict = {"axles": [float(s) for s in share]}
+    out["groups"] = {}
+    for g, s in zip(suspension_groups, share):
+        out["groups"][g] = out["groups"].get(g, 0.0) + float(s)
+    for g, s in zip(groups, share):
+        out[g] = out.get(g, 0.0) + float(s)
+    out["below_5hz"] = [float(lo / p) if p > 0 else float("nan") for lo, p in zip(low, power)]
+    return out

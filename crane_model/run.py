@@ -1,0 +1,101 @@
+"""One run of the main job: a system on a road at constant speed, with its statistics.
+
+This is the single path every front end uses (quarter truck, whole vehicles,
+sweeps): build the road, compile (cached), solve the static equilibrium,
+integrate with CVODES, reduce to per-axle statistics and power shares.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from codegen.model import CompiledModel, compile_system
+
+from .assembly import System
+from .core.errors import InputError
+from .results.power import ForcePSD, force_psd, power_shares
+from .results.statistics import AxleStatistics, axle_statistics, format_table
+from .roads.base import Road
+from .roads.spec import make_road
+from .simulate import SimulationResult, simulate
+
+
+@functools.cache
+def compiled(system: System, backend: str = "compiled") -> CompiledModel:
+    """The compiled kernels of ``system``, built once per process (and cached on disk)."""
+    return compile_system(system, backend=backend)
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """Outcome of :func:`run`."""
+
+    system: System
+    simulation: SimulationResult
+    road: Road
+    speed_m_s: float
+    axle_names: tuple[str, ...]
+    groups: tuple[str, ...]
+    suspension_groups: tuple[str, ...]
+    statistics: tuple[AxleStatistics, ...]
+    psd: ForcePSD
+    power_share: dict
+    wall_s: float
+
+    def table(self) -> str:
+        return format_table(list(self.statistics), list(self.groups))
+
+    def summary(self) -> dict:
+        """JSON-ready summary (issue-4 layout)."""
+        return {
+            "axles": [
+                {"index": i + 1, "name": s.name, "group": g, "suspension": sg, "static_N": s.static_N, "mean_N": s.mean_N, "std_N": s.std_N, "dlc": s.dlc}
+                for i, (s, g, sg) in enumerate(zip(self.statistics, self.groups, self.suspension_groups))
+            ],
+            "total_weight_N": float(sum(s.static_N for s in self.statistics)),
+            "power_share": self.power_share,
+            "road": self.road.name,
+            "speed_m_s": self.speed_m_s,
+            "duration_s": float(self.simulation.t[-1]),
+            "states": self.system.nx,
+            "backend": self.simulation.backend,
+            "wall_s": self.wall_s,
+        }
+
+
+def run(
+    system: System,
+    p: np.ndarray,
+    road: str | Mapping[str, Any] | Road,
+    *,
+    speed: float,
+    duration: float,
+    seed: int | None = 1,
+    start_time: float = 1.0,
+    dt: float = 1e-3,
+    groups: list[str] | None = None,
+    suspension_groups: list[str] | None = None,
+    backend: str = "compiled",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+) -> RunResult:
+    """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads."""
+    if not (np.isfinite(duration) and duration > start_time):
+        raise InputError("duration", duration, f"a finite duration > start time {start_time} s")
+    t0 = time.perf_counter()
+    rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
+    model = compiled(system, backend)
+    sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol)
+    names = system.tire_names
+    groups = groups or ["vehicle"] * len(names)
+    sgroups = suspension_groups or names
+    stats = axle_statistics(names, sim.t, sim.tire_forces, sim.equilibrium.tire_forces, skip_s=start_time)
+    psd = force_psd(sim.t, sim.tire_forces, skip_s=start_time)
+    shares = power_shares(psd, list(groups), list(sgroups))
+    return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, time.perf_counter() - t0)

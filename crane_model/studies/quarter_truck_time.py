@@ -1,0 +1,24 @@
+"""Quarter truck in the time domain: the compiled model on a sine or seeded random road."""
+
+from __future__ import annotations
+
+from ..run import RunResult, run
+from .quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+
+
+def run_case(case: QuarterTruckCase, *, duration: float, road: str | dict = "average", seed: int = 1, dt: float = 1e-3) -> RunResult:
+    """Run one quarter-truck case for ``duration`` s (the first second at rest)."""
+    system = build_quarter_truck(case.suspension)
+    p = system.parameter_vector(case_overrides(system, case))
+    return run(
+        system, p, road, speed=case.speed_m_s, duration=duration, seed=seed, dt=dt,
+        groups=["quarter truck"] * 2, suspension_groups=["front axle", "rear axle"],
+    )
+
+
+def simulate_case(case: QuarterTruckCase, *, duration: float, road: str | dict = "average", seed: int = 1) -> dict:
+    """JSON-ready summary of :func:`run_case` with the printed table."""
+    res = run_case(case, duration=duration, road=road, seed=seed)
+    out = res.summary()
+    out["table"] = res.table()
+    return out
