@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import functools
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -84,6 +84,7 @@ def run(
     backend: str = "compiled",
     rtol: float = 1e-8,
     atol: float = 1e-10,
+    progress: Callable[[float], None] | None = None,
 ) -> RunResult:
     """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads."""
     if not (np.isfinite(duration) and duration > start_time):
@@ -91,7 +92,7 @@ def run(
     t0 = time.perf_counter()
     rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
     model = compiled(system, backend)
-    sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol)
+    sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol, progress=progress)
     names = system.tire_names
     groups = groups or ["vehicle"] * len(names)
     sgroups = suspension_groups or names

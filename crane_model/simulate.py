@@ -102,29 +102,16 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
     return np.linspace(0.0, n * dt, n + 1)
 
 
-def integrate(
-    model: CompiledModel,
-    t: np.ndarray,
-    u: np.ndarray,
-    x0: np.ndarray,
-    p: np.ndarray,
-    *,
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    max_step: float | None = None,
-) -> tuple[np.ndarray, np.ndarray, dict, float]:
-    """Integrate from x0 at t[0] over grid ``t`` with interval inputs ``u``.
+#: Intervals integrated per call into CasADi (one progress update each).
+CHUNK = 2000
 
-    Returns (x samples, y samples, solver stats, wall seconds).
-    """
-    system = model.system
-    n = len(t) - 1
-    dt = float(t[1] - t[0])
-    if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
-        raise InputError("t", "grid", "an evenly spaced time grid")
+
+def _chunk_function(model: CompiledModel, n: int, dt: float, rtol: float, atol: float, max_step: float | None) -> ca.Function:
+    """``n`` chained one-interval CVODES solves (cached on the model)."""
     key = (n, dt, rtol, atol, max_step)
     F = model._integrators.get(key)
     if F is None:
+        system = model.system
         X = ca.MX.sym("x", system.nx)
         U = ca.MX.sym("u", system.nu)
         P = ca.MX.sym("p", system.np)
@@ -135,17 +122,52 @@ def integrate(
         # One interval per CVODES solve, chained by mapaccum: the solver starts
         # afresh at every input change instead of stepping over a discontinuity.
         step = ca.integrator(f"{system.name}_step", "cvodes", dae, 0.0, dt, opts)
-        F = step.mapaccum(f"{system.name}_sim", n, ["x0"], ["xf"])
+        F = step.mapaccum(f"{system.name}_sim{n}", n, ["x0"], ["xf"])
         model._integrators[key] = F
+    return F
+
+
+def integrate(
+    model: CompiledModel,
+    t: np.ndarray,
+    u: np.ndarray,
+    x0: np.ndarray,
+    p: np.ndarray,
+    *,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_step: float | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> tuple[np.ndarray, np.ndarray, dict, float]:
+    """Integrate from x0 at t[0] over grid ``t`` with interval inputs ``u``.
+
+    ``progress(fraction)`` is called after every chunk of :data:`CHUNK`
+    intervals. Returns (x samples, y samples, solver stats, wall seconds).
+    """
+    system = model.system
+    n = len(t) - 1
+    dt = float(t[1] - t[0])
+    if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
+        raise InputError("t", "grid", "an evenly spaced time grid")
+    xs = np.empty((system.nx, n + 1))
+    xs[:, 0] = x0
+    p_col = np.reshape(p, (-1, 1))
     t0 = time.perf_counter()
-    try:
-        r = F(x0=x0, p=np.tile(np.reshape(p, (-1, 1)), (1, n)), u=u)
-    except RuntimeError as e:
-        raise SolverError(f"CVODES failed on {system.name}: {str(e).splitlines()[-1][:300]}") from None
+    k = 0
+    while k < n:
+        m = min(CHUNK, n - k)
+        F = _chunk_function(model, m, dt, rtol, atol, max_step)
+        try:
+            r = F(x0=xs[:, k], p=np.tile(p_col, (1, m)), u=u[:, k : k + m])
+        except RuntimeError as e:
+            raise SolverError(f"CVODES failed on {system.name} after t = {t[k]:.3f} s: {str(e).splitlines()[-1][:300]}") from None
+        xs[:, k + 1 : k + m + 1] = np.asarray(r["xf"])
+        k += m
+        if progress:
+            progress(k / n)
     wall = time.perf_counter() - t0
-    xs = np.hstack([np.reshape(x0, (-1, 1)), np.asarray(r["xf"])])
     u_out = np.hstack([u, u[:, -1:]]) if n else np.zeros((system.nu, 1))
-    ys = np.asarray(model.out.map(n + 1)(xs, u_out, np.tile(np.reshape(p, (-1, 1)), (1, n + 1))))
+    ys = np.asarray(model.out.map(n + 1)(xs, u_out, np.tile(p_col, (1, n + 1))))
     return xs, ys, {"intervals": n, "solver": "cvodes (BDF, Newton, restarted per interval)"}, wall
 
 
@@ -159,6 +181,7 @@ def simulate(
     p: np.ndarray | None = None,
     rtol: float = 1e-8,
     atol: float = 1e-10,
+    progress: Callable[[float], None] | None = None,
 ) -> SimulationResult:
     """Drive ``model`` at ``speed`` (m/s) for ``duration`` (s) over a road.
 
@@ -170,5 +193,5 @@ def simulate(
     eq = solve_equilibrium(system, p)
     t = time_grid(duration, dt)
     u = road_inputs(system, road, t, speed)
-    x, y, stats, wall = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol)
+    x, y, stats, wall = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol, progress=progress)
     return SimulationResult(system, t, x, y, u, eq.p, eq, stats, wall, model.backend)

@@ -157,14 +157,28 @@ def modal_reduce(
     cutoff_hz: float = MODAL_CUTOFF_HZ,
     zeta: float = BENDING_DAMPING_RATIO,
     rigid: bool = False,
+    cover_supported: bool = True,
+    coverage_tol: float = 0.01,
 ) -> ModalBoom:
     """Reduce the free-free boom to its rigid modes and bending modes below ``cutoff_hz``.
+
+    On the vehicle the boom bends on its supports (carrier pin, dolly), far
+    below its free-free frequencies: the lattice boom's first free-free bending
+    mode is 28 Hz while it bends at 6.5 Hz on its supports. A free-free basis
+    cut at 25 Hz would then hold no bending at all. With ``cover_supported``
+    (default) further free-free modes are kept, in order, until every
+    *supported* bending frequency below ``cutoff_hz`` is reproduced by the
+    reduced model within ``coverage_tol`` (Rayleigh-Ritz, so from above).
 
     Args:
         boom: the finite-element model.
         cutoff_hz: keep bending modes with frequency <= this, Hz (>= 0).
         zeta: damping ratio given to every bending mode (rigid modes undamped), in [0, 1).
         rigid: keep only the two rigid-body modes (report's rigid-boom option).
+        cover_supported: add free-free modes until the supported spectrum below
+            the cut-off is reproduced (see above); False keeps exactly the
+            free-free modes below the cut-off.
+        coverage_tol: relative tolerance of that coverage.
 
     Returns:
         The :class:`ModalBoom`.
@@ -179,8 +193,10 @@ def modal_reduce(
         phi_b = np.zeros((boom.n_dof, 0))
     else:
         omega_all, phi_all = _bending(boom)
-        keep = omega_all <= _TWO_PI * cutoff_hz
-        omega_b, phi_b = omega_all[keep], phi_all[:, keep].copy()
+        n_keep = int(np.count_nonzero(omega_all <= _TWO_PI * cutoff_hz))
+        if cover_supported:
+            n_keep = _modes_covering_supported(boom, omega_all, phi_all, n_keep, cutoff_hz, coverage_tol)
+        omega_b, phi_b = omega_all[:n_keep], phi_all[:, :n_keep].copy()
         # deterministic sign: largest |w| entry positive
         for k in range(phi_b.shape[1]):
             col = phi_b[:, k]
@@ -202,3 +218,25 @@ def modal_reduce(
         cutoff_hz=None if rigid else float(cutoff_hz),
         rigid=rigid,
     )
+
+
+def _modes_covering_supported(
+    boom: BoomFE, omega_all: np.ndarray, phi_all: np.ndarray, n_keep: int, cutoff_hz: float, tol: float
+) -> int:
+    """Smallest n >= n_keep free-free bending modes reproducing the supported frequencies below the cut-off."""
+    target = supported_frequencies_hz(boom)
+    target = target[target <= cutoff_hz]
+    if target.size == 0:
+        return n_keep
+    rig = rigid_body_modes(boom)
+    rows = [boom.dof(boom.carrier_node, "w"), boom.dof(boom.dolly_node, "w")]
+    for n in range(n_keep, omega_all.size + 1):
+        phi = np.column_stack([rig, phi_all[:, :n]])
+        basis = scipy.linalg.null_space(phi[rows, :])
+        if basis.shape[1] >= target.size:
+            w2 = np.diag(np.concatenate([[0.0, 0.0], omega_all[:n] ** 2]))
+            lam = scipy.linalg.eigh(basis.T @ w2 @ basis, basis.T @ basis, eigvals_only=True)
+            got = np.sqrt(np.clip(lam[: target.size], 0.0, None)) / _TWO_PI
+            if np.all(got <= target * (1.0 + tol)):
+                return n
+    return omega_all.size

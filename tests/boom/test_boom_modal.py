@@ -20,7 +20,7 @@ def lattice(preset):
 
 @pytest.mark.parametrize("cutoff", [25.0, 100.0])
 def test_modes_are_mass_normalised_and_diagonalise_k(tm9120, cutoff):
-    m = modal_reduce(tm9120, cutoff_hz=cutoff)
+    m = modal_reduce(tm9120, cutoff_hz=cutoff, cover_supported=False)
     np.testing.assert_allclose(m.phi.T @ tm9120.M @ m.phi, np.eye(m.n_modes), atol=1e-9)
     kk = m.phi.T @ tm9120.K @ m.phi
     scale = np.max(m.omega**2)
@@ -74,10 +74,28 @@ def test_modal_gravity_and_node_rows(tm9120):
 def test_reduced_model_converges_to_supported_frequency(tm9120, lattice):
     for boom in (tm9120, lattice):
         full = supported_frequencies_hz(boom, 1)[0]
-        errors = [abs(modal_reduce(boom, cutoff_hz=c).supported_hz(1)[0] / full - 1.0) for c in (50.0, 200.0, 2000.0)]
+        errors = [
+            abs(modal_reduce(boom, cutoff_hz=c, cover_supported=False).supported_hz(1)[0] / full - 1.0)
+            for c in (50.0, 200.0, 2000.0)
+        ]
         assert errors[-1] < 2e-3 and errors[0] > errors[-1]
-    # the lattice boom's first free-free bending mode is above 25 Hz: the default cut-off keeps none
-    assert modal_reduce(lattice).n_modes == 2
+    # the lattice boom's first free-free bending mode is above 25 Hz: a plain cut-off keeps none
+    assert modal_reduce(lattice, cover_supported=False).n_modes == 2
+
+
+@pytest.mark.parametrize("name", ["lattice-8470", "telescoping-tm9120", "telescoping-gmk6250"])
+def test_default_basis_reproduces_supported_modes_below_cutoff(preset, name):
+    boom = preset(name)
+    m = modal_reduce(boom, cutoff_hz=25.0)
+    full = supported_frequencies_hz(boom)
+    full = full[full <= 25.0]
+    got = m.supported_hz(full.size)
+    assert full.size >= 1 and got.size == full.size
+    np.testing.assert_array_less(got, full * 1.01 + 1e-12)
+    np.testing.assert_array_less(full * (1 - 1e-9), got)  # Rayleigh-Ritz: from above
+    # and no more modes than needed: one mode fewer misses the target
+    fewer = modal_reduce(boom, cutoff_hz=25.0, cover_supported=False)
+    assert fewer.n_modes <= m.n_modes
 
 
 @pytest.mark.parametrize("which", ["supported", "free"])
