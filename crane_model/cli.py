@@ -88,7 +88,41 @@ def build_parser() -> argparse.ArgumentParser:
     q.set_defaults(func=_quarter_truck)
 
     sub.add_parser("boom", help="boom finite-element model: mass, frequencies, support forces", add_help=False)
+
+    sm = sub.add_parser("simulate", help="a configured vehicle on a road: per-axle loads, run directory")
+    sm.add_argument("target", metavar="PRESET_OR_FILE", help="preset name (crane-sim presets) or a configuration TOML file")
+    sm.add_argument("--road", default=None, help="good|average|poor|A|iso:C|sine:F,AMP[,STOP]|FILE[@SPACING] (default: the configuration's)")
+    sm.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
+    sm.add_argument("--duration", type=float, default=None, help="simulated time, s, including the first second at rest")
+    sm.add_argument("--seed", type=int, default=None, help="random road seed")
+    sm.add_argument("--dt", type=float, default=1e-3, help="output sample interval, s (default 0.001)")
+    sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
+    sm.add_argument("--out", metavar="DIR", help="run directory (default runs/<name>)")
+    sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    sm.set_defaults(func=_lazy("simulate"))
+
+    md = sub.add_parser("modes", help="eigenmodes of the linearised vehicle; sprung mode shapes below 5 Hz")
+    md.add_argument("target", metavar="PRESET_OR_FILE")
+    md.add_argument("--json", action="store_true")
+    md.add_argument("--plot", metavar="FILE", help="mode-shape plot (PNG or SVG)")
+    md.add_argument("--freq-file", metavar="FILE", help="tab-separated frequency file with the mode shapes")
+    md.set_defaults(func=_lazy("modes"))
+
+    pr = sub.add_parser("presets", help="list the shipped configurations, or write one out as a file to edit")
+    pr.add_argument("--json", action="store_true")
+    pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"), help="write PRESET's configuration to FILE")
+    pr.add_argument("--force", action="store_true", help="overwrite FILE")
+    pr.set_defaults(func=_lazy("presets"))
     return ap
+
+
+def _lazy(name: str):
+    def call(args: argparse.Namespace) -> int:
+        import importlib
+
+        return importlib.import_module(f"crane_model.commands.{name}").command(args)
+
+    return call
 
 
 def main(argv: Sequence[str] | None = None) -> int:

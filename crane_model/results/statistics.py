@@ -52,8 +52,10 @@ def axle_statistics(
 def format_table(stats: list[AxleStatistics], groups: list[str] | None = None) -> str:
     """Per-axle table in kN (static, mean, std, DLC)."""
     groups = groups or [""] * len(stats)
-    head = f"{'axle':<22} {'group':<9} {'static kN':>10} {'mean kN':>10} {'std kN':>9} {'DLC':>7}"
+    wa = max([4, *(len(s.name) for s in stats)])
+    wg = max([5, *(len(g) for g in groups)])
+    head = f"{'axle':<{wa}} {'group':<{wg}} {'static kN':>10} {'mean kN':>10} {'std kN':>9} {'DLC':>7}"
     rows = [head, "-" * len(head)]
     for s, g in zip(stats, groups):
-        rows.append(f"{s.name:<22} {g:<9} {s.static_N / 1e3:10.2f} {s.mean_N / 1e3:10.2f} {s.std_N / 1e3:9.3f} {s.dlc:7.4f}")
+        rows.append(f"{s.name:<{wa}} {g:<{wg}} {s.static_N / 1e3:10.2f} {s.mean_N / 1e3:10.2f} {s.std_N / 1e3:9.3f} {s.dlc:7.4f}")
     return "\n".join(rows)

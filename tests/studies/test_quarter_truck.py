@@ -105,3 +105,18 @@ def test_cli_bad_input_is_one_line_and_exit_2(args, needle):
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and needle in lines[0] and ("allowed" in lines[0] or "choose from" in lines[0])
+
+
+def test_random_road_run_is_reproducible_and_mean_equals_static():
+    from crane_model.studies.quarter_truck_time import run_case
+
+    case = QuarterTruckCase("hydro-pneumatic")
+    a = run_case(case, duration=6.0, road="average", seed=3)
+    b = run_case(case, duration=6.0, road="average", seed=3)
+    c = run_case(case, duration=6.0, road="average", seed=4)
+    assert a.simulation.backend == "compiled"
+    np.testing.assert_array_equal(a.simulation.tire_forces, b.simulation.tire_forces)
+    assert np.max(np.abs(a.simulation.tire_forces - c.simulation.tire_forces)) > 100.0
+    for s in a.statistics:
+        assert s.std_N > 0.02 * s.static_N and s.min_N >= 0.0
+        assert abs(s.mean_N / s.static_N - 1) < 0.03
