@@ -21,7 +21,9 @@ from pathlib import Path
 
 from .generate import GeneratedSource
 
-CFLAGS = ("-O2", "-fPIC", "-shared", "-std=c99")
+#: -O1: the kernels are a few per cent of a simulation (CVODES linear algebra dominates,
+#: docs/performance.md) and run as fast as at -O2, while large models compile ~2x faster.
+CFLAGS = ("-O1", "-fPIC", "-shared", "-std=c99")
 
 
 class CompilerUnavailable(RuntimeError):

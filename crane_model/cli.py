@@ -113,7 +113,76 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"), help="write PRESET's configuration to FILE")
     pr.add_argument("--force", action="store_true", help="overwrite FILE")
     pr.set_defaults(func=_lazy("presets"))
+    _add_output_commands(sub)
     return ap
+
+
+def _add_output_commands(sub) -> None:
+    """Subcommands working on run directories: plot, report, compare, sweep (report 5.4.3, Table 5.1, Ch. 7)."""
+    pl = sub.add_parser("plot", help="per-run figures of a run directory into RUN_DIR/figures")
+    pl.add_argument("run_dir", metavar="RUN_DIR")
+    pl.add_argument("--what", default="all", help="all, or some of road,forces,histogram,gaussian,histogram_gaussian,"
+                    "normalised_gaussian,psd,power,load,dlc,connections (comma-separated)")
+    pl.add_argument("--axles", default=None, help="axles for per-axle figures: 1,3 or 2-4 (default all)")
+    pl.add_argument("--svg", action="store_true", help="also write SVG")
+    pl.add_argument("--out", metavar="DIR", help="figure folder (default RUN_DIR/figures)")
+    pl.add_argument("--modes", action="store_true", help="mark the sprung modes on the PSD (from RUN_DIR/config.toml); "
+                    "also writes mode_shapes.png and frequency_out.txt")
+    pl.add_argument("--mode-freqs", metavar="F1,F2", help="mark these frequencies (Hz) on the PSD")
+    pl.set_defaults(func=_lazy("plot"))
+
+    rp = sub.add_parser("report", help="one self-contained HTML page of a run directory (figures embedded)")
+    rp.add_argument("run_dir", metavar="RUN_DIR")
+    rp.add_argument("--out", metavar="FILE.html", help="output file (default RUN_DIR/report.html)")
+    rp.add_argument("--axles", default=None, help="axles for per-axle figures (default all)")
+    rp.add_argument("--modes", action="store_true", help="mark the sprung modes on the PSD (from RUN_DIR/config.toml)")
+    rp.add_argument("--mode-freqs", metavar="F1,F2", help="mark these frequencies (Hz) on the PSD")
+    rp.set_defaults(func=_lazy("report"))
+
+    cp = sub.add_parser("compare", help="compare run directories with the same axle layout (Gaussian, load, DLC)")
+    cp.add_argument("run_dirs", metavar="RUN_DIR", nargs="+")
+    cp.add_argument("--labels", help="one label per run, comma-separated (default the run names)")
+    cp.add_argument("--axles", default=None, help="axles to show (default all)")
+    cp.add_argument("--what", default=None, help="some of gaussian,normalised_gaussian,load,dlc (default all)")
+    cp.add_argument("--out", metavar="DIR", help="output folder (default ./comparison)")
+    cp.add_argument("--svg", action="store_true", help="also write SVG")
+    cp.set_defaults(func=_lazy("compare"))
+
+    sw = sub.add_parser("sweep", help="parameter study: one runtime parameter over values, same seeded road, one compilation")
+    sw.add_argument("target", metavar="PRESET_OR_FILE", help="preset, configuration TOML, or quarter-truck:SUSPENSION")
+    sw.add_argument("--param", help="runtime parameter name (see --list-params)")
+    grp = sw.add_mutually_exclusive_group()
+    grp.add_argument("--values", help="v1,v2,... in SI units")
+    grp.add_argument("--range", help="start:stop:n (n points, ends included)")
+    sw.add_argument("--config-param", metavar="KEY", help="instead of --param: a configuration key rebuilt per point, e.g. "
+                    "boom_params.load_block (kg), boom_params.dolly_position (m), boom_params.stiffness_target (Hz)")
+    sw.add_argument("--list-params", action="store_true", help="list the runtime parameters and their values, then exit")
+    sw.add_argument("--road", default=None, help="road spec (default: the configuration's)")
+    sw.add_argument("--speed", type=float, default=None, help="forward speed, m/s")
+    sw.add_argument("--duration", type=float, default=None, help="simulated time per point, s (incl. the first second at rest)")
+    sw.add_argument("--seed", type=int, default=None, help="random road seed (the same road for every point)")
+    sw.add_argument("--dt", type=float, default=1e-3, help="output sample interval, s")
+    sw.add_argument("--set", action="append", metavar="NAME=VALUE", help="override another runtime parameter, repeatable")
+    sw.add_argument("--axles", default=None, help="axles in the std plot (default all)")
+    sw.add_argument("--out", metavar="DIR", help="output folder (default sweeps/<name>_<param>)")
+    sw.add_argument("--svg", action="store_true")
+    sw.add_argument("--json", action="store_true", help="print the result as JSON")
+    sw.set_defaults(func=_lazy("sweep"))
+
+    an = sub.add_parser("animate", help="the crane movie: pitch-plane vehicle over a time window, axle forces beside it (GIF/MP4)")
+    an.add_argument("target", metavar="PRESET_OR_FILE")
+    an.add_argument("--start", type=float, required=True, help="window start, s (after the last axle has met the road)")
+    an.add_argument("--length", type=float, default=2.0, help="window length, s (default 2)")
+    an.add_argument("--duration", type=float, default=None, help="simulated time, s (default start + length)")
+    an.add_argument("--road", default=None, help="road spec (default: the configuration's)")
+    an.add_argument("--speed", type=float, default=None, help="forward speed, m/s")
+    an.add_argument("--seed", type=int, default=None, help="random road seed")
+    an.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
+    an.add_argument("--frame-dt", type=float, default=0.025, help="time between frames, s (default 0.025, as the report)")
+    an.add_argument("--fps", type=float, default=None, help="playback frames per second (default real time)")
+    an.add_argument("--scale", type=float, default=20.0, help="exaggeration of the vertical motion (default 20)")
+    an.add_argument("--out", metavar="FILE", help="movie.gif (default) or .mp4 (needs ffmpeg)")
+    an.set_defaults(func=_lazy("animate"))
 
 
 def _lazy(name: str):

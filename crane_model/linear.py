@@ -95,13 +95,22 @@ def transfer(lin: LinearModel, freqs_hz: np.ndarray) -> np.ndarray:
     Vinv = np.linalg.inv(V)
     CV = C_v @ V
     s = 2j * np.pi * np.asarray(freqs_hz, dtype=float)
-    out = np.empty((len(s), lin.C.shape[0], lin.B.shape[1]), dtype=complex)
+    ny, nu, nv = lin.C.shape[0], lin.B.shape[1], len(lam)
     VB = Vinv @ B_v
     VAR = Vinv @ (A_vr @ R)
     CR = C_r @ R
-    for k, sk in enumerate(s):
-        d = 1.0 / (sk - lam)
-        out[k] = CV @ (d[:, None] * (VB + VAR / sk)) + lin.D + CR / sk
+    # G(s) = sum_v CV[:, v] (VB[v] + VAR[v] / s) / (s - lam_v) + D + CR / s is linear in
+    # the row [1/(s - lam), 1/(s (s - lam)), 1, 1/s]: all frequencies in one matrix
+    # product with K = [CV[:, v] x VB[v]; CV[:, v] x VAR[v]; D; CR] (rows flattened).
+    K = np.vstack([
+        (CV.T[:, :, None] * VB[:, None, :]).reshape(nv, ny * nu),
+        (CV.T[:, :, None] * VAR[:, None, :]).reshape(nv, ny * nu),
+        lin.D.reshape(1, ny * nu),
+        CR.reshape(1, ny * nu),
+    ])
+    d = 1.0 / (s[:, None] - lam[None, :])
+    S = np.hstack([d, d / s[:, None], np.ones((len(s), 1)), 1.0 / s[:, None]])
+    out = (S @ K).reshape(len(s), ny, nu)
     return out
 
 

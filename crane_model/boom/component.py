@@ -1,7 +1,7 @@
 """The modal boom as a CasADi component (report 2.4.3, Eq. 2.19).
 
-States: the modal coordinates ``eta_k`` (m sqrt(kg), mass-normalised modes)
-and their rates. With ``phi.T M phi = I`` the modal equations are
+With mass-normalised modes (``phi.T M phi = I``) and modal coordinates
+``eta`` (m sqrt(kg)) the modal equations are
 
     eta'' = -omega^2 eta - 2 zeta omega eta' + (g / g0) phi.T F_g + sum_n phi_n.T F_n
 
@@ -18,12 +18,16 @@ assembled equilibrium and can be checked against
 Points (for pins and suspensions) sit at chosen nodes: position
 ``phi_n @ eta`` (m, up, from the unloaded configuration), velocity
 ``phi_n @ eta'``; ``x_m`` is the node's x along the boom (m from the carrier
-pin). A load block, lumped dolly masses and inertias are already in the
+pin). The states are the scaled coordinates ``y = eta / sqrt(m_s)`` (m) and
+their rates, ``m_s`` the boom's total mass: the heave coordinate is then the
+heave in metres, and the stiff pins' round-off (kappa = 1e10 N/m acting on
+differences of positions) stays far below the equilibrium solver's tolerance
+(``eta''`` rows would carry it times 1/sqrt(kg)). A load block, lumped dolly masses and inertias are already in the
 finite-element model. Bending-mode damping is the runtime parameter
 ``zeta`` (one ratio for every kept bending mode; rigid modes undamped).
 
 Energy: kinetic 0.5 |eta'|^2, strain 0.5 sum omega_k^2 eta_k^2, gravity
--(g / g0) modal_gravity . eta (the work of the weights).
+-(g / g0) modal_gravity . eta (the work of the weights), with eta = sqrt(m_s) y.
 """
 
 from __future__ import annotations
@@ -63,10 +67,12 @@ def build_boom(name: str, modal: ModalBoom, points: Mapping[str, int], *, descri
     P = make_parameters(name, specs, None) if bending else {}
     g, g0 = GRAVITY.sym, float(boom.g)
 
-    etas = [state(f"eta_{k + 1}", "m*kg^0.5", 1.0, f"modal coordinate {k + 1} ({modal.frequencies_hz[k]:.3g} Hz)", kind="position") for k in range(n)]
-    rates = [state(f"deta_{k + 1}", "m*kg^0.5/s", 1.0, f"rate of modal coordinate {k + 1}", kind="velocity") for k in range(n)]
-    eta = ca.vertcat(*[s.sym for s in etas])
-    deta = ca.vertcat(*[s.sym for s in rates])
+    sqrt_ms = float(np.sqrt(boom.total_mass_kg))
+    etas = [state(f"y_{k + 1}", "m", 0.01, f"scaled modal coordinate {k + 1} ({modal.frequencies_hz[k]:.3g} Hz), eta / sqrt(m_s)", kind="position") for k in range(n)]
+    rates = [state(f"dy_{k + 1}", "m/s", 0.1, f"rate of scaled modal coordinate {k + 1}", kind="velocity") for k in range(n)]
+    y = ca.vertcat(*[s.sym for s in etas])
+    dy = ca.vertcat(*[s.sym for s in rates])
+    eta, deta = sqrt_ms * y, sqrt_ms * dy
 
     omega = ca.DM(np.asarray(modal.omega, dtype=float))
     is_bending = ca.DM([1.0 if modal.omega[k] > 0.0 else 0.0 for k in range(n)])
@@ -80,7 +86,7 @@ def build_boom(name: str, modal: ModalBoom, points: Mapping[str, int], *, descri
         pts.append(Point(pt, ca.dot(row, eta), ca.dot(row, deta), f, x_m=float(boom.nodes_m[int(node)])))
         force = force + row * f
 
-    acc = -(omega**2) * eta - 2 * zeta * omega * deta + (g / g0) * mg + force
+    acc = (-(omega**2) * eta - 2 * zeta * omega * deta + (g / g0) * mg + force) / sqrt_ms
     energy = 0.5 * ca.sumsqr(deta) + 0.5 * ca.sumsqr(omega * eta) - (g / g0) * ca.dot(mg, eta)
     return Component(
         name=name,

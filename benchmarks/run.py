@@ -1,0 +1,160 @@
+"""Benchmarks of issue 6: every workload through every path, in one process.
+
+    python benchmarks/run.py [--quick] [--json] [--only a,b,c,d]
+
+Prints a table per workload, then the targets (met / not met with the
+figure); ``--json`` prints one JSON object instead (progress goes to stderr).
+``--quick`` shortens the simulated durations (stated in the output) so the
+whole run fits in 5 minutes on a 2-core machine. See docs/performance.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from benchmarks.workloads import ACCURACY, TOLERANCES, Settings, workload_a, workload_b, workload_c, workload_d  # noqa: E402
+
+TARGETS = {
+    "b_speedup_vs_scipy": 20.0,
+    "b_realtime_factor": 100.0,
+    "c_sweep_compiles": 1,
+    "d_wall_s": 1.0,
+    "compile_warm_s": 0.5,
+}
+
+
+def machine() -> dict:
+    cpu = "unknown"
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import casadi
+    import numpy
+    import scipy
+
+    return {"nproc": os.cpu_count(), "cpu": cpu, "python": platform.python_version(), "platform": platform.platform(),
+            "casadi": casadi.__version__, "numpy": numpy.__version__, "scipy": scipy.__version__}
+
+
+def targets(results: dict) -> list[dict]:
+    out = []
+
+    def add(name, value, target, met, text):
+        out.append({"target": name, "value": value, "threshold": target, "met": bool(met), "text": text})
+
+    b = results.get("b")
+    if b:
+        acc = b["paths"]["compiled"]["accuracy_met"] and b["paths"]["scipy"]["accuracy_met"]
+        v = b["speedup_vs_scipy"]
+        add("(b) >= 20x faster than scipy at matched accuracy", v, 20.0, v >= 20.0 and acc,
+            f"{v:.1f}x ({b['speedup_basis']}; errors compiled {b['paths']['compiled']['max_rel_error']:.1e}, scipy {b['paths']['scipy']['max_rel_error']:.1e})")
+        v = b["realtime_factor"]
+        add("(b) >= 100x faster than real time", v, 100.0, v >= 100.0, f"{v:.2f}x real time ({b['duration_s']:g} s simulated in {b['paths']['compiled']['wall_s']:.2f} s)")
+    c = results.get("c")
+    if c:
+        add("(c) exactly one compilation for the sweep", c["sweep_compiles"], 1, c["sweep_compiles"] == 1,
+            f"{c['sweep_compiles']} compilation(s), {c['sweep_cache_hits']} cache hit(s) over {c['points']} runs")
+    d = results.get("d")
+    if d:
+        add("(d) linear analysis under 1 s", d["wall_s"], 1.0, d["wall_s"] < 1.0, f"{d['wall_s']:.3f} s")
+    warm = {k: r["compile_warm_s"] for k, r in results.items() if r.get("compile_warm_s") is not None}
+    if warm:
+        worst = max(warm.values())
+        add("warm compile under 0.5 s", worst, 0.5, worst < 0.5, ", ".join(f"({k}) {v:.3f} s" for k, v in warm.items()))
+    return out
+
+
+def _fmt(v, spec=".3g"):
+    return "-" if v is None else format(v, spec)
+
+
+def table(results: dict, settings: Settings) -> str:
+    lines = []
+    for key, r in results.items():
+        lines.append(f"\n== ({key}) {r['label']}  [{r['system']}]")
+        if key == "d":
+            lines.append(f"   analysis {r['wall_s']:.3f} s (median of {len(r['wall_times_s'])}), baseline {r['baseline']}: {r['baseline_wall_s']:.3f} s, "
+                         f"speed-up {r['speedup_vs_scipy']:.1f}x, agreement {r['max_rel_error']:.1e}, peak RSS {_fmt(r['peak_rss_mb'], '.0f')} MB")
+            continue
+        if key == "c":
+            lines.append(f"   sweep: {r['points']} runs x {r['duration_s']:g} s in {r['sweep_wall_s']:.1f} s ({r['wall_per_run_s']:.2f} s/run), "
+                         f"compilations {r['sweep_compiles']}, cache hits {r['sweep_cache_hits']}; one point ({r['point_duration_s']:g} s) through every path:")
+        lines.append(f"   {'path':<12}{'sim s':>7}{'wall s':>9}{'wall/sim':>10}{'max err':>10}{'rtol':>8}{'atol':>8}{'steps/int':>10}{'f/int':>8}{'LU/int':>8}{'peak MB':>9}")
+        for name, pth in r["paths"].items():
+            st = pth.get("stats", {})
+            n_int = st.get("intervals") or 1
+
+            def per_int(key, st=st, n_int=n_int):
+                if key + "_per_interval" in st:
+                    return st[key + "_per_interval"]
+                return st[key] / n_int if key in st else None
+
+            steps, fe, ls = per_int("nsteps"), per_int("nfevals"), per_int("nlinsetups")
+            lines.append(f"   {name:<12}{pth['simulated_s']:>7g}{pth['wall_s']:>9.3f}{pth['wall_per_simulated_s']:>10.3f}{pth['max_rel_error']:>10.1e}"
+                         f"{pth['rtol']:>8.0e}{pth['atol']:>8.0e}{_fmt(steps, '.3g'):>10}{_fmt(fe, '.3g'):>8}{_fmt(ls, '.3g'):>8}{_fmt(pth.get('peak_rss_mb'), '.0f'):>9}")
+        extra = f", real-time factor {r['realtime_factor']:.2f}" if "realtime_factor" in r else ""
+        lines.append("   (solver statistics per 1 ms output interval: steps, right-hand-side evaluations, linear-solver setups;"
+                     " CVODES paths: sampled over 100-200 intervals)")
+        lines.append(f"   speed-up vs scipy {r['speedup_vs_scipy']:.1f}x, vs interpreter {r['speedup_vs_interpreter']:.2f}x ({r['speedup_basis']}){extra}; "
+                     f"compile cold {r['compile_cold_s']:.2f} s, warm {r['compile_warm_s']:.3f} s")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="shortened durations, < 5 minutes on 2 cores")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--only", default="a,b,c,d", help="comma-separated workloads to run (default a,b,c,d)")
+    args = ap.parse_args(argv)
+    settings = Settings.make(args.quick)
+    t_start = time.perf_counter()
+
+    def log(msg: str) -> None:
+        print(f"[{time.perf_counter() - t_start:7.1f} s] {msg}", file=sys.stderr, flush=True)
+
+    funcs = {"a": workload_a, "b": workload_b, "c": workload_c, "d": workload_d}
+    results = {}
+    for key in [k.strip() for k in args.only.split(",") if k.strip()]:
+        results[key] = funcs[key](settings, log)
+    tg = targets(results)
+    total = time.perf_counter() - t_start
+    summary = {
+        "quick": settings.quick,
+        "settings": settings.__dict__,
+        "machine": machine(),
+        "accuracy_target": ACCURACY,
+        "tolerances": TOLERANCES,
+        "workloads": results,
+        "targets": tg,
+        "total_wall_s": total,
+    }
+    # The table goes to stdout, or to stderr beside the JSON object with --json.
+    out = sys.stderr if args.json else sys.stdout
+    m = summary["machine"]
+    print(f"crane-sim benchmarks ({'quick' if settings.quick else 'full'}), {m['nproc']} x {m['cpu']}, Python {m['python']}, CasADi {m['casadi']}, scipy {m['scipy']}", file=out)
+    print(table(results, settings), file=out)
+    print("\nTargets:", file=out)
+    for t in tg:
+        print(f"  [{'met' if t['met'] else 'NOT met'}] {t['target']}: {t['text']}", file=out)
+    print(f"\ntotal {total:.0f} s", file=out)
+    if args.json:
+        print(json.dumps(summary, indent=1, default=float))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,328 @@
+"""The four workloads of issue 6 and how each path runs them.
+
+(a) hydro-pneumatic quarter truck, seeded average road, 20 m/s;
+(b) GMK6250 preset (9 axles, six-sleeve flexible boom), seeded average road,
+    20 m/s, tire forces sampled at 1 kHz;
+(c) 100-point sweep of one runtime parameter on the TM9120 preset;
+(d) linear analysis of the GMK6250: all eigenvalues and the frequency response
+    of every tire force at 2,000 frequencies.
+
+Tolerances are per workload and path (:data:`TOLERANCES`), tuned so that each
+path's max tire-force error against the reference is <= 1e-3 of the static
+tire load; the benchmark measures and prints the error it actually got.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from codegen.model import compile_system
+from crane_model.equilibrium import solve_equilibrium
+from crane_model.roads.spec import make_road
+from crane_model.simulate import road_inputs, time_grid
+
+from .measure import CompileCounter, compile_times, temporary_cache, timed
+from .paths import REFERENCE_TOL, NumpySystem, max_rel_error, run_cvodes, run_scipy
+
+#: Accuracy every path is tuned to: max |F - F_ref| / static tire load.
+ACCURACY = 1e-3
+SPEED = 20.0
+DT = 1e-3
+SEED = 1
+#: The road starts under the front axle at t = 0 (no idle lead-in, so short runs are all road).
+ROAD_START = 0.0
+
+#: (rtol, atol) per workload and path, tuned to ACCURACY (see docs/performance.md).
+#: CVODES: rtol 1e-4 exceeds 1e-3 on the quarter truck, 1e-5 leaves a 10x margin and costs
+#: the same number of steps per interval (the kHz plunger/pin modes set the step, not rtol).
+#: scipy BDF: 1e-4/1e-8 is the loosest that stays well inside 1e-3 (its step count, too, hardly
+#: changes with the tolerance), so scipy is not slowed by a needlessly tight setting.
+TOLERANCES = {
+    "a": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-4, 1e-8)},
+    "b": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-4, 1e-8)},
+    "c": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-4, 1e-8)},
+}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Durations (s) and repeats; ``quick`` shortens them to fit 5 minutes on 2 cores."""
+
+    quick: bool
+    a_duration: float
+    a_scipy_duration: float
+    b_duration: float
+    b_scipy_duration: float
+    c_points: int
+    c_duration: float
+    c_baseline_duration: float
+    repeats: int
+    slow_repeats: int
+
+    @classmethod
+    def make(cls, quick: bool) -> "Settings":
+        if quick:
+            return cls(True, 5.0, 0.4, 3.0, 0.25, 100, 0.5, 0.2, 3, 1)
+        return cls(False, 60.0, 10.0, 60.0, 5.0, 100, 20.0, 2.0, 3, 1)
+
+
+def _road(duration: float):
+    return make_road("average", speed=SPEED, duration=duration, seed=SEED, start_time=ROAD_START)
+
+
+def _problem(system, p, duration: float):
+    eq = solve_equilibrium(system, p)
+    t = time_grid(duration, DT)
+    u = road_inputs(system, _road(duration), t, SPEED)
+    return eq, t, u
+
+
+def _stats_sample(model, t, u, x0, p, rtol, atol, k0: int, n: int) -> dict:
+    """CVODES statistics per output interval, sampled by re-running intervals k0..k0+n one by one.
+
+    The timed compiled/interpreter path chains one-interval CVODES solves
+    inside CasADi (mapaccum), which does not expose per-solve statistics; this
+    re-runs ``n`` intervals through the identical one-interval integrator and
+    averages its statistics (not timed).
+    """
+    import casadi as ca
+
+    system = model.system
+    X, U, P = ca.MX.sym("x", system.nx), ca.MX.sym("u", system.nu), ca.MX.sym("p", system.np)
+    dt = float(t[1] - t[0])
+    step = ca.integrator("stats_step", "cvodes", {"x": X, "u": U, "p": P, "ode": model.ode(X, U, P)}, 0.0, dt,
+                         {"abstol": atol, "reltol": rtol, "max_num_steps": 100000})
+    x = np.array(x0, dtype=float)
+    tot: dict[str, float] = {}
+    for k in range(k0, min(k0 + n, u.shape[1])):
+        x = np.asarray(step(x0=x, u=u[:, k], p=p)["xf"]).ravel()
+        for key, v in step.stats().items():
+            if key in ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "n_call_jacF"):
+                tot[key] = tot.get(key, 0.0) + float(v)
+    m = max(1, min(n, u.shape[1] - k0))
+    out = {f"{k}_per_interval": v / m for k, v in tot.items()}
+    out["sampled_intervals"] = m
+    return out
+
+
+def _path_entry(run, F_ref, static, duration, tol, timed_run=None) -> dict:
+    n = run.tire_forces.shape[1]
+    # A shortened run's last sample uses its own last interval's input (the outputs depend on
+    # the road velocity directly), not the next one's as in the longer runs: compare before it.
+    m = n if n == F_ref.shape[1] else n - 1
+    err = max_rel_error(run.tire_forces[:, :m], F_ref[:, :m], static)
+    d = {
+        "wall_s": timed_run.median_s if timed_run else run.wall_s,
+        "wall_times_s": timed_run.times_s if timed_run else [run.wall_s],
+        "simulated_s": duration,
+        "wall_per_simulated_s": (timed_run.median_s if timed_run else run.wall_s) / duration,
+        "max_rel_error": err,
+        "accuracy_met": bool(err <= ACCURACY),
+        "rtol": tol[0],
+        "atol": tol[1],
+        "stats": run.stats,
+    }
+    if timed_run is not None:
+        d["peak_rss_mb"] = timed_run.peak_rss_mb
+        d["rss_growth_mb"] = timed_run.rss_growth_mb
+    return d
+
+
+def simulation_workload(key: str, label: str, system, p, duration: float, scipy_duration: float, s: Settings, log) -> dict:
+    """Workloads (a) and (b): every path on the same road, grid and equilibrium."""
+    tol = TOLERANCES[key]
+    res: dict = {"workload": key, "label": label, "system": system.summary(), "duration_s": duration}
+    res.update(compile_times(system))
+    log(f"({key}) compile cold {res['compile_cold_s']:.2f} s, warm {res['compile_warm_s']:.3f} s")
+    eq, t, u = _problem(system, p, duration)
+    static = eq.tire_forces
+    compiled = compile_system(system)
+    interp = compile_system(system, backend="interpreter")
+
+    t0 = time.perf_counter()
+    ref = run_cvodes(compiled, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
+    log(f"({key}) reference (compiled CVODES rtol {REFERENCE_TOL[0]:g}) {time.perf_counter() - t0:.2f} s")
+    F_ref = ref.tire_forces
+    paths = {"reference": {"wall_s": ref.wall_s, "rtol": REFERENCE_TOL[0], "atol": REFERENCE_TOL[1], "simulated_s": duration,
+                           "wall_per_simulated_s": ref.wall_s / duration, "max_rel_error": 0.0, "stats": ref.stats}}
+
+    tc = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol["compiled"], "compiled"), s.repeats)
+    paths["compiled"] = _path_entry(tc.result, F_ref, static, duration, tol["compiled"], tc)
+    k0 = int(round(min(duration / 2, 1.0) / DT))
+    paths["compiled"]["stats"].update(_stats_sample(compiled, t, u, ref.x[:, k0], eq.p, *tol["compiled"], k0, 200))
+    log(f"({key}) compiled {paths['compiled']['wall_s']:.2f} s, error {paths['compiled']['max_rel_error']:.2e}")
+
+    ti = timed(lambda: run_cvodes(interp, t, u, eq.x, eq.p, *tol["interpreter"], "interpreter"), s.slow_repeats)
+    paths["interpreter"] = _path_entry(ti.result, F_ref, static, duration, tol["interpreter"], ti)
+    paths["interpreter"]["stats"].update(_stats_sample(interp, t, u, ref.x[:, k0], eq.p, *tol["interpreter"], k0, 100))
+    log(f"({key}) interpreter {paths['interpreter']['wall_s']:.2f} s, error {paths['interpreter']['max_rel_error']:.2e}")
+
+    # scipy is ~50x slower: when it cannot run the whole duration it runs a window of the same
+    # run, from the reference state at the window start (late enough that every axle is on the
+    # road), and is compared per simulated second.
+    n_s = int(round(scipy_duration / DT))
+    k_s = 0 if n_s >= len(t) - 1 else (len(t) - 1 - n_s) // 2
+    n_s = min(n_s, len(t) - 1 - k_s)
+    ns = NumpySystem.of(system)
+    ts = timed(lambda: run_scipy(system, t[k_s : k_s + n_s + 1], u[:, k_s : k_s + n_s], ref.x[:, k_s], eq.p, *tol["scipy"], numpy_system=ns), s.slow_repeats)
+    paths["scipy"] = _path_entry(ts.result, F_ref[:, k_s:], static, n_s * DT, tol["scipy"], ts)
+    paths["scipy"]["window_s"] = [float(t[k_s]), float(t[k_s + n_s])]
+    log(f"({key}) scipy BDF {paths['scipy']['wall_s']:.2f} s for {n_s * DT:g} s simulated (window {t[k_s]:g}-{t[k_s + n_s]:g} s), error {paths['scipy']['max_rel_error']:.2e}")
+
+    res["paths"] = paths
+    c, i, sp = paths["compiled"], paths["interpreter"], paths["scipy"]
+    res["speedup_vs_scipy"] = sp["wall_per_simulated_s"] / c["wall_per_simulated_s"]
+    w = paths["scipy"]["window_s"]
+    res["speedup_basis"] = "wall time per simulated second" + (
+        f" (scipy ran the window {w[0]:g}-{w[1]:g} s of the same run from the reference state, the others 0-{duration:g} s)"
+        if w != [0.0, float(t[-1])] else "")
+    res["speedup_vs_interpreter"] = i["wall_per_simulated_s"] / c["wall_per_simulated_s"]
+    res["realtime_factor"] = duration / c["wall_s"]
+    res["max_rel_error"] = max(c["max_rel_error"], i["max_rel_error"], sp["max_rel_error"])
+    res["max_rel_error_compiled"] = c["max_rel_error"]
+    return res
+
+
+def workload_a(s: Settings, log) -> dict:
+    from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+
+    system = build_quarter_truck("hydro-pneumatic")
+    p = system.parameter_vector(case_overrides(system, QuarterTruckCase("hydro-pneumatic")))
+    return simulation_workload("a", "hydro-pneumatic quarter truck, average road, 20 m/s", system, p, s.a_duration, s.a_scipy_duration, s, log)
+
+
+def _vehicle(name: str):
+    from crane_model.vehicles import build_vehicle, load_config
+
+    return build_vehicle(load_config(name))
+
+
+def workload_b(s: Settings, log) -> dict:
+    v = _vehicle("telescoping-gmk6250")
+    return simulation_workload("b", "GMK6250 preset, average road, 20 m/s, 1 kHz", v.system, v.parameter_vector(), s.b_duration, s.b_scipy_duration, s, log)
+
+
+SWEEP_PARAMETER = "dolly_1.k_s"
+
+
+def workload_c(s: Settings, log) -> dict:
+    """100 runs of the TM9120 preset, one runtime parameter swept, one compilation."""
+    from crane_model import run as run_module
+
+    v = _vehicle("telescoping-tm9120")
+    system = v.system
+    p0 = v.parameter_vector()
+    i = system.parameter_index(SWEEP_PARAMETER)
+    values = p0[i] * np.linspace(0.5, 1.5, s.c_points)
+    rtol, atol = TOLERANCES["c"]["compiled"]
+    res: dict = {"workload": "c", "label": f"TM9120 preset, {s.c_points}-point sweep of {SWEEP_PARAMETER}", "system": system.summary(),
+                 "duration_s": s.c_duration, "points": s.c_points, "parameter": SWEEP_PARAMETER,
+                 "values": [float(values[0]), float(values[-1])]}
+    res.update(compile_times(system))
+    with temporary_cache(), CompileCounter() as cc:
+        run_module.compiled.cache_clear()
+        t0 = time.perf_counter()
+        dlc = []
+        for val in values:
+            p = p0.copy()
+            p[i] = val
+            r = run_module.run(system, p, "average", speed=SPEED, duration=s.c_duration, seed=SEED, start_time=ROAD_START,
+                               rtol=rtol, atol=atol)
+            dlc.append(max(a.dlc for a in r.statistics))
+        wall = time.perf_counter() - t0
+        run_module.compiled.cache_clear()
+    res["sweep_wall_s"] = wall
+    res["wall_per_run_s"] = wall / s.c_points
+    res["sweep_compiles"] = cc.compiles
+    res["sweep_cache_hits"] = cc.cache_hits
+    res["sweep_compile_system_calls"] = cc.compile_system_calls
+    res["max_dlc_range"] = [float(min(dlc)), float(max(dlc))]
+    log(f"(c) sweep {wall:.1f} s for {s.c_points} runs of {s.c_duration:g} s, {cc.compiles} compilation(s)")
+
+    # Speed and accuracy of one sweep point through every path (middle value).
+    p = p0.copy()
+    p[i] = values[len(values) // 2]
+    d = s.c_baseline_duration
+    eq, t, u = _problem(system, p, d)
+    compiled = compile_system(system)
+    ref = run_cvodes(compiled, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
+    tol = TOLERANCES["c"]
+    tc = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol["compiled"], "compiled"), s.repeats)
+    ti = timed(lambda: run_cvodes(compile_system(system, backend="interpreter"), t, u, eq.x, eq.p, *tol["interpreter"], "interpreter"), s.slow_repeats)
+    ts = timed(lambda: run_scipy(system, t, u, eq.x, eq.p, *tol["scipy"]), s.slow_repeats)
+    paths = {name: _path_entry(tr.result, ref.tire_forces, eq.tire_forces, d, tol[name], tr)
+             for name, tr in (("compiled", tc), ("interpreter", ti), ("scipy", ts))}
+    res["paths"] = paths
+    res["point_duration_s"] = d
+    res["speedup_vs_scipy"] = paths["scipy"]["wall_s"] / paths["compiled"]["wall_s"]
+    res["speedup_vs_interpreter"] = paths["interpreter"]["wall_s"] / paths["compiled"]["wall_s"]
+    res["speedup_basis"] = f"one sweep point, {d:g} s simulated, every path"
+    res["max_rel_error"] = max(pp["max_rel_error"] for pp in paths.values())
+    log(f"(c) one point {d:g} s: compiled {paths['compiled']['wall_s']:.2f} s, interpreter {paths['interpreter']['wall_s']:.2f} s, scipy {paths['scipy']['wall_s']:.2f} s")
+    return res
+
+
+N_FREQ = 2000
+
+
+def workload_d(s: Settings, log) -> dict:
+    """Eigenvalues and every tire force's frequency response of the GMK6250 at 2,000 frequencies."""
+    from crane_model.linear import linearize, modes, road_response, transfer
+
+    v = _vehicle("telescoping-gmk6250")
+    system = v.system
+    p = v.parameter_vector()
+    freqs = np.linspace(0.1, 50.0, N_FREQ)
+    tires = list(system.tire_outputs)
+
+    def analysis():
+        lin = linearize(system, p=p)
+        ms = modes(lin)
+        G = transfer(lin, freqs)[:, tires, :]
+        H = road_response(lin, freqs, SPEED)[:, tires]
+        return lin, ms, G, H
+
+    analysis()  # first call builds CasADi Jacobian functions; the timed calls repeat everything
+    tr = timed(analysis, max(3, s.repeats))
+    lin, ms, G, H = tr.result
+
+    # Baseline: what a NumPy user writes, one dense solve per frequency.
+    def naive():
+        v_, r_ = lin.vehicle, lin.road
+        A = lin.A[np.ix_(v_, v_)]
+        R = lin.B[r_]
+        out = np.empty((N_FREQ, len(tires), system.nu), dtype=complex)
+        Cv, Cr = lin.C[np.ix_(tires, v_)], lin.C[np.ix_(tires, r_)]
+        D = lin.D[tires]
+        I = np.eye(len(v_))
+        for k, f in enumerate(freqs):
+            sk = 2j * np.pi * f
+            rhs = lin.B[v_] + lin.A[np.ix_(v_, r_)] @ R / sk
+            out[k] = Cv @ np.linalg.solve(sk * I - A, rhs) + D + Cr @ R / sk
+        lam = np.linalg.eigvals(A)
+        return out, lam
+
+    tn = timed(naive, 1)
+    Gn, lam_n = tn.result
+    scale = np.max(np.abs(Gn), axis=(0, 2))[None, :, None]
+    err = float(np.max(np.abs(G - Gn) / scale))
+    res = {
+        "workload": "d", "label": f"GMK6250 linear analysis: {len(lin.vehicle)} eigenvalues, {len(tires)} tire forces x {system.nu} inputs at {N_FREQ} frequencies",
+        "system": system.summary(),
+        "wall_s": tr.median_s, "wall_times_s": tr.times_s, "peak_rss_mb": tr.peak_rss_mb,
+        "eigenvalues": len(lin.vehicle), "modes_reported": len(ms), "frequencies": N_FREQ,
+        "baseline": "numpy: one dense np.linalg.solve(s I - A, B) per frequency + np.linalg.eigvals",
+        "baseline_wall_s": tn.median_s,
+        "speedup_vs_scipy": tn.median_s / tr.median_s,
+        "speedup_vs_interpreter": None,
+        "max_rel_error": err,
+        "max_rel_error_basis": "max |G - G_naive| / max |G_naive| per tire force",
+        "compile_cold_s": None,
+        "compile_warm_s": None,
+        "compile_note": "no C code: linearize() evaluates CasADi Jacobian functions",
+    }
+    log(f"(d) linear analysis {tr.median_s:.3f} s (naive per-frequency solve {tn.median_s:.3f} s), agreement {err:.1e}")
+    return res

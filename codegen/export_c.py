@@ -1,0 +1,513 @@
+"""Export an assembled system as a self-contained C simulator (SUNDIALS CVODE).
+
+``export_c(system, p, out_dir)`` writes a directory that builds with ``make``
+and runs without Python::
+
+    DIR/
+      README.md         how to build and run, file formats
+      Makefile          cc + SUNDIALS (pkg-config if it knows SUNDIALS, else -l flags)
+      model.h           every state, input, parameter and output as a named
+                        #define with unit and description; model constants
+      model_data.c      equilibrium state, parameter values, names and units
+      model_kernels.c/h CasADi-generated kernels: right-hand side, sparse
+                        Jacobian df/dx, outputs, static-equilibrium residual
+                        and its Jacobian
+      equilibrium.c/h   damped Newton re-solve of the static equilibrium
+                        (used when parameters are overridden at run time)
+      main.c            the driver: road file -> CVODE (BDF, Newton, dense or
+                        KLU) -> tire-force CSV
+
+The road file is the front-axle elevation against time (two columns, s and
+m), linear between samples; tire ``i`` sees it ``tire_x[i] / speed`` seconds
+later. The road velocity is then piecewise constant per tire, so the driver
+stops exactly at every time where some tire's velocity jumps and restarts
+CVODE there (only there). See docs/export.md.
+
+Nothing half-written: the project is built in a temporary directory beside
+``out_dir`` and renamed into place as the last step.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from crane_model import __version__
+from crane_model.assembly import System
+from crane_model.core.constants import LIFT_OFF
+from crane_model.core.errors import CraneSimError, InputError
+
+from .generate import c_identifier
+
+TEMPLATES = Path(__file__).with_name("templates")
+
+
+class ExportError(CraneSimError):
+    """An export could not be written or built (nothing is left behind)."""
+
+
+# --------------------------------------------------------------------------
+# the model: values and kernels shared by the C and FMU exports
+# --------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ExportModel:
+    """Everything an export needs, resolved to numbers.
+
+    Attributes:
+        system: the assembled system.
+        model: C identifier (prefix of every generated function).
+        x0: initial state (static equilibrium unless given).
+        p: full runtime parameter vector (derived parameters filled in).
+        speed: forward speed for the baked-in tire delays (m/s).
+        codes: configuration codes (free text; empty if none).
+    """
+
+    system: System
+    model: str
+    x0: np.ndarray
+    p: np.ndarray
+    speed: float
+    codes: str = ""
+    lift_off_index: int = -1
+    static_fixed: tuple[tuple[int, float], ...] = field(default=())
+
+
+def prepare(system: System, p: np.ndarray | None, *, x0: np.ndarray | None = None, speed: float = 20.0, codes: str = "") -> ExportModel:
+    """Solve the static equilibrium for ``p`` (defaults if None) and collect the export data."""
+    from crane_model.equilibrium import solve_equilibrium
+
+    if not isinstance(system, System):
+        raise InputError("system", type(system).__name__, "an assembled crane_model.assembly.System")
+    if not (np.isfinite(speed) and speed > 0):
+        raise InputError("speed", speed, "a finite speed > 0 m/s")
+    eq = solve_equilibrium(system, p)
+    x = eq.x if x0 is None else np.array(x0, dtype=float).ravel()
+    if x.shape != (system.nx,) or not np.all(np.isfinite(x)):
+        raise InputError("x0", "shape" if x.shape != (system.nx,) else "values", f"{system.nx} finite state values")
+    try:
+        lift = system.parameter_index(LIFT_OFF.name)
+    except InputError:
+        lift = -1
+    return ExportModel(system, c_identifier(system.name), x, np.asarray(eq.p, dtype=float), float(speed), codes, lift, tuple(system.static_fixed))
+
+
+def kernel_set(em: ExportModel, *, fmu: bool = False) -> list[ca.Function]:
+    """The CasADi functions generated into ``model_kernels.c``."""
+    s, m = em.system, em.model
+    x, u, p = s.x, s.u, s.p
+    J = ca.jacobian(s.ode, x)
+    # Keep the diagonal structurally (CVODE forms I - gamma J in place).
+    J = ca.project(J, J.sparsity() + ca.Sparsity.diag(s.nx))
+    funcs = [
+        ca.Function(f"{m}_ode", [x, u, p], [s.ode], ["x", "u", "p"], ["ode"]),
+        ca.Function(f"{m}_jac", [x, u, p], [J], ["x", "u", "p"], ["jac_ode_x"]),
+        ca.Function(f"{m}_out", [x, u, p], [s.y], ["x", "u", "p"], ["y"]),
+    ]
+    funcs += _static_kernels(em)
+    if fmu:
+        # Jacobian of [ode; y] w.r.t. [x; u], sparse (directional derivatives).
+        xu = ca.vertcat(x, u)
+        Jf = ca.jacobian(ca.vertcat(s.ode, s.y), xu)
+        funcs.append(ca.Function(f"{m}_fmu_jac", [x, u, p], [Jf], ["x", "u", "p"], ["jac"]))
+    return funcs
+
+
+def _static_kernels(em: ExportModel) -> list[ca.Function]:
+    """Static residual g(w, p) and dense dg/dw, w = [x; derived parameters]."""
+    from crane_model.equilibrium import _static_functions
+
+    s, m = em.system, em.model
+    G, Jg, nd = _static_functions(s)
+    w = ca.SX.sym("w", s.nx + nd)
+    p = ca.SX.sym("p", s.np)
+    return [
+        ca.Function(f"{m}_static", [w, p], [G(w, p)], ["w", "p"], ["g"]),
+        ca.Function(f"{m}_static_jac", [w, p], [Jg(w, p)], ["w", "p"], ["dg_dw"]),
+    ]
+
+
+def generate_kernels(funcs: Sequence[ca.Function]) -> tuple[str, str]:
+    """C source and header of ``funcs`` (CasADi CodeGenerator), as text."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cwd = os.getcwd()
+        os.chdir(tmp)
+        try:
+            cg = ca.CodeGenerator("model_kernels.c", {"with_header": True, "casadi_real": "double"})
+            for f in funcs:
+                cg.add(f)
+            cg.generate()
+            src = Path("model_kernels.c").read_text()
+            hdr = Path("model_kernels.h").read_text()
+        finally:
+            os.chdir(cwd)
+    return src, hdr
+
+
+# --------------------------------------------------------------------------
+# readable names and constants
+# --------------------------------------------------------------------------
+
+def macro_names(prefix: str, names: Sequence[str]) -> list[str]:
+    """Unique upper-case C macro names ``PREFIX_NAME`` for ``names``."""
+    out, seen = [], set()
+    for n in names:
+        base = f"{prefix}_" + re.sub(r"_+", "_", "".join(ch if ch.isalnum() else "_" for ch in n)).strip("_").upper()
+        name, k = base, 2
+        while name in seen:
+            name, k = f"{base}_{k}", k + 1
+        seen.add(name)
+        out.append(name)
+    return out
+
+
+def c_string(s: str) -> str:
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", " ") + '"'
+
+
+def c_comment(s: str) -> str:
+    return s.replace("*/", "* /").replace("/*", "/ *").replace("\n", " ")
+
+
+def c_double(v: float) -> str:
+    v = float(v)
+    if not np.isfinite(v):
+        raise InputError("value", v, "finite numbers only in an export")
+    r = repr(v)
+    return r if ("." in r or "e" in r or "inf" in r) else r + ".0"
+
+
+def _table(rows: Sequence[tuple[str, str, str, str]]) -> str:
+    """#define lines aligned: (macro, value, unit, text)."""
+    w = max((len(r[0]) for r in rows), default=0)
+    return "\n".join(f"#define {m:<{w}} {v:>4}  /* [{c_comment(unit)}] {c_comment(text)} */" for m, v, unit, text in rows)
+
+
+def stamp_lines(em: ExportModel) -> list[str]:
+    s = em.system
+    return [
+        f"crane-sim {__version__} export of model '{s.name}' (C identifier {em.model})",
+        f"configuration codes: {em.codes or '(none)'}",
+        f"CasADi {ca.__version__}. Form: dx/dt = f(x, u, p), y = g(x, u, p). SI units throughout.",
+        f"{s.nx} states, {s.nu} road inputs (one per tire), {s.np} runtime parameters, {len(s.outputs)} outputs.",
+    ]
+
+
+def model_header(em: ExportModel, guid: str, *, guard: str = "CRANE_MODEL_H") -> str:
+    """``model.h``: the documented interface of the generated model."""
+    s, m = em.system, em.model
+    xs = macro_names("X", s.state_names)
+    us = macro_names("U", [v.name for v in s.inputs])
+    ps = macro_names("P", list(s.parameter_names))
+    ys = macro_names("Y", s.output_names)
+    derived = set(s.derived_parameters)
+    lines = ["/*", *[" * " + c_comment(ln) for ln in stamp_lines(em)], " *",
+             " * This header documents every state x[], input u[], parameter p[] and output y[]",
+             " * of the model as a named index, with its unit and description.",
+             " * Generated: do not edit (re-export instead).", " */",
+             f"#ifndef {guard}", f"#define {guard}", "", '#include "model_kernels.h"', "",
+             f"#define MODEL_NAME        {c_string(s.name)}",
+             f"#define MODEL_ID          {m}",
+             f"#define MODEL_CODES       {c_string(em.codes)}",
+             f"#define CRANE_SIM_VERSION {c_string(__version__)}",
+             f"#define MODEL_GUID        {c_string(guid)}", "",
+             f"#define NX     {s.nx:>4}  /* continuous states */",
+             f"#define NU     {s.nu:>4}  /* road inputs: vertical road velocity under each tire, m/s */",
+             f"#define NP     {s.np:>4}  /* runtime parameters */",
+             f"#define NY     {len(s.outputs):>4}  /* outputs */",
+             f"#define NTIRE  {len(s.tire_outputs):>4}  /* tires (= NU): output index TIRE_OUTPUT[i], input index i */",
+             f"#define NDERIVED {len(derived):>2}  /* parameters solved at static equilibrium */",
+             f"#define P_LIFT_OFF_INDEX {em.lift_off_index}  /* tire lift-off switch, set to 0 while solving statics (-1: none) */",
+             f"#define DEFAULT_SPEED {c_double(em.speed)}  /* m/s: forward speed for the tire delays tire_x / speed */",
+             "", "/* ---- states x[NX] (initial value MODEL_X0[], the static equilibrium) ---- */",
+             _table([(xs[i], str(i), v.unit, f"{v.name}: {v.description}; x0 = {em.x0[i]:.10g}") for i, v in enumerate(s.states)]),
+             "", "/* ---- inputs u[NU]: road velocity under each tire; tire_x = distance behind the front axle ---- */",
+             _table([(us[i], str(i), v.unit, f"{v.name}: {v.description}; tire_x = {s.tire_x[i]:g} m") for i, v in enumerate(s.inputs)]),
+             "", "/* ---- parameters p[NP] (values MODEL_P[], overridable by name at run time) ---- */",
+             _table([(ps[i], str(i), q.unit, f"{n}: {q.description}; = {em.p[i]:.10g}" + ("; DERIVED (solved at static equilibrium)" if i in derived else ""))
+                     for i, (n, q) in enumerate(zip(s.parameter_names, s.parameters))]),
+             "", "/* ---- outputs y[NY] ---- */",
+             _table([(ys[i], str(i), v.unit, f"{v.name} ({v.kind}): {v.description}") for i, v in enumerate(s.outputs)]),
+             "", "/* ---- generated kernels (model_kernels.c), CasADi calling convention ---- */",
+             f"#define MODEL_ODE        {m}_ode         /* (x, u, p) -> dx/dt */",
+             f"#define MODEL_JAC        {m}_jac         /* (x, u, p) -> df/dx, sparse CCS incl. diagonal */",
+             f"#define MODEL_OUT        {m}_out         /* (x, u, p) -> y */",
+             f"#define MODEL_STATIC     {m}_static      /* (w, p) -> static residual, w = [x; derived p] */",
+             f"#define MODEL_STATIC_JAC {m}_static_jac  /* (w, p) -> d residual / dw, sparse */",
+             "#define MODEL_FN(base, suffix) MODEL_FN_(base, suffix)",
+             "#define MODEL_FN_(base, suffix) base##_##suffix",
+             "", "typedef struct { const char *name, *unit, *description; } crane_var_info;", "",
+             "extern const double MODEL_X0[NX];          /* initial state: static equilibrium for MODEL_P */",
+             "extern const double MODEL_P[NP];           /* parameter values of this export */",
+             "extern const double MODEL_P_MIN[NP], MODEL_P_MAX[NP]; /* admissible ranges */",
+             "extern const int    MODEL_P_DERIVED[NP];   /* 1: solved at static equilibrium, not settable */",
+             "extern const double MODEL_TIRE_X[NU];      /* m behind the front axle, per input */",
+             "extern const int    MODEL_TIRE_OUTPUT[NU]; /* output index of each tire's force */",
+             "extern const int    MODEL_DERIVED[NDERIVED > 0 ? NDERIVED : 1]; /* parameter index of each derived parameter */",
+             "extern const int    MODEL_N_FIXED;         /* states fixed at static equilibrium */",
+             "extern const int    MODEL_FIXED_INDEX[];",
+             "extern const double MODEL_FIXED_VALUE[];",
+             "extern const double MODEL_X_NOMINAL[NX];",
+             "extern const crane_var_info MODEL_STATE_INFO[NX], MODEL_INPUT_INFO[NU], MODEL_PARAM_INFO[NP], MODEL_OUTPUT_INFO[NY];",
+             "", f"#endif /* {guard} */", ""]
+    return "\n".join(lines)
+
+
+def _darr(vals: Sequence[float], names: Sequence[str]) -> str:
+    if not len(vals):
+        return "    0.0"
+    return "\n".join(f"    {c_double(v)},  /* {c_comment(n)} */" for v, n in zip(vals, names))
+
+
+def _iarr(vals: Sequence[int]) -> str:
+    return ", ".join(str(int(v)) for v in vals) if len(vals) else "0"
+
+
+def _info(vars_: Sequence[tuple[str, str, str]]) -> str:
+    if not vars_:
+        return '    {"", "", ""}'
+    return "\n".join(f"    {{{c_string(n)}, {c_string(u)}, {c_string(d)}}}," for n, u, d in vars_)
+
+
+def model_data(em: ExportModel) -> str:
+    """``model_data.c``: the numbers of this export, named."""
+    s = em.system
+    pn = list(s.parameter_names)
+    big = 1e308
+
+    def lim(v: float) -> float:
+        return max(-big, min(big, float(v)))
+
+    fixed = list(em.static_fixed)
+    return "\n".join([
+        "/* " + c_comment(stamp_lines(em)[0]) + ": values. Generated: do not edit. */",
+        '#include "model.h"', "",
+        "const double MODEL_X0[NX] = {", _darr(em.x0, s.state_names), "};", "",
+        "const double MODEL_P[NP] = {", _darr(em.p, pn), "};", "",
+        "const double MODEL_P_MIN[NP] = {", _darr([lim(q.lower) for q in s.parameters], pn), "};",
+        "const double MODEL_P_MAX[NP] = {", _darr([lim(q.upper) for q in s.parameters], pn), "};",
+        f"const int MODEL_P_DERIVED[NP] = {{{_iarr([1 if q.derived else 0 for q in s.parameters])}}};", "",
+        "const double MODEL_TIRE_X[NU] = {", _darr(s.tire_x, [v.name for v in s.inputs]), "};",
+        f"const int MODEL_TIRE_OUTPUT[NU] = {{{_iarr(s.tire_outputs)}}};",
+        f"const int MODEL_DERIVED[NDERIVED > 0 ? NDERIVED : 1] = {{{_iarr(s.derived_parameters)}}};",
+        f"const int MODEL_N_FIXED = {len(fixed)};",
+        f"const int MODEL_FIXED_INDEX[] = {{{_iarr([i for i, _ in fixed])}}};",
+        "const double MODEL_FIXED_VALUE[] = {" + (", ".join(c_double(v) for _, v in fixed) or "0.0") + "};",
+        "const double MODEL_X_NOMINAL[NX] = {", _darr([v.nominal for v in s.states], s.state_names), "};", "",
+        "const crane_var_info MODEL_STATE_INFO[NX] = {", _info([(v.name, v.unit, v.description) for v in s.states]), "};",
+        "const crane_var_info MODEL_INPUT_INFO[NU] = {", _info([(v.name, v.unit, v.description) for v in s.inputs]), "};",
+        "const crane_var_info MODEL_PARAM_INFO[NP] = {", _info([(n, q.unit, q.description) for n, q in zip(pn, s.parameters)]), "};",
+        "const crane_var_info MODEL_OUTPUT_INFO[NY] = {", _info([(v.name, v.unit, v.description) for v in s.outputs]), "};", "",
+    ])
+
+
+def model_guid(*parts: str) -> str:
+    """A GUID fixed by the export's content (same model and values -> same GUID)."""
+    d = hashlib.sha256("\0".join([__version__, *parts]).encode()).hexdigest()
+    return "{" + f"{d[:8]}-{d[8:12]}-{d[12:16]}-{d[16:20]}-{d[20:32]}" + "}"
+
+
+def render(template: str, **values: str) -> str:
+    """Fill ``@KEY@`` placeholders of a template file."""
+    text = (TEMPLATES / template).read_text()
+    for k, v in values.items():
+        text = text.replace(f"@{k}@", v)
+    left = re.findall(r"@[A-Z_]+@", text)
+    if left:
+        raise RuntimeError(f"template {template}: unfilled {sorted(set(left))}")
+    return text
+
+
+def model_files(em: ExportModel, *, fmu: bool = False) -> tuple[dict[str, str], str]:
+    """The model's files shared by both exports (name -> text) and the export's GUID."""
+    src, hdr = generate_kernels(kernel_set(em, fmu=fmu))
+    stamp = "/* " + c_comment(stamp_lines(em)[0]) + ": CasADi-generated kernels. */\n"
+    data = model_data(em)
+    guid = model_guid(src, data, em.codes, repr(em.speed), "fmu" if fmu else "c")
+    return {
+        "model.h": model_header(em, guid),
+        "model_data.c": data,
+        "model_kernels.c": stamp + src,
+        "model_kernels.h": stamp + hdr,
+        "crane_runtime.c": (TEMPLATES / "crane_runtime.c").read_text(),
+        "crane_runtime.h": (TEMPLATES / "crane_runtime.h").read_text(),
+    }, guid
+
+
+# --------------------------------------------------------------------------
+# atomic output
+# --------------------------------------------------------------------------
+
+def check_target(path: Path, *, kind: str, overwrite: bool) -> Path:
+    """Validate an output path before anything is written; return it absolute."""
+    path = Path(os.path.abspath(os.fspath(path)))
+    parent = path.parent
+    if not parent.is_dir():
+        raise InputError("out", str(path), f"a {kind} path whose parent directory exists ({parent} does not)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError("out", str(path), f"a {kind} path in a writable directory ({parent} is not writable)")
+    if path.exists() or path.is_symlink():
+        if not overwrite:
+            raise InputError("out", str(path), f"a {kind} path that does not exist yet (or pass overwrite=True / --force)")
+        if kind == "directory" and not path.is_dir():
+            raise InputError("out", str(path), "a directory path (a file of that name exists)")
+        if kind == "file" and path.is_dir():
+            raise InputError("out", str(path), "a file path (a directory of that name exists)")
+    return path
+
+
+def replace_dir(tmp: Path, final: Path) -> None:
+    """Move directory ``tmp`` to ``final``, replacing an old export there."""
+    if final.exists():
+        old = Path(tempfile.mkdtemp(dir=final.parent, prefix=f".{final.name}.old-"))
+        os.replace(final, old / "d")
+        try:
+            os.replace(tmp, final)
+        except OSError:
+            os.replace(old / "d", final)
+            raise
+        shutil.rmtree(old, ignore_errors=True)
+    else:
+        os.replace(tmp, final)
+
+
+# --------------------------------------------------------------------------
+# the C export
+# --------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class CExport:
+    """Result of :func:`export_c`."""
+
+    path: Path
+    model: str
+    files: tuple[str, ...]
+    executable: Path | None = None
+
+
+def c_project_files(em: ExportModel, *, linsol: str = "auto") -> dict[str, str]:
+    """Every file of the C project: name -> text (deterministic)."""
+    if linsol not in ("auto", "dense", "klu"):
+        raise InputError("linsol", linsol, "auto, dense or klu")
+    s = em.system
+    files, _ = model_files(em)
+    default_linsol = linsol if linsol != "auto" else ("klu" if s.nx >= 40 else "dense")
+    files["main.c"] = (TEMPLATES / "main.c").read_text()
+    files["Makefile"] = render("Makefile.in", MODEL=em.model, LINSOL=default_linsol)
+    files["README.md"] = render(
+        "README_c.md.in", MODEL=em.model, NAME=s.name, VERSION=__version__, CODES=em.codes or "(none)",
+        NX=str(s.nx), NU=str(s.nu), NP=str(s.np), NY=str(len(s.outputs)), SPEED=f"{em.speed:g}",
+        LINSOL=default_linsol,
+        TIRES="\n".join(f"| {i} | `{v.name}` | {s.tire_x[i]:g} | `{s.outputs[s.tire_outputs[i]].name}` |" for i, v in enumerate(s.inputs)),
+        PARAMS="\n".join(f"| `{n}` | {q.unit} | {em.p[i]:.10g} | {q.description}{' (derived: solved at equilibrium)' if q.derived else ''} |"
+                         for i, (n, q) in enumerate(zip(s.parameter_names, s.parameters))),
+    )
+    return files
+
+
+def export_c(
+    system: System,
+    p: np.ndarray | None,
+    out_dir: str | os.PathLike,
+    *,
+    x0: np.ndarray | None = None,
+    speed: float = 20.0,
+    codes: str = "",
+    linsol: str = "auto",
+    overwrite: bool = False,
+    build: bool = False,
+) -> CExport:
+    """Write a self-contained C simulator of ``system`` to ``out_dir``.
+
+    Args:
+        system: any assembled :class:`~crane_model.assembly.System`.
+        p: runtime parameter vector (defaults if None); derived parameters
+            are re-solved with the static equilibrium.
+        out_dir: directory to create (must not exist unless ``overwrite``).
+        x0: initial state; default the static equilibrium for ``p``.
+        speed: forward speed baked in for the tire delays (m/s); the driver's
+            ``--speed`` overrides it.
+        codes: configuration codes recorded in the files.
+        linsol: ``"dense"``, ``"klu"`` (sparse, SuiteSparse) or ``"auto"``
+            (KLU from 40 states up) as the Makefile's default.
+        overwrite: replace an existing ``out_dir``.
+        build: also run ``make`` (in the temporary directory, before the
+            rename: a failed build leaves nothing).
+
+    Raises:
+        InputError: bad output path or arguments (nothing written).
+        ExportError: ``make`` failed (nothing written).
+    """
+    final = check_target(Path(out_dir), kind="directory", overwrite=overwrite)
+    em = prepare(system, p, x0=x0, speed=speed, codes=codes)
+    files = c_project_files(em, linsol=linsol)
+    tmp = Path(tempfile.mkdtemp(dir=final.parent, prefix=f".{final.name}.tmp-"))
+    try:
+        for name in sorted(files):
+            (tmp / name).write_text(files[name])
+        exe = None
+        if build:
+            run_make(tmp)
+            exe = final / f"{em.model}_sim"
+        os.chmod(tmp, 0o755)
+        replace_dir(tmp, final)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return CExport(final, em.model, tuple(sorted(files)), exe)
+
+
+def run_make(project: Path, *args: str) -> None:
+    """Run ``make`` in ``project``; :class:`ExportError` with the compiler's message on failure."""
+    make = shutil.which("make")
+    if make is None:
+        raise ExportError("make is not installed (apt-get install make)")
+    proc = subprocess.run([make, "-s", "-C", str(project), *args], check=False, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise ExportError(f"make failed in {project}:\n{(proc.stdout + proc.stderr).strip()[-3000:]}")
+
+
+def sundials_available() -> str | None:
+    """Why the C project cannot be built here (None when it can)."""
+    for h in ("/usr/include/cvode/cvode.h", "/usr/local/include/cvode/cvode.h"):
+        if os.path.exists(h):
+            break
+    else:
+        return "SUNDIALS CVODE headers not found (Debian: apt-get install libsundials-dev)"
+    if shutil.which("make") is None:
+        return "make not found"
+    from .build import find_compiler
+
+    if find_compiler() is None:
+        return "no C compiler (apt-get install gcc)"
+    return None
+
+
+def write_road_file(path: str | os.PathLike, t: np.ndarray, z: np.ndarray) -> None:
+    """Write a road profile file for the C driver: ``t,z`` lines (s, m)."""
+    t = np.asarray(t, dtype=float).ravel()
+    z = np.asarray(z, dtype=float).ravel()
+    if t.shape != z.shape or t.size < 2 or np.any(np.diff(t) <= 0):
+        raise InputError("road", "samples", "at least 2 samples with strictly increasing times")
+    with open(path, "w") as fh:
+        fh.write("# t_s,z_m  front-axle road elevation vs time\n")
+        fh.writelines(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(t, z))
+
+
+def read_forces_csv(path: str | os.PathLike) -> tuple[list[str], np.ndarray]:
+    """Read the driver's CSV: (column names, data array with time first)."""
+    with open(path) as fh:
+        header = fh.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return header, data
+

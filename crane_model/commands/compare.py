@@ -1,0 +1,17 @@
+"""``crane-sim compare RUN_DIR ...``: several runs side by side after checking their axle layouts."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def command(args: argparse.Namespace) -> int:
+    from ..results.compare import compare_runs
+
+    out = Path(args.out) if args.out else Path("comparison")
+    res = compare_runs(args.run_dirs, args.labels, axles=args.axles, what=args.what, out_dir=out, svg=args.svg)
+    print(f"compared {len(res['runs'])} runs with the same axle layout ({res['runs'][0].n_axles} axles)")
+    print(res["table"], end="")
+    print(f"files in {out}: " + ", ".join(f.name for f in res["files"]))
+    return 0

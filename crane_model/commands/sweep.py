@@ -1,0 +1,90 @@
+"""``crane-sim sweep TARGET --param NAME --values ... | --range a:b:n``: a Chapter 7 parameter study.
+
+TARGET is a preset name, a configuration TOML file, or ``quarter-truck:SUSPENSION``
+(the Chapter 6 quarter truck, for quick studies).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+from pathlib import Path
+
+from ..core.errors import InputError
+from ..progress import ProgressBar
+
+
+def _target(target: str):
+    """(name, system, base parameters, groups, suspension groups, run defaults) of a sweep target."""
+    if target.startswith("quarter-truck:"):
+        from ..studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+
+        susp = target.split(":", 1)[1]
+        system = build_quarter_truck(susp)
+        base = case_overrides(system, QuarterTruckCase(susp))
+        defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0}
+        return f"quarter-truck-{susp}", system, base, ["quarter truck"] * 2, ["front axle", "rear axle"], defaults
+    from .simulate import load_vehicle
+
+    config, vehicle = load_vehicle(target)
+    defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
+                "start_time": config.start_time_s}
+    return (vehicle.name, vehicle.system, dict(vehicle.parameters), [a.group for a in vehicle.axles],
+            [a.suspension for a in vehicle.axles], defaults)
+
+
+def command(args: argparse.Namespace) -> int:
+    from ..studies.sweep import check_parameter, parse_values, sweep, write_sweep
+    from .simulate import parse_set
+
+    name, system, base, groups, sgroups, d = _target(args.target)
+    if args.list_params:
+        for full, p in zip(system.parameter_names, system.parameters):
+            if not p.derived:
+                print(f"{full:<40} {p.unit:<10} {base.get(full, p.default):.6g}")
+        return 0
+    if getattr(args, "config_param", None):
+        return _config_sweep(args)
+    if not args.param:
+        raise InputError("--param", None, "a runtime parameter name (list them with --list-params) or --config-param KEY")
+    check_parameter(system, args.param)
+    values = parse_values(args.values, args.range)
+    base = {**base, **parse_set(args.set)}
+    bar = None if args.json else ProgressBar(f"sweep {args.param} ({len(values)} points)", delay_s=0.0)
+    res = sweep(
+        system, args.param, values, base=base, road=args.road or d["road"], speed=args.speed or d["speed"],
+        duration=args.duration or d["duration"], seed=d["seed"] if args.seed is None else args.seed,
+        start_time=d["start_time"], dt=args.dt, groups=groups, suspension_groups=sgroups, name=name, progress=bar,
+    )
+    out = Path(args.out) if args.out else Path("sweeps") / re.sub(r"[^A-Za-z0-9_.-]+", "_", f"{name}_{args.param}")
+    files = write_sweep(res, out, svg=args.svg, axles=args.axles)
+    if args.json:
+        print(json.dumps(res.to_json(), indent=2))
+        return 0
+    print(f"{name}: {args.param} over {len(values)} values, road {res.road}, {res.speed_m_s:g} m/s, {res.duration_s:g} s, {res.wall_s:.1f} s wall")
+    print(res.table(), end="")
+    print(f"files in {out}: " + ", ".join(f.name for f in files))
+    return 0
+
+
+def _config_sweep(args: argparse.Namespace) -> int:
+    from ..studies.sweep import parse_values, sweep_config, write_sweep
+    from .simulate import load_vehicle
+
+    if args.target.startswith("quarter-truck:") or args.param:
+        raise InputError("--config-param", args.config_param, "a preset or configuration file target, without --param")
+    config, _ = load_vehicle(args.target)
+    values = parse_values(args.values, args.range)
+    bar = None if args.json else ProgressBar(f"sweep {args.config_param} ({len(values)} points)", delay_s=0.0)
+    res = sweep_config(config, args.config_param, values, road=args.road, speed=args.speed, duration=args.duration,
+                       seed=args.seed, dt=args.dt, progress=bar)
+    out = Path(args.out) if args.out else Path("sweeps") / re.sub(r"[^A-Za-z0-9_.-]+", "_", f"{config.name}_{args.config_param}")
+    files = write_sweep(res, out, svg=args.svg, axles=args.axles)
+    if args.json:
+        print(json.dumps(res.to_json(), indent=2))
+        return 0
+    print(f"{config.name}: {args.config_param} over {len(values)} values (vehicle rebuilt per point), road {res.road}, {res.wall_s:.1f} s wall")
+    print(res.table(), end="")
+    print(f"files in {out}: " + ", ".join(f.name for f in files))
+    return 0

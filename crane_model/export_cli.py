@@ -1,0 +1,142 @@
+"""Command-line entry points of the exports (wired as ``crane-sim export-c`` / ``export-fmu``).
+
+    crane-sim export-c TARGET --out DIR [--set NAME=VALUE ...] [--speed V] [--linsol auto|dense|klu] [--build] [--force]
+    crane-sim export-fmu TARGET --out FILE.fmu [--set NAME=VALUE ...] [--road inputs|internal --profile ROAD.csv] [--speed V] [--force]
+
+TARGET is ``quarter-truck:<suspension>`` (e.g. ``quarter-truck:leaf-spring``)
+or a vehicle preset name / configuration file, resolved by
+``crane_model.vehicles`` when that package is present. Exit codes: 0 done,
+2 bad input (message on stderr; nothing written), 1 export failure.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .core.errors import CraneSimError, InputError
+
+QUARTER_TRUCK = "quarter-truck:"
+
+
+@dataclass(frozen=True)
+class Target:
+    """A resolved export target."""
+
+    system: object
+    p: np.ndarray
+    codes: str
+    speed: float | None = None
+
+
+def resolve_target(target: str, overrides: dict[str, float] | None = None) -> Target:
+    """The System and parameter vector named by ``target`` (the one place targets are resolved).
+
+    ``quarter-truck:<suspension>`` builds the quarter truck; anything else is
+    handed to ``crane_model.vehicles.load_config`` / ``build_vehicle``.
+    """
+    overrides = overrides or {}
+    if target.startswith(QUARTER_TRUCK):
+        from .studies.quarter_truck import build_quarter_truck
+
+        system = build_quarter_truck(target[len(QUARTER_TRUCK):])
+        return Target(system, system.parameter_vector(overrides), codes=target)
+    try:
+        from .vehicles import build_vehicle, load_config  # type: ignore[import-not-found]
+    except ImportError:
+        raise InputError("target", target, "quarter-truck:<suspension> (whole-vehicle presets need crane_model.vehicles)") from None
+    vehicle = build_vehicle(load_config(target))
+    system = vehicle.system
+    p = system.parameter_vector(overrides, base=vehicle.parameter_vector())
+    parts = [f"{role}={getattr(vehicle, role)}" for role in ("carrier", "dolly", "boom") if getattr(vehicle, role, None) not in (None, "", "none")]
+    codes = f"{getattr(vehicle, 'name', target)}: {' '.join(parts)}" if parts else str(getattr(vehicle, "name", target))
+    speed = getattr(getattr(vehicle, "config", None), "speed_m_s", None)
+    return Target(system, np.asarray(p, dtype=float), codes, float(speed) if isinstance(speed, (int, float)) else None)
+
+
+def _overrides(items: Sequence[str]) -> dict[str, float]:
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise InputError("--set", item, "NAME=VALUE (SI units)")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise InputError(f"--set {name.strip()}", value, "a number (SI units)") from None
+    return out
+
+
+def _common(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("target", help="quarter-truck:<suspension>, or a vehicle preset name / configuration file")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="runtime parameter override (SI), repeatable")
+    parser.add_argument("--speed", type=float, default=None, help="forward speed for the tire delays, m/s (default 20)")
+    parser.add_argument("--force", action="store_true", help="replace an existing output")
+
+
+def _run(argv: Sequence[str] | None, parser: argparse.ArgumentParser, action) -> int:
+    args = parser.parse_args(argv)
+    try:
+        tgt = resolve_target(args.target, _overrides(args.set))
+        speed = args.speed if args.speed is not None else (tgt.speed or 20.0)
+        msg = action(args, tgt, speed)
+    except CraneSimError as e:
+        print(f"{parser.prog}: error: {e}", file=sys.stderr)
+        return 2 if isinstance(e, InputError) or type(e).__name__ in ("ModelError", "SolverError") else 1
+    print(msg)
+    return 0
+
+
+def run_export_c(argv: Sequence[str] | None = None) -> int:
+    """``crane-sim export-c``: write a stand-alone C simulator project."""
+    parser = argparse.ArgumentParser(prog="crane-sim export-c", description="Export a model as a stand-alone C simulator (SUNDIALS CVODE).")
+    _common(parser)
+    parser.add_argument("--out", required=True, metavar="DIR", help="directory to create")
+    parser.add_argument("--linsol", choices=("auto", "dense", "klu"), default="auto", help="default linear solver of the Makefile")
+    parser.add_argument("--build", action="store_true", help="also run make (a failed build leaves nothing)")
+
+    def action(args, tgt, speed):
+        from codegen.export_c import export_c
+
+        r = export_c(tgt.system, tgt.p, args.out, speed=speed, codes=tgt.codes, linsol=args.linsol, overwrite=args.force, build=args.build)
+        run = f"{r.path}/{r.model}_sim" if args.build else f"make -C {r.path} && {r.path}/{r.model}_sim"
+        return f"wrote {r.path} ({len(r.files)} files); run: {run} road.csv -o tire_forces.csv"
+
+    return _run(argv, parser, action)
+
+
+def run_export_fmu(argv: Sequence[str] | None = None) -> int:
+    """``crane-sim export-fmu``: write an FMI 2.0 Model Exchange FMU."""
+    parser = argparse.ArgumentParser(prog="crane-sim export-fmu", description="Export a model as an FMI 2.0 Model Exchange FMU.")
+    _common(parser)
+    parser.add_argument("--out", required=True, metavar="FILE.fmu", help="FMU file to write")
+    parser.add_argument("--road", choices=("inputs", "internal"), default="inputs",
+                        help="inputs: road velocity per tire are FMU inputs; internal: --profile baked in as parameters")
+    parser.add_argument("--profile", metavar="ROAD.csv", help="front-axle road 't,z' (s, m) for --road internal")
+
+    def action(args, tgt, speed):
+        from codegen.export_fmu import export_fmu
+
+        profile = None
+        if args.road == "internal":
+            if not args.profile:
+                raise InputError("--profile", None, "a road file 't,z' (s, m) for --road internal")
+            try:
+                data = np.loadtxt(args.profile, delimiter=",", comments="#", ndmin=2)
+            except (OSError, ValueError) as e:
+                raise InputError("--profile", args.profile, f"a readable 't,z' CSV file ({e})") from None
+            if data.shape[1] != 2:
+                raise InputError("--profile", args.profile, "two columns t,z")
+            profile = (data[:, 0], data[:, 1])
+        r = export_fmu(tgt.system, tgt.p, args.out, road=args.road, profile=profile, speed=speed, codes=tgt.codes, overwrite=args.force)
+        return f"wrote {r.path} (model {r.model}, GUID {r.guid})"
+
+    return _run(argv, parser, action)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(run_export_c(sys.argv[1:]))

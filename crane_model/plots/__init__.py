@@ -1,0 +1,111 @@
+"""Figures of runs (report Table 5.1, Appendix D, Chapter 7), one module per family.
+
+Every function takes a run (a :class:`crane_model.results.rundir.RunData`,
+a run-directory path or a :class:`crane_model.run.RunResult`), an optional
+axle selection (1-based numbers, ``"1,3"``, ``"2-4"``; default all) and
+returns a matplotlib Figure (Agg backend; nothing is shown). Save with
+:func:`save` or write a whole set with :func:`write_figures`.
+
+=====================  ====================================================
+name                   function
+=====================  ====================================================
+road                   :func:`.time_histories.road_plot` (front axle)
+forces                 :func:`.time_histories.force_plot`
+histogram              :func:`.distributions.histogram_plot`
+gaussian               :func:`.distributions.gaussian_plot`
+histogram_gaussian     :func:`.distributions.histogram_gaussian_plot`
+normalised_gaussian    :func:`.distributions.normalised_gaussian_plot`
+psd                    :func:`.spectra.psd_plot`
+power                  :func:`.power.power_share_plot` (+ tables)
+load                   :func:`.loads.load_plot`
+dlc                    :func:`.loads.dlc_plot`
+connections            :func:`.time_histories.connection_force_plot`
+=====================  ====================================================
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from ..core.errors import InputError
+from ..results.files import atomic_write_text
+from ..results.rundir import as_run
+from .common import save
+from .distributions import gaussian_plot, histogram_gaussian_plot, histogram_plot, normalised_gaussian_plot
+from .loads import dlc_plot, load_plot
+from .power import format_power_tables, power_share_plot, power_tables, power_tables_csv, power_tables_html
+from .spectra import psd_plot
+from .time_histories import connection_force_plot, force_plot, road_plot
+
+#: figure name -> (function, takes an axle selection)
+FIGURES = {
+    "road": (road_plot, False),
+    "forces": (force_plot, True),
+    "histogram": (histogram_plot, True),
+    "gaussian": (gaussian_plot, True),
+    "histogram_gaussian": (histogram_gaussian_plot, True),
+    "normalised_gaussian": (normalised_gaussian_plot, True),
+    "psd": (psd_plot, True),
+    "power": (power_share_plot, False),
+    "load": (load_plot, True),
+    "dlc": (dlc_plot, True),
+    "connections": (connection_force_plot, False),
+}
+
+
+def parse_what(what) -> list[str]:
+    """Figure names from ``"all"``, ``"psd,load"`` or a list; InputError on an unknown name."""
+    if what is None:
+        return list(FIGURES)
+    items = [w.strip() for w in (what.split(",") if isinstance(what, str) else what) for w in w.split(",")]
+    items = [w.replace("-", "_") for w in items if w]
+    if not items or "all" in items:
+        return list(FIGURES)
+    bad = [w for w in items if w not in FIGURES]
+    if bad:
+        raise InputError("--what", bad[0], f"one or more of all, {', '.join(FIGURES)}")
+    return list(dict.fromkeys(items))
+
+
+def make_figure(run, name: str, axles=None, *, mode_freqs_hz=None, **kwargs):
+    """One named figure of ``run`` (see the table above)."""
+    [name] = parse_what([name])
+    fn, per_axle = FIGURES[name]
+    if name == "psd":
+        kwargs["mode_freqs_hz"] = mode_freqs_hz
+    return fn(run, axles, **kwargs) if per_axle else fn(run, **kwargs)
+
+
+def write_figures(run, out_dir: str | os.PathLike, what=None, axles=None, *, svg: bool = False,
+                  mode_freqs_hz=None) -> list[Path]:
+    """Write the selected figures of ``run`` into ``out_dir`` as ``<name>.png`` (and .svg).
+
+    The power tables are also written as ``power_shares.txt`` and ``power_shares.csv``.
+    Figures a run cannot have (``connections`` without a boom, ``road`` without
+    road.csv) are skipped when ``what`` is all and an error when asked for by name.
+    """
+    run = as_run(run)
+    names = parse_what(what)
+    explicit = what is not None and not (isinstance(what, str) and what.strip() == "all")
+    run.select(axles)  # validate once, before any work
+    out = Path(out_dir)
+    written: list[Path] = []
+    for name in names:
+        if not explicit and ((name == "connections" and not run.connection_names) or (name == "road" and run.road is None)):
+            continue
+        fig = make_figure(run, name, axles, mode_freqs_hz=mode_freqs_hz)
+        written += save(fig, out / name, svg=svg)
+        if name == "power":
+            t = power_tables(run)
+            written.append(atomic_write_text(out / "power_shares.txt", format_power_tables(t)))
+            written.append(atomic_write_text(out / "power_shares.csv", power_tables_csv(t)))
+    return written
+
+
+__all__ = [
+    "FIGURES", "parse_what", "make_figure", "write_figures", "save",
+    "road_plot", "force_plot", "connection_force_plot", "histogram_plot", "gaussian_plot", "histogram_gaussian_plot",
+    "normalised_gaussian_plot", "psd_plot", "power_share_plot", "power_tables", "format_power_tables",
+    "power_tables_csv", "power_tables_html", "load_plot", "dlc_plot",
+]

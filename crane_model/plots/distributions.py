@@ -1,0 +1,139 @@
+"""Load distributions of one run (report Appendix D): histogram, Gaussian, histogram + Gaussian, normalised Gaussian.
+
+All of them use the samples after the equilibrium start (the first
+``start_time_s``, 1 s by default, is dropped: it skews the distribution).
+
+* Histogram: occurrences per interval of width Delta = (F_max - F_min) / n_int (D.1).
+* Rescaled histogram: occurrences divided by A_total = Delta * sum(occurrences)
+  (D.2), so the area is 1, in 1/kN.
+* Gaussian: f(x) = exp(-(x - m)^2 / (2 s^2)) / (s sqrt(2 pi)) (D.3) with the
+  mean m and standard deviation s of the force, in 1/kN.
+* Normalised Gaussian: the same curve against F / F_static (the force as a
+  fraction of the axle's static load), so axles and runs with different
+  static loads are compared on one scale: centred near 1 with a width equal
+  to std / static (about the DLC).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..results.rundir import RunData, as_run
+from .common import KN, colours, finish, pyplot, subplots
+
+
+def gaussian(x: np.ndarray, mean: float, std: float) -> np.ndarray:
+    """Gaussian probability density (D.3)."""
+    return np.exp(-((x - mean) ** 2) / (2.0 * std**2)) / (std * np.sqrt(2.0 * np.pi))
+
+
+@dataclass(frozen=True)
+class Histogram:
+    """Histogram of one axle's force: bin edges (kN), occurrences, interval width, rescaled density (1/kN)."""
+
+    edges_kN: np.ndarray
+    counts: np.ndarray
+    delta_kN: float
+    density: np.ndarray
+
+    @property
+    def centres_kN(self) -> np.ndarray:
+        return 0.5 * (self.edges_kN[1:] + self.edges_kN[:-1])
+
+
+def histogram_data(run: RunData, i: int, bins: int = 50) -> Histogram:
+    """Appendix D histogram of axle row ``i`` (after the equilibrium start), with the D.2 rescaling."""
+    f = run.forces[i, run.keep] / KN
+    lo, hi = float(f.min()), float(f.max())
+    if hi <= lo:
+        lo, hi = lo - 0.5, hi + 0.5
+    counts, edges = np.histogram(f, bins=bins, range=(lo, hi))
+    delta = (hi - lo) / bins  # D.1
+    area = delta * counts.sum()  # D.2
+    return Histogram(edges, counts, delta, counts / area)
+
+
+def _curve(run: RunData, i: int, n: int = 400, width: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+    s = run.statistics[i]
+    m, sd = s.mean_N / KN, max(s.std_N / KN, 1e-12)
+    x = np.linspace(m - width * sd, m + width * sd, n)
+    return x, gaussian(x, m, sd)
+
+
+def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None):
+    """Histogram of the tire force (occurrences per interval) per selected axle, one panel each."""
+    run = as_run(run)
+    idx = run.select(axles)
+    fig, axs = subplots(len(idx), sharex=False)
+    cs = colours(run.n_axles)
+    for ax, i in zip(axs, idx):
+        h = histogram_data(run, i, bins)
+        ax.bar(h.edges_kN[:-1], h.counts, width=h.delta_kN, align="edge", color=cs[i], alpha=0.8, label=run.axles[i].label)
+        ax.set_xlabel("tire force (kN)")
+        ax.set_ylabel("occurrences (samples)")
+        ax.legend(loc="upper right", fontsize=8)
+    return finish(fig, title or f"{run.name}: histogram of tire force (after {run.start_time_s:g} s)")
+
+
+def gaussian_plot(run, axles=None, *, title: str | None = None):
+    """Gaussian curve (mean, std of the force) of every selected axle on one axes, one line per axle."""
+    run = as_run(run)
+    idx = run.select(axles)
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(10, 4.2))
+    cs = colours(run.n_axles)
+    for i in idx:
+        x, y = _curve(run, i)
+        s = run.statistics[i]
+        ax.plot(x, y, color=cs[i], label=f"{run.axles[i].label}: {s.mean_N / KN:.1f} ± {s.std_N / KN:.2f} kN")
+    ax.set_xlabel("tire force (kN)")
+    ax.set_ylabel("probability density (1/kN)")
+    ax.legend(fontsize=8, ncol=2)
+    ax.grid(alpha=0.3)
+    return finish(fig, title or f"{run.name}: Gaussian distribution of tire force")
+
+
+def histogram_gaussian_plot(run, axles=None, *, bins: int = 100, title: str | None = None):
+    """Rescaled histogram (area 1, D.1-D.2) with the Gaussian (D.3) superimposed, one panel per axle (Fig. D.4)."""
+    run = as_run(run)
+    idx = run.select(axles)
+    fig, axs = subplots(len(idx), sharex=False)
+    cs = colours(run.n_axles)
+    for ax, i in zip(axs, idx):
+        h = histogram_data(run, i, bins)
+        ax.bar(h.edges_kN[:-1], h.density, width=h.delta_kN, align="edge", color=cs[i], alpha=0.5, label=f"{run.axles[i].label} rescaled histogram")
+        x, y = _curve(run, i)
+        ax.plot(x, y, color="k", lw=1.2, label="Gaussian")
+        ax.set_xlabel("tire force (kN)")
+        ax.set_ylabel("probability density (1/kN)")
+        ax.legend(loc="upper right", fontsize=8)
+    return finish(fig, title or f"{run.name}: Gaussian vs rescaled histogram (after {run.start_time_s:g} s)")
+
+
+def normalised_gaussian_data(run: RunData, i: int, n: int = 400, width: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+    """x = F / F_static and the Gaussian density in that variable (area 1)."""
+    s = run.statistics[i]
+    static = run.axles[i].static_N if np.isfinite(run.axles[i].static_N) and run.axles[i].static_N > 0 else s.mean_N
+    m, sd = s.mean_N / static, max(s.std_N / static, 1e-12)
+    x = np.linspace(m - width * sd, m + width * sd, n)
+    return x, gaussian(x, m, sd)
+
+
+def normalised_gaussian_plot(run, axles=None, *, title: str | None = None):
+    """Gaussian of F / F_static per selected axle on one axes (see the module note)."""
+    run = as_run(run)
+    idx = run.select(axles)
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(10, 4.2))
+    cs = colours(run.n_axles)
+    for i in idx:
+        x, y = normalised_gaussian_data(run, i)
+        ax.plot(x, y, color=cs[i], label=run.axles[i].label)
+    ax.axvline(1.0, color="0.6", ls=":", lw=1)
+    ax.set_xlabel("tire force / static load (-)")
+    ax.set_ylabel("probability density (-)")
+    ax.legend(fontsize=8, ncol=2)
+    ax.grid(alpha=0.3)
+    return finish(fig, title or f"{run.name}: normalised Gaussian distribution")

@@ -1,0 +1,227 @@
+"""Comparison of several runs (the report's data manager, 5.4.3), without its six-run limit.
+
+:func:`check_comparable` accepts runs whose axle layouts match: the same
+number of axles, each axle in the same vehicle part (carrier / dolly /
+truck / trailer), and the same partition of the axles into suspension
+groups (which axles form a tandem). Otherwise it raises one
+:class:`InputError` saying which run differs and how.
+
+The figures put the runs side by side, one colour and one user label per run:
+Gaussian and normalised Gaussian (one panel per axle, one line per run),
+load (grouped bars: static with 1 and 2 standard deviations) and DLC
+(grouped bars).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from ..core.errors import InputError
+from .files import atomic_write_text
+from .rundir import RunData, as_run
+
+
+def _partition(labels: list[str]) -> list[tuple[int, ...]]:
+    seen: dict[str, list[int]] = {}
+    for i, g in enumerate(labels):
+        seen.setdefault(g, []).append(i + 1)
+    return [tuple(v) for v in seen.values()]
+
+
+def layout_difference(a: RunData, b: RunData) -> str | None:
+    """Why the axle layouts of ``a`` and ``b`` are not comparable, or None if they are."""
+    if a.n_axles != b.n_axles:
+        return f"{b.name!r} has {b.n_axles} axles, {a.name!r} has {a.n_axles}"
+    for x, y in zip(a.axles, b.axles):
+        if x.group != y.group:
+            return f"axle {x.index} belongs to the {x.group or '?'} in {a.name!r} but to the {y.group or '?'} in {b.name!r}"
+    pa, pb = _partition(a.suspensions), _partition(b.suspensions)
+    if pa != pb:
+        def fmt(p):
+            return " | ".join("+".join(str(i) for i in g) for g in p)
+        return f"suspension groups differ: {a.name!r} groups axles {fmt(pa)}, {b.name!r} groups {fmt(pb)}"
+    return None
+
+
+def check_comparable(runs: list[RunData]) -> None:
+    """Raise InputError unless every run has the axle layout of the first."""
+    if len(runs) < 1:
+        raise InputError("runs", 0, "at least one run directory")
+    for r in runs[1:]:
+        why = layout_difference(runs[0], r)
+        if why:
+            raise InputError("runs", str(r.path or r.name), f"runs with the same axle layout as {runs[0].name!r} ({why})")
+
+
+def load_runs(items, labels=None) -> tuple[list[RunData], list[str]]:
+    """Runs (RunData, run-directory paths or RunResults) and their labels (unique; default: run names)."""
+    runs = [as_run(x) for x in items]
+    if labels is None or (isinstance(labels, str) and not labels.strip()):
+        labels = [r.name for r in runs]
+        if len(set(labels)) < len(labels):
+            labels = [r.path.name if r.path is not None else f"{r.name} #{k + 1}" for k, r in enumerate(runs)]
+        if len(set(labels)) < len(labels):
+            labels = [f"{lab} #{k + 1}" for k, lab in enumerate(labels)]
+    else:
+        if isinstance(labels, str):
+            labels = [s.strip() for s in labels.split(",")]
+        labels = list(labels)
+        if len(labels) != len(runs):
+            raise InputError("--labels", ",".join(labels), f"{len(runs)} labels separated by commas, one per run")
+    return runs, labels
+
+
+# ---- figures ------------------------------------------------------------------------
+def _axes_grid(n: int):
+    from ..plots.common import subplots
+
+    return subplots(n, sharex=False, row_height=2.6)
+
+
+def compare_gaussian_plot(runs, labels, axles=None, *, normalised: bool = False, title: str | None = None):
+    """One panel per selected axle, one Gaussian line per run (normalised: against F / F_static)."""
+    from ..plots.common import colours, finish
+    from ..plots.distributions import _curve, normalised_gaussian_data
+
+    idx = runs[0].select(axles)
+    fig, axs = _axes_grid(len(idx))
+    cs = colours(len(runs))
+    for ax, i in zip(axs, idx):
+        for r, lab, c in zip(runs, labels, cs):
+            x, y = normalised_gaussian_data(r, i) if normalised else _curve(r, i)
+            ax.plot(x, y, color=c, label=lab)
+        ax.set_title(runs[0].axles[i].label, fontsize=9)
+        if normalised:
+            ax.axvline(1.0, color="0.6", ls=":", lw=1)
+            ax.set_xlabel("tire force / static load (-)")
+            ax.set_ylabel("probability density (-)")
+        else:
+            ax.set_xlabel("tire force (kN)")
+            ax.set_ylabel("probability density (1/kN)")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    what = "normalised Gaussian" if normalised else "Gaussian"
+    return finish(fig, title or f"comparison of {len(runs)} runs: {what} distribution of tire force")
+
+
+def _grouped_bars(ax, runs, labels, idx, values, *, errors=None):
+    from ..plots.common import colours
+
+    n = len(runs)
+    width = 0.8 / n
+    cs = colours(n)
+    x = np.arange(len(idx))
+    for k, (lab, c) in enumerate(zip(labels, cs)):
+        xs = x - 0.4 + width * (k + 0.5)
+        ax.bar(xs, values[k], width=width * 0.95, color=c, alpha=0.75, label=lab)
+        if errors is not None:
+            ax.errorbar(xs, values[k], yerr=2 * errors[k], fmt="none", ecolor="k", elinewidth=0.8, capsize=max(1.5, 6 / n))
+            ax.errorbar(xs, values[k], yerr=errors[k], fmt="none", ecolor="r", elinewidth=2.0, capsize=max(1.0, 4 / n))
+    ax.set_xticks(x, [runs[0].axles[i].label for i in idx], rotation=30, ha="right")
+    ax.set_xlabel("axle")
+
+
+def compare_load_plot(runs, labels, axles=None, *, title: str | None = None):
+    """Grouped bars per axle, one per run: static load (kN) with +-1 std (red) and +-2 std (black) bars."""
+    from ..plots.common import KN, finish, pyplot
+
+    idx = runs[0].select(axles)
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(max(7.0, 0.9 * len(idx) * max(1, len(runs) / 2) + 3), 4.5))
+    static = [np.array([r.axles[i].static_N for i in idx]) / KN for r in runs]
+    std = [np.array([r.statistics[i].std_N for i in idx]) / KN for r in runs]
+    _grouped_bars(ax, runs, labels, idx, static, errors=std)
+    ax.set_ylabel("tire force (kN)")
+    ax.legend(fontsize=8, title="static load, ±1 std (red), ±2 std (black)", title_fontsize=7)
+    ax.grid(alpha=0.3, axis="y")
+    return finish(fig, title or f"comparison of {len(runs)} runs: static load with 1 and 2 standard deviations")
+
+
+def compare_dlc_plot(runs, labels, axles=None, *, title: str | None = None):
+    """Grouped bars per axle, one per run: dynamic load coefficient (std / mean)."""
+    from ..plots.common import finish, pyplot
+
+    idx = runs[0].select(axles)
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(max(7.0, 0.9 * len(idx) * max(1, len(runs) / 2) + 3), 4.2))
+    dlc = [np.array([r.statistics[i].dlc for i in idx]) for r in runs]
+    _grouped_bars(ax, runs, labels, idx, dlc)
+    ax.set_ylabel("dynamic load coefficient (-)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, axis="y")
+    return finish(fig, title or f"comparison of {len(runs)} runs: dynamic load coefficient")
+
+
+COMPARE_FIGURES = {
+    "gaussian": lambda runs, labels, axles: compare_gaussian_plot(runs, labels, axles),
+    "normalised_gaussian": lambda runs, labels, axles: compare_gaussian_plot(runs, labels, axles, normalised=True),
+    "load": compare_load_plot,
+    "dlc": compare_dlc_plot,
+}
+
+
+def comparison_table(runs: list[RunData], labels: list[str], axles=None) -> str:
+    """Text table: per axle and run, static, mean, std (kN) and DLC."""
+    idx = runs[0].select(axles)
+    w = max(8, *(len(lab) for lab in labels)) + 1
+    wa = max(6, *(len(runs[0].axles[i].label) for i in idx)) + 1
+    head = f"{'axle':<{wa}} {'run':<{w}} {'static kN':>10} {'mean kN':>10} {'std kN':>9} {'DLC':>7}"
+    rows = [head, "-" * len(head)]
+    for i in idx:
+        for r, lab in zip(runs, labels):
+            s = r.statistics[i]
+            rows.append(f"{r.axles[i].label:<{wa}} {lab:<{w}} {r.axles[i].static_N / 1e3:10.2f} {s.mean_N / 1e3:10.2f} {s.std_N / 1e3:9.3f} {s.dlc:7.4f}")
+    return "\n".join(rows) + "\n"
+
+
+def comparison_csv(runs: list[RunData], labels: list[str], axles=None) -> str:
+    idx = runs[0].select(axles)
+    rows = ["axle,run,static_N,mean_N,std_N,dlc"]
+    for i in idx:
+        for r, lab in zip(runs, labels):
+            s = r.statistics[i]
+            rows.append(f"{i + 1},\"{lab}\",{r.axles[i].static_N:.8g},{s.mean_N:.8g},{s.std_N:.8g},{s.dlc:.6g}")
+    return "\n".join(rows) + "\n"
+
+
+def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os.PathLike | None = None,
+                 svg: bool = False) -> dict:
+    """Compare runs: check their layouts, build the figures, optionally write them into ``out_dir``.
+
+    Args:
+        items: run directories, RunData or RunResults (any number >= 1).
+        labels: one label per run (list or ``"a,b,c"``); default the run names.
+        axles: axle selection (1-based), default all.
+        what: subset of ``gaussian, normalised_gaussian, load, dlc`` (default all).
+        out_dir: where to write ``compare_<name>.png`` (+ .svg), ``comparison.txt`` and ``comparison.csv``.
+
+    Returns:
+        ``{"runs", "labels", "figures": {name: Figure}, "table": str, "files": [Path]}``;
+        figures are closed (and absent) when written to ``out_dir``.
+    """
+    runs, labels = load_runs(items, labels)
+    check_comparable(runs)
+    runs[0].select(axles)
+    if what is None:
+        names = list(COMPARE_FIGURES)
+    else:
+        names = [w.strip().replace("-", "_") for w in (what.split(",") if isinstance(what, str) else what) if w.strip()]
+        bad = [w for w in names if w not in COMPARE_FIGURES]
+        if bad:
+            raise InputError("--what", bad[0], f"one or more of {', '.join(COMPARE_FIGURES)}")
+    figs = {n: COMPARE_FIGURES[n](runs, labels, axles) for n in names}
+    table = comparison_table(runs, labels, axles)
+    files: list[Path] = []
+    if out_dir is not None:
+        from ..plots.common import save
+
+        out = Path(out_dir)
+        for n, f in figs.items():
+            files += save(f, out / f"compare_{n}", svg=svg)
+        figs = {}
+        files.append(atomic_write_text(out / "comparison.txt", table))
+        files.append(atomic_write_text(out / "comparison.csv", comparison_csv(runs, labels, axles)))
+    return {"runs": runs, "labels": labels, "figures": figs, "table": table, "files": files}

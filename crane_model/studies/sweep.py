@@ -1,0 +1,311 @@
+"""Parameter studies (report Chapter 7): one runtime parameter swept over values, every point on the same road.
+
+Parameters are runtime inputs of the compiled model, so a sweep compiles
+once (``crane_model.run.compiled`` caches the kernels per system) and only
+re-solves the static equilibrium and re-integrates per point. The road is
+built once from its spec and seed and reused, so every point sees the very
+same profile.
+
+The result holds, per point and axle, static load, mean, standard deviation
+and DLC, plus the power share per vehicle part; :func:`sweep_std_plot`
+draws the standard deviation per axle against the parameter, one panel per
+vehicle part (report Figures 7.6-7.8, 7.14-7.16).
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..core.errors import InputError
+from ..roads.spec import make_road
+
+
+def parse_values(values: str | None = None, range_: str | None = None) -> list[float]:
+    """Values from ``"v1,v2,..."`` or a range ``"start:stop:n"`` (n points, both ends included)."""
+    if (values is None) == (range_ is None):
+        raise InputError("--values/--range", values if values is not None else range_, "exactly one of --values v1,v2,... or --range start:stop:n")
+    if values is not None:
+        try:
+            out = [float(v) for v in values.split(",") if v.strip()]
+        except ValueError:
+            raise InputError("--values", values, "numbers separated by commas (SI units)") from None
+        if not out:
+            raise InputError("--values", values, "at least one number")
+        return out
+    parts = range_.split(":")
+    try:
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) != 3 or n < 1:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise InputError("--range", range_, "start:stop:n with numbers start, stop and an integer n >= 1") from None
+    return [float(v) for v in np.linspace(start, stop, n)]
+
+
+def check_parameter(system, name: str) -> int:
+    """Index of runtime parameter ``name``; InputError with close matches when unknown or not settable."""
+    names = list(system.parameter_names)
+    if name not in names:
+        close = difflib.get_close_matches(name, names, n=4, cutoff=0.5)
+        hint = f"; did you mean {', '.join(close)}?" if close else ""
+        raise InputError("--param", name, f"a runtime parameter of {system.name} (list them with --list-params){hint}")
+    i = names.index(name)
+    if system.parameters[i].derived:
+        raise InputError("--param", name, "a settable parameter (this one is solved at static equilibrium)")
+    return i
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Outcome of a sweep. Arrays have shape (n_values, n_axles); forces in N."""
+
+    name: str
+    param: str
+    unit: str
+    values: np.ndarray
+    axle_labels: tuple[str, ...]
+    groups: tuple[str, ...]
+    static_N: np.ndarray
+    mean_N: np.ndarray
+    std_N: np.ndarray
+    part_share: dict
+    road: str
+    speed_m_s: float
+    duration_s: float
+    wall_s: float
+    library: tuple[str, ...] = ()
+
+    @property
+    def dlc(self) -> np.ndarray:
+        return self.std_N / self.mean_N
+
+    def table(self) -> str:
+        """Text table: one row per value, std (kN) per axle, then part power shares."""
+        parts = list(self.part_share)
+        head = f"{self.param + (' (' + self.unit + ')' if self.unit else ''):>24} " + " ".join(f"{'std ' + str(i + 1):>8}" for i in range(len(self.axle_labels)))
+        head += "".join(f" {p[:12]:>12}" for p in parts) + "".join(f" {p[:12]:>12}" for p in parts)
+        rows = [head, "-" * len(head), f"{'':>24} " + " ".join(f"{'kN':>8}" for _ in self.axle_labels)
+                + "".join(f" {'% power':>12}" for _ in parts) + "".join(f" {'static kN':>12}" for _ in parts)]
+        for k, v in enumerate(self.values):
+            row = f"{v:>24.6g} " + " ".join(f"{s / 1e3:8.3f}" for s in self.std_N[k])
+            row += "".join(f" {100 * self.part_share[p][k]:12.1f}" for p in parts)
+            row += "".join(f" {self.part_static_N(p)[k] / 1e3:12.2f}" for p in parts)
+            rows.append(row)
+        return "\n".join(rows) + "\n"
+
+    def part_static_N(self, part: str) -> np.ndarray:
+        """Sum of the static loads of the axles of ``part`` at every point (N)."""
+        cols = [i for i, g in enumerate(self.groups) if g == part]
+        return self.static_N[:, cols].sum(axis=1)
+
+    def to_csv(self) -> str:
+        n = len(self.axle_labels)
+        head = [self.param] + [f"{q}_{i + 1}_N" for q in ("static", "mean", "std") for i in range(n)] + [f"dlc_{i + 1}" for i in range(n)]
+        head += [f"share_{p}" for p in self.part_share]
+        rows = [",".join(head)]
+        for k, v in enumerate(self.values):
+            vals = [v, *self.static_N[k], *self.mean_N[k], *self.std_N[k], *self.dlc[k], *(self.part_share[p][k] for p in self.part_share)]
+            rows.append(",".join(f"{x:.8g}" for x in vals))
+        return "\n".join(rows) + "\n"
+
+    def to_json(self) -> dict:
+        return {
+            "name": self.name, "param": self.param, "unit": self.unit, "values": self.values.tolist(),
+            "axles": list(self.axle_labels), "groups": list(self.groups), "static_N": self.static_N.tolist(),
+            "mean_N": self.mean_N.tolist(), "std_N": self.std_N.tolist(), "dlc": self.dlc.tolist(),
+            "part_share": {k: list(v) for k, v in self.part_share.items()}, "road": self.road,
+            "speed_m_s": self.speed_m_s, "duration_s": self.duration_s, "wall_s": self.wall_s,
+        }
+
+
+def sweep(system, param: str, values, *, base: dict | np.ndarray | None = None, road="average", speed: float = 20.0,
+          duration: float = 10.0, seed: int | None = 1, start_time: float = 1.0, dt: float = 1e-3,
+          groups: list[str] | None = None, suspension_groups: list[str] | None = None, name: str | None = None,
+          progress=None) -> SweepResult:
+    """Run ``system`` once per value of runtime parameter ``param`` (SI) on one seeded road.
+
+    Args:
+        base: the other parameters: a {name: value} dict of overrides or a full vector (default: system defaults).
+        progress: callable taking the overall fraction 0-1 (e.g. :class:`crane_model.progress.ProgressBar`).
+    """
+    import time
+
+    from ..run import compiled, run
+
+    i = check_parameter(system, param)
+    values = [float(v) for v in values]
+    if not values:
+        raise InputError("--values", values, "at least one value")
+    p0 = system.parameter_vector(base) if isinstance(base, dict) or base is None else np.asarray(base, dtype=float)
+    ps = [system.parameter_vector({param: v}, base=p0) for v in values]  # range-checks every value up front
+    rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
+    t0 = time.perf_counter()
+    static, mean, std, shares = [], [], [], []
+    n = len(values)
+    progress = _Monotonic(progress) if progress else None
+    for k, p in enumerate(ps):
+        inner = (lambda f, k=k: progress((k + f) / n)) if progress else None
+        res = run(system, p, rd, speed=speed, duration=duration, seed=seed, start_time=start_time, dt=dt,
+                  groups=groups, suspension_groups=suspension_groups, progress=inner)
+        static.append([s.static_N for s in res.statistics])
+        mean.append([s.mean_N for s in res.statistics])
+        std.append([s.std_N for s in res.statistics])
+        shares.append(res.power_share)
+        if progress:
+            progress((k + 1) / n)
+    gr = tuple(groups or ["vehicle"] * len(system.tire_names))
+    parts = list(dict.fromkeys(gr))
+    lib = compiled(system, "compiled")  # the cached kernels run() used (same cache key)
+    return SweepResult(
+        name=name or system.name, param=param, unit=getattr(system.parameters[i], "unit", "") or "",
+        values=np.array(values), axle_labels=tuple(f"axle {k + 1} ({g})" for k, g in enumerate(gr)), groups=gr,
+        static_N=np.array(static), mean_N=np.array(mean), std_N=np.array(std),
+        part_share={p: [float(s.get(p, np.nan)) for s in shares] for p in parts}, road=rd.name, speed_m_s=speed,
+        duration_s=duration, wall_s=time.perf_counter() - t0, library=(str(getattr(lib, "library", "") or ""),),
+    )
+
+
+class _Monotonic:
+    """Forward only increasing fractions (a point's end and the next point's start coincide)."""
+
+    def __init__(self, fn):
+        self.fn, self.last = fn, -1.0
+
+    def __call__(self, fraction: float) -> None:
+        if fraction > self.last:
+            self.last = fraction
+            self.fn(fraction)
+
+
+def sweep_vehicle(vehicle, config, param: str, values, *, road=None, speed=None, duration=None, seed=None,
+                  overrides: dict | None = None, dt: float = 1e-3, progress=None) -> SweepResult:
+    """:func:`sweep` of a configured vehicle (road, speed, duration, seed from its configuration unless given)."""
+    check_parameter(vehicle.system, param)
+    return sweep(
+        vehicle.system, param, values, base={**vehicle.parameters, **(overrides or {})},
+        road=config.road if road is None else road, speed=config.speed_m_s if speed is None else speed,
+        duration=config.duration_s if duration is None else duration, seed=config.seed if seed is None else seed,
+        start_time=config.start_time_s, dt=dt, groups=[a.group for a in vehicle.axles],
+        suspension_groups=[a.suspension for a in vehicle.axles], name=vehicle.name, progress=progress,
+    )
+
+
+def sweep_std_plot(result: SweepResult, axles=None, *, title: str | None = None):
+    """Standard deviation of the axle load (kN) against the parameter: one panel per vehicle part, one line per axle."""
+    from ..plots.common import KN, colours, finish, pyplot
+    from ..results.rundir import select_axles
+
+    idx = select_axles(axles, len(result.axle_labels))
+    parts = [p for p in dict.fromkeys(result.groups) if any(result.groups[i] == p for i in idx)]
+    plt = pyplot()
+    fig, axs = plt.subplots(len(parts), 1, figsize=(8, 3.2 * len(parts) + 0.8), sharex=True, squeeze=False)
+    cs = colours(len(result.axle_labels))
+    xlabel = result.param + (f" ({result.unit})" if result.unit else "")
+    for ax, part in zip(axs[:, 0], parts):
+        for i in idx:
+            if result.groups[i] != part:
+                continue
+            ax.plot(result.values, result.std_N[:, i] / KN, "o-", color=cs[i], label=result.axle_labels[i], ms=4)
+        ax.set_ylabel("std of axle load (kN)")
+        ax.set_title(part, fontsize=10)
+        ax.legend(fontsize=8, ncol=2)
+        ax.grid(alpha=0.3)
+    axs[-1, 0].set_xlabel(xlabel)
+    return finish(fig, title or f"{result.name}: standard deviation of the dynamic axle load vs {result.param}")
+
+
+def write_sweep(result: SweepResult, out_dir, *, svg: bool = False, axles=None) -> list[Path]:
+    """Write sweep.txt, sweep.csv, sweep.json and std_per_axle.png (+ .svg) into ``out_dir``."""
+    from ..plots.common import save
+    from ..results.files import atomic_write_text
+
+    out = Path(out_dir)
+    files = [
+        atomic_write_text(out / "sweep.txt", result.table()),
+        atomic_write_text(out / "sweep.csv", result.to_csv()),
+        atomic_write_text(out / "sweep.json", json.dumps(result.to_json(), indent=2) + "\n"),
+    ]
+    files += save(sweep_std_plot(result, axles), out / "std_per_axle", svg=svg)
+    return files
+
+
+# ---- configuration sweeps (structure changes: boom stiffness, load block, dolly position) ----------
+def config_with(config, key: str, value):
+    """A copy of ``config`` with the dotted TOML key ``key`` (e.g. ``boom_params.load_block``) set to ``value``."""
+    import tomllib
+
+    from ..vehicles import config_from_dict, config_to_toml
+
+    doc = tomllib.loads(config_to_toml(config))
+    parts = key.split(".")
+    node = doc
+    for p in parts[:-1]:
+        nxt = node.get(p)
+        if nxt is None:
+            nxt = node[p] = {}
+        if not isinstance(nxt, dict):
+            raise InputError("--config-param", key, f"a dotted key of the configuration file ({p!r} is not a table)")
+        node = nxt
+    node[parts[-1]] = value
+    return config_from_dict(doc, source=f"{config.name} with {key} = {value}")
+
+
+def sweep_config(config, key: str, values, *, road=None, speed=None, duration=None, seed=None, dt: float = 1e-3,
+                 progress=None) -> SweepResult:
+    """Sweep a configuration value (a dotted TOML key, SI number), rebuilding the vehicle per point.
+
+    For what is not a runtime parameter of the compiled model: the boom's
+    fundamental frequency (``boom_params.stiffness_target``, Hz), the load
+    block (``boom_params.load_block``, kg), the dolly connection
+    (``boom_params.dolly_position``, m), ... Each distinct structure is compiled
+    once (the disk cache keys on the generated code); every point runs on the
+    same seeded road. The axle layout must stay the same across points.
+    """
+    import time
+
+    from ..run import run
+    from ..vehicles import build_vehicle
+
+    values = [float(v) for v in values]
+    if not values:
+        raise InputError("--values", values, "at least one value")
+    configs = [config_with(config, key, v) for v in values]  # validate every point up front
+    road = config.road if road is None else road
+    speed = config.speed_m_s if speed is None else speed
+    duration = config.duration_s if duration is None else duration
+    seed = config.seed if seed is None else seed
+    rd = make_road(road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s)
+    progress = _Monotonic(progress) if progress else None
+    t0 = time.perf_counter()
+    static, mean, std, shares, groups = [], [], [], [], None
+    n = len(values)
+    for k, cfg in enumerate(configs):
+        vehicle = build_vehicle(cfg)
+        g = [a.group for a in vehicle.axles]
+        if groups is not None and g != groups:
+            raise InputError("--config-param", f"{key} = {values[k]}", "values that keep the axle layout")
+        groups = g
+        inner = (lambda f, k=k: progress((k + f) / n)) if progress else None
+        res = run(vehicle.system, vehicle.parameter_vector(), rd, speed=speed, duration=duration, seed=seed,
+                  start_time=cfg.start_time_s, dt=dt, groups=g, suspension_groups=[a.suspension for a in vehicle.axles],
+                  progress=inner)
+        static.append([s.static_N for s in res.statistics])
+        mean.append([s.mean_N for s in res.statistics])
+        std.append([s.std_N for s in res.statistics])
+        shares.append(res.power_share)
+        if progress:
+            progress((k + 1) / n)
+    parts = list(dict.fromkeys(groups))
+    units = {"load_block": "kg", "dolly_position": "m", "stiffness_target": "Hz", "mass": "kg", "length": "m"}
+    return SweepResult(
+        name=config.name, param=key, unit=units.get(key.split(".")[-1], ""), values=np.array(values),
+        axle_labels=tuple(f"axle {k + 1} ({g})" for k, g in enumerate(groups)), groups=tuple(groups),
+        static_N=np.array(static), mean_N=np.array(mean), std_N=np.array(std),
+        part_share={p: [float(s.get(p, np.nan)) for s in shares] for p in parts}, road=rd.name, speed_m_s=speed,
+        duration_s=duration, wall_s=time.perf_counter() - t0,
+    )

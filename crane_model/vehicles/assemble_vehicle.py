@@ -1,0 +1,292 @@
+"""One assembly path for every configuration: carrier + dolly + boom, or truck + semi-trailer.
+
+Components and connections (names are the system's component names):
+
+* ``carrier``: rigid body, heave + pitch (report 2.5.1), points at its
+  suspension mounts and ``pin`` (boom pin or fifth wheel), distances behind
+  its CG as runtime parameters ``carrier.d_<point>``.
+* ``carrier_<k>``: suspension group k of the carrier (front to rear).
+* ``boom``: modal boom (or the semi-trailer body, rigid modes only) with
+  points ``carrier`` (carrier node) and ``dolly`` (dolly node).
+* ``carrier_pin``: stiff spring (kappa = 1e10 N/m) between ``carrier.pin``
+  and ``boom.carrier``.
+* three-axle dollies: rigid body ``dolly`` (heave + pitch) with its group
+  mounts and ``pin``; ``dolly_pin`` joins ``dolly.pin`` and ``boom.dolly``.
+* one- and two-axle dollies (and the trailer tandem): no body of their own;
+  their mass and pitch inertia are lumped into the boom's dolly node and the
+  group's ports act on ``boom.dolly`` directly (report 2.3). Without a boom
+  they stand on their own as a heave-only body.
+* ``dolly_<k>``: suspension group k of the dolly.
+
+Longitudinal positions (m behind the front axle): carrier axles from the
+spacings; the boom's carrier node sits at the carrier's ``pin``; the dolly
+connection at pin + (dolly node - carrier node) along the boom; the dolly's
+first axle ``pin`` ahead of its pin (for fixed dollies: of the node).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping
+
+import numpy as np
+
+from ..assembly import assemble
+from ..bodies.pin import build_pin
+from ..bodies.rigid_body import build_rigid_body
+from ..boom.component import build_boom
+from ..core.constants import SHARED
+from ..core.errors import InputError
+from ..equilibrium import solve_equilibrium
+from .booms import crane_boom_fe, reduce, trailer_fe
+from .catalogue import (
+    BOOMS,
+    TANDEM_KINDS,
+    PartEntry,
+    carrier_entry,
+    dolly_entry,
+    split_boom_code,
+)
+from .config import VehicleConfig
+from .groups import BuiltGroup, build_group
+from .vehicle import Axle, Vehicle
+
+BODY_KEYS = ("mass", "inertia", "axle_spacing", "cg", "pin")
+PART_KEYS = set(BODY_KEYS) | {"suspension", "groups", "tandem"}
+#: Dolly position along the boom used to place a dolly when there is no boom (m): Table F.2 D_span.
+NO_BOOM_DOLLY_POSITION_M = 10.38
+
+
+def _part_data(entry: PartEntry, params: Mapping[str, object], role: str) -> tuple[dict, list[tuple[str, dict]]]:
+    """Merged body data and [(group kind, group params)] of a part."""
+    unknown = sorted(set(params) - PART_KEYS)
+    if unknown:
+        raise InputError(f"{role}.{unknown[0]}", params[unknown[0]], f"one of {sorted(PART_KEYS)}")
+    body = {**entry.body, **{k: params[k] for k in BODY_KEYS if k in params}}
+    spacing = [float(s) for s in body["axle_spacing"]]
+    if len(spacing) != entry.n_axles - 1 or any(not s > 0 for s in spacing):
+        raise InputError(f"{role}.axle_spacing", body["axle_spacing"], f"{entry.n_axles - 1} distances > 0 m (one between each pair of axles)")
+    body["axle_spacing"] = spacing
+    tandem = params.get("tandem", entry.tandem_default)
+    if "tandem" in params and entry.tandem_default is None:
+        raise InputError(f"{role}.tandem", params["tandem"], f"no tandem option: only TRUCK and TRAILER choose {TANDEM_KINDS}")
+    if tandem is not None and tandem not in TANDEM_KINDS:
+        raise InputError(f"{role}.tandem", tandem, f"one of {TANDEM_KINDS}")
+    common = dict(params.get("suspension", {}))
+    per_group = {str(k): dict(v) for k, v in dict(params.get("groups", {})).items()}
+    bad = sorted(set(per_group) - {str(i + 1) for i in range(len(entry.groups))})
+    if bad:
+        raise InputError(f"{role}.groups.{bad[0]}", per_group[bad[0]], f"a group number 1..{len(entry.groups)}")
+    groups = []
+    for i, (g, defaults) in enumerate(zip(entry.groups, entry.group_params)):
+        kind = tandem if (tandem is not None and g.kind in TANDEM_KINDS) else g.kind
+        gp = {**defaults, **common, **per_group.get(str(i + 1), {})}
+        if kind == "walking-beam":
+            gp.pop("k_m", None), gp.pop("b_m", None)
+        groups.append((kind, gp))
+    return body, groups
+
+
+def _axle_positions(spacing: list[float]) -> list[float]:
+    return [0.0, *itertools.accumulate(spacing)]
+
+
+def _check_combination(carrier: PartEntry, dolly: PartEntry | None, boom: str | None) -> None:
+    if carrier.family == "truck":
+        if dolly is not None and dolly.family != "truck":
+            raise InputError("dolly", dolly.code, "TRAILER or none with the TRUCK carrier (truck parts combine only with truck parts)")
+        if boom is not None and BOOMS[boom].family != "truck":
+            raise InputError("boom", boom, "trailer or none with the TRUCK carrier (truck parts combine only with truck parts)")
+    else:
+        if dolly is not None and dolly.family != "crane":
+            raise InputError("dolly", dolly.code, f"a crane dolly with crane carrier {carrier.code} (TRAILER goes with TRUCK only)")
+        if boom is not None and BOOMS[boom].family != "crane":
+            raise InputError("boom", boom, f"lattice, telescoping or rigid:... with crane carrier {carrier.code} (trailer goes with TRUCK only)")
+    if (dolly is not None and dolly.code == "TRAILER") != (boom == "trailer"):
+        raise InputError("boom" if dolly is not None and dolly.code == "TRAILER" else "dolly", boom if boom else None,
+                         "the TRAILER tandem and the trailer body together (TRUCK + TRAILER + trailer)")
+    if boom is not None and dolly is None:
+        raise InputError("dolly", None, "a dolly under the boom (a boom on the carrier pin alone is a mechanism)")
+
+
+def _labels(role_group: str, groups: list[BuiltGroup], first_index: int) -> list[str]:
+    labels, tandem = [], 0
+    index = first_index
+    for g in groups:
+        n = len(g.axle_x)
+        if n >= 2:
+            tandem += 1
+            labels += [f"{role_group} tandem {tandem}"] * n
+        else:
+            labels.append(f"{role_group} axle {index}")
+        index += n
+    return labels
+
+
+def _mount_on_body(body: str, groups: list[BuiltGroup], cg: float) -> tuple[dict[str, float], list[tuple[str, str]]]:
+    """Body points ``{name: distance behind the CG}`` and connections of ``groups`` mounted on ``body``."""
+    points, conns = {}, []
+    for grp in groups:
+        for port, x in grp.mounts:
+            pt = f"{grp.component.name}_{port}"
+            points[pt] = x - cg
+            conns.append((f"{grp.component.name}.{port}", f"{body}.{pt}"))
+    return points, conns
+
+
+def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle, list[tuple[str, BuiltGroup]]]:
+    carrier = carrier_entry(config.carrier)
+    dolly = None if config.dolly in (None, "none") else dolly_entry(config.dolly)
+    boom_code, rigid = split_boom_code(config.boom)
+    _check_combination(carrier, dolly, boom_code)
+    truck = carrier.family == "truck"
+    names = ("truck", "trailer") if truck else ("carrier", "dolly")
+
+    c_body, c_groups = _part_data(carrier, config.carrier_params, "carrier")
+    c_axles = _axle_positions(c_body["axle_spacing"])
+    comps, conns = [], []
+    built: list[tuple[str, BuiltGroup]] = []
+    params: dict[str, float] = {}
+
+    def add_groups(prefix: str, groups: list[tuple[str, dict]], layout: PartEntry, axle_x: list[float], x0: float) -> list[BuiltGroup]:
+        out = []
+        for i, ((kind, gp), g) in enumerate(zip(groups, layout.groups)):
+            name = f"{prefix}_{i + 1}"
+            gp = dict(gp)
+            if name in a_p:
+                gp["A_p"] = a_p[name]
+            xs = [axle_x[a - 1] for a in g.axles]
+            bg = build_group(name, kind, xs, gp, x0)
+            out.append(bg)
+            built.append((name, bg))
+        return out
+
+    cg_c = float(c_body["cg"])
+    cgroups = add_groups("carrier", c_groups, carrier, c_axles, 0.0)
+    points, mounts = _mount_on_body("carrier", cgroups, cg_c)
+    conns += mounts
+    if boom_code is not None:
+        points["pin"] = float(c_body["pin"]) - cg_c
+    comps.append(build_rigid_body("carrier", float(c_body["mass"]), float(c_body["inertia"]), points, description=f"{carrier.code} {names[0]} body"))
+    comps += [g.component for g in cgroups]
+    mass_terms = [("carrier.M", 1.0)] + [(f"{g.component.name}.{n}", m) for g in cgroups for n, m in g.mass_terms]
+
+    modal, fixed_mass, boom_x0, boom_points, connection_outputs = None, 0.0, 0.0, {}, []
+    cg_x = {"carrier": cg_c}
+    d_groups: list[BuiltGroup] = []
+    if dolly is not None:
+        d_body, d_groups_data = _part_data(dolly, config.dolly_params, "dolly")
+        d_axles = _axle_positions(d_body["axle_spacing"])
+        fixed = dolly.attachment == "fixed"
+        if boom_code is not None:
+            if boom_code == "trailer":
+                fe = trailer_fe(config.boom_params)
+            else:
+                fe = crane_boom_fe(boom_code, config.boom_params)
+            if fixed and (float(d_body["mass"]) > 0 or float(d_body["inertia"]) > 0):
+                fe = fe.with_lumped_mass(fe.dolly_node, float(d_body["mass"]), float(d_body["inertia"]) if len(d_axles) > 1 else 0.0)
+            modal = reduce(fe, config.boom_params, rigid or boom_code == "trailer")
+            boom_points = {"carrier": fe.carrier_node, "dolly": fe.dolly_node}
+            boom_x0 = float(c_body["pin"]) - fe.nodes_m[fe.carrier_node]
+            x_node = boom_x0 + fe.nodes_m[fe.dolly_node]
+            comps.append(build_boom("boom", modal, boom_points))
+            comps.append(build_pin("carrier_pin"))
+            conns += [("carrier_pin.a", "carrier.pin"), ("carrier_pin.b", "boom.carrier")]
+            connection_outputs.append("carrier_pin.force")
+            fixed_mass = fe.total_mass_kg
+        else:
+            x_node = float(c_body["pin"]) + float(config.boom_params.get("dolly_position", NO_BOOM_DOLLY_POSITION_M))
+        x_first = x_node - float(d_body["pin"])
+        dgroups = add_groups("dolly", d_groups_data, dolly, d_axles, x_first)
+        d_groups = dgroups
+        if fixed and boom_code is not None:
+            for grp in dgroups:
+                for port, _x in grp.mounts:
+                    conns.append((f"{grp.component.name}.{port}", "boom.dolly"))
+                    connection_outputs.append(f"{grp.component.name}.{port}.force")
+        elif fixed:
+            if not float(d_body["mass"]) > 0:
+                raise InputError("dolly.mass", d_body["mass"], f"a mass > 0 kg for {dolly.code} standing alone (no boom)")
+            comps.append(build_rigid_body("dolly", float(d_body["mass"]), None, {"node": 0.0}, description=f"{dolly.code} alone (heave only)"))
+            cg_x["dolly"] = x_node
+            for grp in dgroups:
+                for port, _x in grp.mounts:
+                    conns.append((f"{grp.component.name}.{port}", "dolly.node"))
+            mass_terms.append(("dolly.M", 1.0))
+        else:
+            cg_d = float(d_body["cg"])
+            dpoints, mounts = _mount_on_body("dolly", dgroups, cg_d)
+            cg_x["dolly"] = x_first + cg_d
+            conns += mounts
+            if boom_code is not None:
+                dpoints["pin"] = float(d_body["pin"]) - cg_d
+            comps.append(build_rigid_body("dolly", float(d_body["mass"]), float(d_body["inertia"]), dpoints, description=f"{dolly.code} dolly body"))
+            mass_terms.append(("dolly.M", 1.0))
+            if boom_code is not None:
+                comps.append(build_pin("dolly_pin"))
+                conns += [("dolly_pin.a", "dolly.pin"), ("dolly_pin.b", "boom.dolly")]
+                connection_outputs.append("dolly_pin.force")
+        comps += [g.component for g in dgroups]
+        mass_terms += [(f"{g.component.name}.{n}", m) for g in dgroups for n, m in g.mass_terms]
+
+    label = config.name or "vehicle"
+    system = assemble("veh_" + "".join(ch if ch.isalnum() else "_" for ch in label), comps, conns)
+
+    axles = []
+    c_labels = _labels(names[0], cgroups, 1)
+    d_labels = _labels(names[1], d_groups, len(c_labels) + 1)
+    tire_names = system.tire_names
+    groups_of_tires = [names[0]] * len(c_labels) + [names[1]] * len(d_labels)
+    for i, (tname, x) in enumerate(zip(tire_names, system.tire_x)):
+        axles.append(Axle(i + 1, tname, groups_of_tires[i], (c_labels + d_labels)[i], float(x)))
+    shared = {q.name for q in SHARED}
+    params.update({n: float(q.default) for n, q in zip(system.parameter_names, system.parameters) if not q.derived and n not in shared})
+    vehicle = Vehicle(
+        name=config.name,
+        carrier=carrier.code,
+        dolly=dolly.code if dolly else "none",
+        boom=config.boom if config.boom else "none",
+        system=system,
+        axles=tuple(axles),
+        connection_outputs=tuple(connection_outputs),
+        parameters=params,
+        mass_terms=tuple(mass_terms),
+        fixed_mass_kg=fixed_mass,
+        modal=modal,
+        boom_x0_m=boom_x0,
+        boom_points=boom_points,
+        body_cg_x=cg_x,
+        config=config,
+    )
+    return vehicle, built
+
+
+def _sized_piston_areas(vehicle: Vehicle, built: list[tuple[str, BuiltGroup]]) -> dict[str, float]:
+    """A_p (m^2) of every hydro-pneumatic group with a sizing ``pressure``: static ram force / pressure.
+
+    With the leveling gas charge the static ram forces do not depend on A_p
+    (the rams sit at their design stroke), so one equilibrium of the model
+    with the default areas gives them.
+    """
+    todo = [(n, g) for n, g in built if g.sizing_pressure is not None]
+    if not todo:
+        return {}
+    eq = solve_equilibrium(vehicle.system, vehicle.parameter_vector())
+    y = np.asarray(vehicle.system.output_function()(eq.x, np.zeros(vehicle.system.nu), eq.p)).ravel()
+    out = {}
+    for name, g in todo:
+        n = len(g.axle_x)
+        f = np.mean([y[vehicle.system.output_index(f"{name}.ram_{i + 1}_force")] for i in range(n)])
+        if not f > 0:
+            raise InputError(f"{name}.pressure", g.sizing_pressure, "a group that carries load (its static ram force is <= 0)")
+        out[name] = float(f / g.sizing_pressure)
+    return out
+
+
+def build_vehicle(config: VehicleConfig) -> Vehicle:
+    """Assemble the vehicle of ``config`` (one path for every configuration)."""
+    vehicle, built = _assemble(config, {})
+    a_p = _sized_piston_areas(vehicle, built)
+    if a_p:
+        vehicle, _ = _assemble(config, a_p)
+    return vehicle

@@ -1,0 +1,292 @@
+"""The model catalogue (report Table 1.1, SPEC.md): every carrier, dolly and boom code.
+
+Each carrier and dolly entry states its suspension groups (which sub-model
+carries which of its axles), its rigid-body data and the default parameters
+of every group, with the source of each value. Entries without a parameter
+table in the report get representative defaults built from the nearest
+report table (stated in ``source``); every default is visible here and in
+docs/vehicles.md, and every one can be overridden from a configuration.
+
+Body data (SI): ``mass`` (kg), ``inertia`` (pitch, kg m^2), ``axle_spacing``
+(m, between consecutive axles, front to rear), ``cg`` (m, first axle to the
+CG), ``pin`` (m, first axle to the boom pin, dolly pin or hitch). For 1- and
+2-axle dollies, fixed rigidly to the boom, ``mass`` and ``inertia`` lump into
+the boom's dolly node and ``pin`` is the first axle to that node.
+
+Group parameters use the names of the suspension sub-models
+(``crane_model.suspensions``); hydro-pneumatic and air-ride values are per
+side (the sub-models are carried for both sides), every other value per axle
+(both sides), as in Appendix F.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from ..core.errors import InputError
+
+#: Suspension group kinds and the sub-model each builds.
+GROUP_KINDS = ("leaf", "walking-beam", "spring-mounted-walking-beam", "hydro-pneumatic", "air-ride")
+#: Axles per group kind (hydro-pneumatic: as many as the layout gives).
+GROUP_AXLES = {"leaf": 1, "walking-beam": 2, "spring-mounted-walking-beam": 2, "air-ride": 1}
+#: Tandem kinds a TRUCK rear or a TRAILER may use (``tandem`` key).
+TANDEM_KINDS = ("walking-beam", "spring-mounted-walking-beam")
+
+
+@dataclass(frozen=True)
+class Group:
+    """One suspension group: its sub-model ``kind`` and the part's axles it carries (1-based)."""
+
+    kind: str
+    axles: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class PartEntry:
+    """A carrier or dolly of the catalogue.
+
+    Attributes:
+        code: catalogue code (``"4-AC-WB"``).
+        role: ``"carrier"`` or ``"dolly"``.
+        family: ``"crane"`` or ``"truck"`` (truck parts combine only with truck parts).
+        description: one line.
+        groups: suspension groups, front to rear.
+        body: default body data (module docstring), SI.
+        group_params: default parameters of each group (same order as ``groups``).
+        attachment: dollies only: ``"pin"`` (3-axle, pivots on a pin) or
+            ``"fixed"`` (1-/2-axle dollies and the trailer tandem, rigidly on the boom).
+        source: where the defaults come from.
+    """
+
+    code: str
+    role: str
+    family: str
+    description: str
+    groups: tuple[Group, ...]
+    body: dict
+    group_params: tuple[dict, ...]
+    attachment: str = "pin"
+    source: str = ""
+    tandem_default: str | None = None
+
+    @property
+    def n_axles(self) -> int:
+        return sum(len(g.axles) for g in self.groups)
+
+
+# --------------------------------------------------------------- parameter sets
+#: Walking beams, report E.3 / Tables F.1-F.2: steering and drive tandems (both sides).
+WB_STEER = {"M_b": 1380.0, "I_b": 742.0}
+WB_DRIVE = {"M_b": 2222.0, "I_b": 1266.0}
+#: Carrier tire per axle (two wide-based singles), Table F.1 K_TIREC / B_TIREC.
+CARRIER_TIRE = {"k_t": 2.45e6, "b_t": 2.10e3}
+#: Dolly / trailer tire per axle (two dual pairs), Table F.1 K_TIRED / B_TIRED.
+DOLLY_TIRE = {"k_t": 3.28e6, "b_t": 4.20e3}
+#: Dolly leaf spring per axle, Table F.1 SAK / SAB / M_us3,4,5.
+DOLLY_LEAF = {"m_a": 635.0, "k_s": 5.2e5, "b_s": 8.76e3, **DOLLY_TIRE}
+#: Spring mount of the walking beam, Table F.4 K_BD, B_BD (erratum 9: N s/m).
+WB_MOUNT = {"k_m": 4.0e6, "b_m": 8.0e4}
+#: Hydro-pneumatic carrier group, per side, Table F.2 (second table). Line 1.22 m x 0.0127 m;
+#: R_f recomputed by Hagen-Poiseuille (erratum 11, docs/suspensions_gas.md).
+HG_CARRIER = {"k_t": 1.225e6, "b_t": 1.05e3, "m_a": 317.5, "L": 1.22, "D": 0.0127, "V_s": 1.23e-3, "A_p": 6.55e-3}
+#: Air-ride dolly axle, per side, Table F.2 (second table) / F.3.
+AR_DOLLY = {"k_t": 1.64e6, "b_t": 2.10e3, "m_a": 317.5, "la": 0.51, "ls": 0.9, "b_ab": 2470.0, "A": 0.05, "V_s": 2.08e-2}
+
+#: Body data of the report's tables.
+F1_CARRIER = {"mass": 4.35e4, "inertia": 2.99e5, "axle_spacing": [1.52, 5.181, 1.524], "cg": 4.35, "pin": 7.16}
+F2_CARRIER = {"mass": 3.88e4, "inertia": 4.46e5, "axle_spacing": [1.5, 4.65, 1.5], "cg": 3.74, "pin": 3.28}
+F3_CARRIER = {"mass": 4.13e4, "inertia": 8.28e5, "axle_spacing": [1.7, 3.2, 1.65, 2.8, 1.65], "cg": 5.39, "pin": 6.35}
+F2_DOLLY = {"mass": 2.40e3, "inertia": 9.74e3, "axle_spacing": [1.52, 3.99], "cg": 2.65, "pin": 1.9}
+F3_DOLLY = {"mass": 4.20e3, "inertia": 6.23e3, "axle_spacing": [1.52, 3.99], "cg": 2.0, "pin": 1.98}
+
+
+def _g(kind: str, *axles: int) -> Group:
+    return Group(kind, tuple(axles))
+
+
+CARRIERS: dict[str, PartEntry] = {
+    e.code: e
+    for e in (
+        PartEntry(
+            "4-AC-WB", "carrier", "crane", "4 axles, two walking-beam tandems",
+            (_g("walking-beam", 1, 2), _g("walking-beam", 3, 4)),
+            F1_CARRIER,
+            ({**WB_STEER, "I_b": 724.0, **CARRIER_TIRE}, {**WB_DRIVE, "I_b": 1256.0, **CARRIER_TIRE}),
+            source="report Table F.1 (American 8470 carrier); beam spans = axle spacings",
+        ),
+        PartEntry(
+            "5-AC-WB-IF", "carrier", "crane", "5 axles, leaf-spring front axle and two walking-beam tandems",
+            (_g("leaf", 1), _g("walking-beam", 2, 3), _g("walking-beam", 4, 5)),
+            {"mass": 4.80e4, "inertia": 4.2e5, "axle_spacing": [2.5, 1.52, 4.2, 1.52], "cg": 5.0, "pin": 7.5},
+            ({"m_a": 635.0, "k_s": 5.2e5, "b_s": 6.34e3, **CARRIER_TIRE}, {**WB_STEER, **CARRIER_TIRE}, {**WB_DRIVE, **CARRIER_TIRE}),
+            source=(
+                "representative default (no report table): Table F.1 carrier scaled to 5 axles (mass +10 %, "
+                "radius of gyration 3 m); leaf axle from E.1/E.2, beams from E.3, tires Table F.1"
+            ),
+        ),
+        PartEntry(
+            "6-AC-WB", "carrier", "crane", "6 axles, three walking-beam tandems",
+            (_g("walking-beam", 1, 2), _g("walking-beam", 3, 4), _g("walking-beam", 5, 6)),
+            F3_CARRIER,
+            ({**WB_STEER, **CARRIER_TIRE}, {**WB_DRIVE, **CARRIER_TIRE}, {**WB_DRIVE, **CARRIER_TIRE}),
+            source="representative default (no report table): Table F.3 carrier body and geometry on E.3 walking beams, tires Table F.1",
+        ),
+        PartEntry(
+            "4-AC-HG", "carrier", "crane", "4 axles, hydro-pneumatic: two ram pairs, one accumulator per pair and side",
+            (_g("hydro-pneumatic", 1, 2), _g("hydro-pneumatic", 3, 4)),
+            F2_CARRIER,
+            (dict(HG_CARRIER), dict(HG_CARRIER)),
+            source="report Table F.2 second table (TM9120 on hydro-pneumatic carrier), per side",
+        ),
+        PartEntry(
+            "6-AC-HG", "carrier", "crane", "6 axles, hydro-pneumatic: three ram pairs, one accumulator per pair and side",
+            (_g("hydro-pneumatic", 1, 2), _g("hydro-pneumatic", 3, 4), _g("hydro-pneumatic", 5, 6)),
+            F3_CARRIER,
+            (dict(HG_CARRIER), {**HG_CARRIER, "m_a": 555.5}, dict(HG_CARRIER)),
+            source="report Table F.3 (GMK6250), per side; D3 = 0.0127 m (erratum 8)",
+        ),
+        PartEntry(
+            "4-AC-WBM", "carrier", "crane", "4 axles, two spring-mounted walking-beam tandems",
+            (_g("spring-mounted-walking-beam", 1, 2), _g("spring-mounted-walking-beam", 3, 4)),
+            F1_CARRIER,
+            ({**WB_STEER, "I_b": 724.0, **CARRIER_TIRE, **WB_MOUNT}, {**WB_DRIVE, "I_b": 1256.0, **CARRIER_TIRE, **WB_MOUNT}),
+            source="representative default (no report table): Table F.1 carrier with the spring mount of Table F.4 (K_BD, B_BD)",
+        ),
+        PartEntry(
+            "TRUCK", "carrier", "truck", "3-axle tractor: leaf-spring front axle, walking-beam tandem rear (plain or spring mounted)",
+            (_g("leaf", 1), _g("spring-mounted-walking-beam", 2, 3)),
+            {"mass": 5.07e3, "inertia": 3.55e4, "axle_spacing": [5.981, 1.5], "cg": 0.661, "pin": 6.731},
+            (
+                {"m_a": 635.0, "k_s": 5.2e5, "b_s": 6.34e3, "k_t": 1.64e6, "b_t": 2.10e3},
+                {**WB_DRIVE, "k_t": 3.28e6, "b_t": 4.20e3, **WB_MOUNT},
+            ),
+            source="report Table F.4 (AK = 5.2e5 N/m, erratum 9); rear mount K_BD/B_BD of Table F.4",
+            tandem_default="spring-mounted-walking-beam",
+        ),
+    )
+}
+
+DOLLIES: dict[str, PartEntry] = {
+    e.code: e
+    for e in (
+        PartEntry(
+            "1-AD-IF", "dolly", "crane", "1 axle, leaf spring; fixed rigidly to the boom",
+            (_g("leaf", 1),),
+            {"mass": 1.20e3, "inertia": 0.0, "axle_spacing": [], "cg": 0.0, "pin": 0.0},
+            (dict(DOLLY_LEAF),),
+            attachment="fixed",
+            source="representative default (no report table): half the Table F.1 dolly mass, leaf axle of Table F.1, no rotary inertia (one point mass at the node)",
+        ),
+        PartEntry(
+            "2-AD-WB", "dolly", "crane", "2 axles, walking-beam tandem; fixed rigidly to the boom",
+            (_g("walking-beam", 1, 2),),
+            {"mass": 1.80e3, "inertia": 3.0e3, "axle_spacing": [1.52], "cg": 0.76, "pin": 0.76},
+            ({**WB_STEER, **DOLLY_TIRE},),
+            attachment="fixed",
+            source="representative default (no report table): 3/4 of the Table F.1 dolly mass, beam E.3 (steering), tires Table F.1 dolly; beam centre under the boom node",
+        ),
+        PartEntry(
+            "3-AD-WB-IR", "dolly", "crane", "3 axles, walking-beam pair and a leaf-spring rear axle; pivots on a pin",
+            (_g("walking-beam", 1, 2), _g("leaf", 3)),
+            F2_DOLLY,
+            ({**WB_STEER, **DOLLY_TIRE}, dict(DOLLY_LEAF)),
+            source="report Table F.1 dolly (its suspension line: axles 5-6 walking beam, 7 independent); beam masses E.3 (steering)",
+        ),
+        PartEntry(
+            "3-AD-AR", "dolly", "crane", "3 axles, air ride (trailing arm, air bag, damper); pivots on a pin",
+            (_g("air-ride", 1), _g("air-ride", 2), _g("air-ride", 3)),
+            F2_DOLLY,
+            tuple(dict(AR_DOLLY) for _ in range(3)),
+            source="report Table F.2 second table, per side",
+        ),
+        PartEntry(
+            "3-AD-HG", "dolly", "crane", "3 axles, hydro-pneumatic: a ram pair on one accumulator and a single rear ram; pivots on a pin",
+            (_g("hydro-pneumatic", 1, 2), _g("hydro-pneumatic", 3)),
+            F2_DOLLY,
+            (
+                {**HG_CARRIER, "k_t": 1.64e6, "b_t": 2.10e3, "pressure": 1.0342e7},
+                {**HG_CARRIER, "k_t": 1.64e6, "b_t": 2.10e3, "pressure": 1.0342e7},
+            ),
+            source=(
+                "representative default (no report table): Table F.2 dolly body, hydro-pneumatic values of Table F.2 per side "
+                "on dolly duals (E.1); rams sized for 10342 kPa (E.4) from the static load; a pair plus a single ram keeps the dolly "
+                "statically determinate (three rams on one accumulator would leave its pitch unsupported)"
+            ),
+        ),
+        PartEntry(
+            "3-AD-LS-I", "dolly", "crane", "3 axles, three independent leaf springs; pivots on a pin",
+            (_g("leaf", 1), _g("leaf", 2), _g("leaf", 3)),
+            F2_DOLLY,
+            tuple(dict(DOLLY_LEAF) for _ in range(3)),
+            source="report Tables F.1 / F.2 (first table) dolly",
+        ),
+        PartEntry(
+            "TRAILER", "dolly", "truck", "massless 2-axle walking-beam tandem (plain or spring mounted) under the semi-trailer",
+            (_g("spring-mounted-walking-beam", 1, 2),),
+            {"mass": 0.0, "inertia": 0.0, "axle_spacing": [1.5], "cg": 0.75, "pin": 0.75},
+            ({**WB_DRIVE, **DOLLY_TIRE, **WB_MOUNT},),
+            attachment="fixed",
+            source="report Table F.4 (trailer tandem; report 7.5: a massless two-axle dolly)",
+            tandem_default="spring-mounted-walking-beam",
+        ),
+    )
+}
+
+
+@dataclass(frozen=True)
+class BoomEntry:
+    """A boom option: ``kind`` lattice / telescoping (flexible FE), trailer (rigid modes only)."""
+
+    code: str
+    family: str
+    description: str
+    defaults: dict = field(default_factory=dict)
+    source: str = ""
+
+
+BOOMS: dict[str, BoomEntry] = {
+    "lattice": BoomEntry(
+        "lattice", "crane", "lattice boom: tapered front and rear sections, optional constant middle (FE, modal)",
+        {"preset": "lattice-8470"}, "boom preset lattice-8470 (Table F.1)",
+    ),
+    "telescoping": BoomEntry(
+        "telescoping", "crane", "telescoping boom: nested sleeves pinned at their rollers (FE, modal)",
+        {"preset": "telescoping-tm9120"}, "boom preset telescoping-tm9120 (Table F.2)",
+    ),
+    "trailer": BoomEntry(
+        "trailer", "truck", "semi-trailer body: uniform beam, rigid modes only",
+        {"mass": 3.20e4, "length": 11.80, "suspension_position": 11.62},
+        "report Table F.4: M_trailer, L_t1 (hitch to suspension centre), L_t1 + L_t2 (hitch to rear end); mass spread uniformly",
+    ),
+}
+
+#: Boom codes besides the catalogue: "rigid:<lattice|telescoping>" and "none".
+RIGID_PREFIX = "rigid:"
+
+
+def carrier_entry(code: str) -> PartEntry:
+    if code not in CARRIERS:
+        raise InputError("carrier", code, f"one of {', '.join(CARRIERS)}")
+    return CARRIERS[code]
+
+
+def dolly_entry(code: str) -> PartEntry:
+    if code not in DOLLIES:
+        raise InputError("dolly", code, f"one of {', '.join(DOLLIES)} or none")
+    return DOLLIES[code]
+
+
+def boom_codes() -> list[str]:
+    """Every accepted boom code."""
+    return [*BOOMS, *(RIGID_PREFIX + c for c, e in BOOMS.items() if e.family == "crane"), "none"]
+
+
+def split_boom_code(code: str | None) -> tuple[str | None, bool]:
+    """``(catalogue boom code or None, rigid flag)`` of a boom code."""
+    if code is None or code == "none":
+        return None, False
+    rigid = code.startswith(RIGID_PREFIX)
+    base = code[len(RIGID_PREFIX):] if rigid else code
+    if base not in BOOMS or (rigid and BOOMS[base].family != "crane"):
+        raise InputError("boom", code, f"one of {', '.join(boom_codes())}")
+    return base, rigid

@@ -1,0 +1,392 @@
+"""Vehicle configurations: the dataclass, TOML files (read with units, write back), presets.
+
+File schema (``kind = "vehicle"``, ``schema_version = 1``; see docs/vehicles.md)::
+
+    kind = "vehicle"
+    schema_version = 1
+    name = "lattice-8470"
+    description = "..."
+    carrier = "4-AC-WB"            # catalogue codes
+    dolly = "3-AD-LS-I"            # or "none"
+    boom = "lattice"               # telescoping | trailer | rigid:lattice | rigid:telescoping | none
+    road = "average"               # or a [road] table (crane_model.roads.spec)
+    speed = "20 m/s"
+    duration = "60 s"
+    seed = 1
+    start_time = "1 s"
+
+    [carrier_params]               # body: mass, inertia, axle_spacing, cg, pin; tandem (TRUCK)
+    mass = "43500 kg"
+    axle_spacing = ["1.52 m", "5.181 m", "1.524 m"]
+    [carrier_params.suspension]    # parameters for every group of the carrier
+    k_t = "2.45e6 N/m"
+    [carrier_params.groups.2]      # parameters for group 2 only
+    M_b = "2222 kg"
+
+    [dolly_params]                 # as [carrier_params]
+    [boom_params]                  # preset, dolly_position, load_block, cutoff, zeta, rigid, ...
+
+Every value may be a number (SI) or a string with a unit (``"18000 lbf"``,
+``"60 in"``), converted to SI here. Loading collects every problem with its
+field path and raises one :class:`ConfigError`.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..core.errors import InputError
+from .booms import BOOM_KEYS
+from .catalogue import CARRIERS, DOLLIES, TANDEM_KINDS, split_boom_code
+from .groups import parameter_units
+from .units import to_si
+
+PRESET_DIR = Path(__file__).resolve().parents[1] / "data" / "vehicles"
+SCHEMA_VERSION = 1
+
+BODY_UNITS = {"mass": "kg", "inertia": "kg*m^2", "cg": "m", "pin": "m"}
+RUN_UNITS = {"speed": "m/s", "duration": "s", "start_time": "s"}
+TOP_KEYS = {
+    "kind", "schema_version", "name", "description", "carrier", "dolly", "boom", "road", "seed", *RUN_UNITS,
+    "carrier_params", "dolly_params", "boom_params",
+}
+PART_TABLE_KEYS = {*BODY_UNITS, "axle_spacing", "suspension", "groups", "tandem"}
+
+
+class ConfigError(InputError):
+    """A configuration with one or more problems; ``problems`` holds ``(field, value, allowed)``."""
+
+    def __init__(self, source: str, problems: list[tuple[str, object, str]]):
+        self.problems = list(problems)
+        self.source = source
+        self.field, self.value, self.allowed = self.problems[0]
+        text = "; ".join(f"{f} = {v!r} is invalid: allowed {a}" for f, v, a in self.problems)
+        n = len(self.problems)
+        Exception.__init__(self, f"{source}: {n} problem{'s' if n > 1 else ''}: {text}")
+
+
+@dataclass(frozen=True)
+class VehicleConfig:
+    """A vehicle configuration (SI values).
+
+    Attributes:
+        name, description: label and one line.
+        carrier, dolly, boom: model codes (``dolly``/``boom`` None for none).
+        carrier_params, dolly_params: body keys (``mass`` kg, ``inertia`` kg m^2,
+            ``axle_spacing`` list of m, ``cg`` m, ``pin`` m), ``tandem`` (TRUCK,
+            TRAILER), ``suspension`` {sub-model parameter: value} for every group,
+            ``groups`` {group number (str): {parameter: value}}.
+        boom_params: ``preset``, ``dolly_position`` (m), ``load_block`` (kg),
+            ``cutoff`` (Hz), ``zeta``, ``rigid``, ``elements``, ``stiffness_target``
+            (Hz); trailer: ``mass``, ``length``, ``suspension_position``.
+        road, speed_m_s, duration_s, seed, start_time_s: the run.
+    """
+
+    name: str
+    carrier: str
+    dolly: str | None
+    boom: str | None
+    carrier_params: dict = field(default_factory=dict)
+    dolly_params: dict = field(default_factory=dict)
+    boom_params: dict = field(default_factory=dict)
+    road: str | dict = "average"
+    speed_m_s: float = 20.0
+    duration_s: float = 60.0
+    seed: int = 1
+    start_time_s: float = 1.0
+    description: str = ""
+
+
+class _Problems:
+    def __init__(self) -> None:
+        self.items: list[tuple[str, object, str]] = []
+
+    def add(self, path: str, value: object, allowed: str) -> None:
+        self.items.append((path, value, allowed))
+
+    def quantity(self, value: object, unit: str, path: str) -> float | None:
+        try:
+            return to_si(value, unit)
+        except ValueError as exc:
+            self.add(path, value, str(exc))
+            return None
+
+
+def _part(doc: Any, code: str | None, catalogue: dict, role: str, pr: _Problems) -> dict:
+    if doc is None:
+        return {}
+    if not isinstance(doc, dict):
+        pr.add(role, doc, "a table")
+        return {}
+    out: dict[str, Any] = {}
+    for key in sorted(set(doc) - PART_TABLE_KEYS):
+        pr.add(f"{role}.{key}", doc[key], f"one of {sorted(PART_TABLE_KEYS)}")
+    for key, unit in BODY_UNITS.items():
+        if key in doc:
+            v = pr.quantity(doc[key], unit, f"{role}.{key}")
+            if v is not None:
+                out[key] = v
+    if "axle_spacing" in doc:
+        sp = doc["axle_spacing"]
+        if not isinstance(sp, list):
+            pr.add(f"{role}.axle_spacing", sp, "a list of distances (m)")
+        else:
+            vals = [pr.quantity(s, "m", f"{role}.axle_spacing[{i}]") for i, s in enumerate(sp)]
+            if all(v is not None for v in vals):
+                out["axle_spacing"] = vals
+    entry = catalogue.get(code) if code else None
+    tandem = doc.get("tandem")
+    if tandem is not None:
+        if entry is not None and entry.tandem_default is None:
+            pr.add(f"{role}.tandem", tandem, f"no tandem option for {code} (only TRUCK and TRAILER)")
+        elif tandem not in TANDEM_KINDS:
+            pr.add(f"{role}.tandem", tandem, f"one of {TANDEM_KINDS}")
+        else:
+            out["tandem"] = tandem
+    if entry is None:
+        return out
+    kinds = []
+    for g in entry.groups:
+        kinds.append(out["tandem"] if ("tandem" in out and g.kind in TANDEM_KINDS) else g.kind)
+
+    def params(table: Any, path: str, allowed_kinds: list[str]) -> dict:
+        if not isinstance(table, dict):
+            pr.add(path, table, "a table of suspension parameters")
+            return {}
+        units: dict[str, str | None] = {}
+        for k in allowed_kinds:
+            units.update(parameter_units(k))
+        res = {}
+        for key, value in table.items():
+            if key not in units:
+                pr.add(f"{path}.{key}", value, f"a parameter of {'/'.join(sorted(set(allowed_kinds)))}: {sorted(units)}")
+            elif units[key] is None:
+                if value not in ("level", "fixed"):
+                    pr.add(f"{path}.{key}", value, "'level' or 'fixed'")
+                else:
+                    res[key] = value
+            else:
+                v = pr.quantity(value, units[key], f"{path}.{key}")
+                if v is not None:
+                    res[key] = v
+        return res
+
+    if "suspension" in doc:
+        common = params(doc["suspension"], f"{role}.suspension", kinds)
+        # a common key must fit every group it is applied to
+        for key in list(common):
+            if not all(key in parameter_units(k) for k in kinds):
+                pr.add(f"{role}.suspension.{key}", common.pop(key), "a parameter every group has (set it per group in [groups.N])")
+        out["suspension"] = common
+    if "groups" in doc:
+        groups = doc["groups"]
+        if not isinstance(groups, dict):
+            pr.add(f"{role}.groups", groups, "a table of group numbers")
+        else:
+            res = {}
+            for key, table in groups.items():
+                if not (str(key).isdigit() and 1 <= int(key) <= len(kinds)):
+                    pr.add(f"{role}.groups.{key}", table, f"a group number 1..{len(kinds)}")
+                    continue
+                res[str(int(key))] = params(table, f"{role}.groups.{key}", [kinds[int(key) - 1]])
+            out["groups"] = res
+    return out
+
+
+def _boom(doc: Any, pr: _Problems) -> dict:
+    if doc is None:
+        return {}
+    if not isinstance(doc, dict):
+        pr.add("boom_params", doc, "a table")
+        return {}
+    out: dict[str, Any] = {}
+    for key, value in doc.items():
+        if key not in BOOM_KEYS:
+            pr.add(f"boom_params.{key}", value, f"one of {sorted(BOOM_KEYS)}")
+        elif key == "preset":
+            if not isinstance(value, str):
+                pr.add("boom_params.preset", value, "a boom preset name or a boom TOML path")
+            else:
+                out[key] = value
+        elif key == "rigid":
+            if not isinstance(value, bool):
+                pr.add("boom_params.rigid", value, "true or false")
+            else:
+                out[key] = value
+        elif key == "elements":
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                pr.add("boom_params.elements", value, "an integer >= 1")
+            else:
+                out[key] = value
+        elif key == "zeta":
+            v = pr.quantity(value, "1", "boom_params.zeta")
+            if v is not None:
+                if not 0 <= v < 1:
+                    pr.add("boom_params.zeta", value, "a damping ratio in [0, 1)")
+                else:
+                    out[key] = v
+        else:
+            v = pr.quantity(value, BOOM_KEYS[key], f"boom_params.{key}")
+            if v is not None:
+                out[key] = v
+    return out
+
+
+def config_from_dict(doc: dict, source: str = "configuration", base_dir: Path | None = None) -> VehicleConfig:
+    """Check and convert a parsed configuration (module docstring); one :class:`ConfigError` for all problems."""
+    pr = _Problems()
+    if doc.get("kind") != "vehicle":
+        pr.add("kind", doc.get("kind"), "'vehicle'")
+    if doc.get("schema_version") != SCHEMA_VERSION:
+        pr.add("schema_version", doc.get("schema_version"), str(SCHEMA_VERSION))
+    for key in sorted(set(doc) - TOP_KEYS):
+        pr.add(key, doc[key], f"one of {sorted(TOP_KEYS)}")
+    carrier = doc.get("carrier")
+    if carrier not in CARRIERS:
+        pr.add("carrier", carrier, f"one of {', '.join(CARRIERS)}")
+        carrier = None
+    dolly = doc.get("dolly", "none")
+    dolly = None if dolly in (None, "none") else dolly
+    if dolly is not None and dolly not in DOLLIES:
+        pr.add("dolly", dolly, f"one of {', '.join(DOLLIES)} or none")
+        dolly = None
+    boom = doc.get("boom", "none")
+    boom = None if boom in (None, "none") else boom
+    try:
+        split_boom_code(boom)
+    except InputError as exc:
+        pr.add(exc.field, exc.value, exc.allowed)
+    carrier_t, dolly_t, boom_t = doc.get("carrier_params"), doc.get("dolly_params"), doc.get("boom_params")
+    carrier_params = _part(carrier_t, carrier, CARRIERS, "carrier_params", pr)
+    dolly_params = _part(dolly_t, dolly, DOLLIES, "dolly_params", pr)
+    boom_params = _boom(boom_t, pr)
+    road = doc.get("road", "average")
+    if isinstance(road, dict) and base_dir is not None and "file" in road:
+        p = Path(str(road["file"]))
+        road = {**road, "file": str(p if p.is_absolute() else base_dir / p)}
+    elif not isinstance(road, (str, dict)):
+        pr.add("road", road, "a road string (good, average, poor, ...) or a [road] table")
+    run: dict[str, float] = {}
+    defaults = {"speed": 20.0, "duration": 60.0, "start_time": 1.0}
+    for key, unit in RUN_UNITS.items():
+        v = pr.quantity(doc.get(key, defaults[key]), unit, key)
+        if v is not None:
+            if (key != "start_time" and not v > 0) or v < 0:
+                pr.add(key, doc.get(key), f"a number {'>' if key != 'start_time' else '>='} 0 {unit}")
+            run[key] = v
+    seed = doc.get("seed", 1)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        pr.add("seed", seed, "an integer >= 0")
+    name = doc.get("name", Path(source).stem)
+    if not isinstance(name, str) or not name:
+        pr.add("name", name, "a non-empty string")
+    if pr.items:
+        raise ConfigError(source, pr.items)
+    return VehicleConfig(
+        name=name, carrier=carrier, dolly=dolly, boom=boom,
+        carrier_params=carrier_params, dolly_params=dolly_params, boom_params=boom_params,
+        road=road, speed_m_s=run["speed"], duration_s=run["duration"], seed=seed,
+        start_time_s=run["start_time"], description=str(doc.get("description", "")),
+    )
+
+
+def resolve_config_path(name_or_path: str | Path) -> Path:
+    """Path of a preset name or an existing TOML file; :class:`InputError` otherwise."""
+    text = str(name_or_path)
+    names = sorted(p.stem for p in PRESET_DIR.glob("*.toml"))
+    if text in names:
+        return PRESET_DIR / f"{text}.toml"
+    path = Path(text)
+    if path.is_file():
+        return path
+    raise InputError("config", text, f"a preset name ({', '.join(names)}) or an existing .toml file")
+
+
+def load_config(preset_name_or_toml_path: str | Path) -> VehicleConfig:
+    """Read a preset (by name) or a vehicle TOML file into a :class:`VehicleConfig` (SI)."""
+    path = resolve_config_path(preset_name_or_toml_path)
+    try:
+        with path.open("rb") as fh:
+            doc = tomllib.load(fh)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(str(path), [("(file)", path.name, f"valid TOML ({exc})")]) from None
+    except OSError as exc:
+        raise InputError("config", str(path), f"a readable file ({exc.strerror})") from None
+    return config_from_dict(doc, source=str(path), base_dir=path.parent)
+
+
+# ------------------------------------------------------------------- writing
+def _value(v: object) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            raise InputError("value", v, "a finite number")
+        return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_value(x) for x in v) + "]"
+    raise InputError("value", v, "a number, string, boolean or list")
+
+
+def _table(lines: list[str], path: str, table: dict) -> None:
+    scalars = {k: v for k, v in table.items() if not isinstance(v, dict)}
+    subs = {k: v for k, v in table.items() if isinstance(v, dict)}
+    if scalars or not subs:
+        lines.append(f"[{path}]")
+        lines += [f"{k} = {_value(v)}" for k, v in scalars.items()]
+        lines.append("")
+    for k, v in subs.items():
+        _table(lines, f"{path}.{k}", v)
+
+
+def config_to_toml(config: VehicleConfig) -> str:
+    """TOML text of ``config`` (SI numbers), readable by :func:`load_config`."""
+    lines = [
+        f"# Vehicle configuration {config.name}: edit and run with `crane-sim simulate FILE`.",
+        "# Numbers are SI (kg, m, N, Pa, s); a value may also be a string with a unit: \"18000 lb\", \"60 in\".",
+        'kind = "vehicle"',
+        f"schema_version = {SCHEMA_VERSION}",
+        f"name = {_value(config.name)}",
+        f"description = {_value(config.description)}",
+        f"carrier = {_value(config.carrier)}",
+        f"dolly = {_value(config.dolly or 'none')}",
+        f"boom = {_value(config.boom or 'none')}",
+    ]
+    if isinstance(config.road, str):
+        lines.append(f"road = {_value(config.road)}")
+    lines += [
+        f"speed = {_value(float(config.speed_m_s))}",
+        f"duration = {_value(float(config.duration_s))}",
+        f"seed = {int(config.seed)}",
+        f"start_time = {_value(float(config.start_time_s))}",
+        "",
+    ]
+    if isinstance(config.road, dict):
+        _table(lines, "road", config.road)
+    for name, table in (("carrier_params", config.carrier_params), ("dolly_params", config.dolly_params), ("boom_params", config.boom_params)):
+        if table:
+            _table(lines, name, table)
+    return "\n".join(lines) + "\n"
+
+
+def config_text(config: VehicleConfig) -> str:
+    """The configuration as TOML text (same as :func:`config_to_toml`), e.g. to store beside run results."""
+    return config_to_toml(config)
+
+
+def write_config(config: VehicleConfig, path: str | Path) -> Path:
+    """Write ``config`` as an editable TOML file at ``path`` (atomically); returns the path."""
+    path = Path(path)
+    text = config_to_toml(config)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+    return path

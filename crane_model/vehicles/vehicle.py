@@ -1,0 +1,105 @@
+"""The assembled vehicle: system plus the axle table and connection outputs."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..assembly import System
+from ..boom import ModalBoom
+from ..core.constants import GRAVITY
+
+
+@dataclass(frozen=True)
+class Axle:
+    """One axle of a vehicle.
+
+    Attributes:
+        index: 1-based, front to rear.
+        name: output name of its tire force in the system (``system.tire_names``).
+        group: ``"carrier"``, ``"dolly"``, ``"truck"`` or ``"trailer"``.
+        suspension: suspension group label, e.g. ``"carrier tandem 1"``, ``"dolly axle 7"``.
+        x_m: distance behind the front axle (m).
+    """
+
+    index: int
+    name: str
+    group: str
+    suspension: str
+    x_m: float
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A configured vehicle.
+
+    Attributes:
+        name, carrier, dolly, boom: configuration name and model codes
+            (``dolly``/``boom`` ``"none"`` when absent).
+        system: the assembled system.
+        axles: one per tire output, same order as ``system.tire_outputs``.
+        connection_outputs: output names of the boom connection forces (pins, or
+            the suspension force on the boom node of a fixed dolly), N, up on the boom.
+        parameters: runtime parameter values {full name: SI value} set by the configuration.
+        mass_terms: ``(parameter name, multiplier)``; sum of value x multiplier = runtime masses (kg).
+        fixed_mass_kg: mass in the boom's finite-element model (boom, load block, lumped dolly), kg.
+        modal: the boom's modal model (None without a boom).
+        boom_x0_m: x of boom coordinate 0 behind the front axle (m).
+        boom_points: ``{point: node}`` of the boom component.
+        body_cg_x: ``{rigid-body component: x of its CG behind the front axle (m)}``;
+            a body point's x is ``body_cg_x[body] + point.x_m``.
+        config: the configuration it was built from.
+    """
+
+    name: str
+    carrier: str
+    dolly: str
+    boom: str
+    system: System
+    axles: tuple[Axle, ...]
+    connection_outputs: tuple[str, ...]
+    parameters: dict[str, float]
+    mass_terms: tuple[tuple[str, float], ...] = ()
+    fixed_mass_kg: float = 0.0
+    modal: ModalBoom | None = field(default=None, repr=False)
+    boom_x0_m: float = 0.0
+    boom_points: dict[str, int] = field(default_factory=dict)
+    body_cg_x: dict[str, float] = field(default_factory=dict)
+    config: object = field(default=None, repr=False)
+
+    def parameter_vector(self) -> np.ndarray:
+        """Runtime parameter vector with the configuration's values (SI)."""
+        return self.system.parameter_vector(self.parameters)
+
+    def total_weight_N(self, p: np.ndarray | None = None) -> float:
+        """Weight of every mass of the vehicle (N) for parameters ``p`` (configuration's if None)."""
+        p = self.parameter_vector() if p is None else np.asarray(p, dtype=float)
+        g = float(p[self.system.parameter_index(GRAVITY.name)])
+        runtime = sum(m * float(p[self.system.parameter_index(n)]) for n, m in self.mass_terms)
+        return g * (runtime + self.fixed_mass_kg)
+
+    @property
+    def tire_names(self) -> list[str]:
+        return [a.name for a in self.axles]
+
+    def boom_eta(self, x: np.ndarray) -> np.ndarray:
+        """Modal coordinates eta (m sqrt(kg)) of state vector(s) ``x`` ((nx,) or (nx, n); real or complex).
+
+        The boom's states are ``boom.y_k = eta_k / sqrt(m_s)`` with ``m_s`` its
+        total mass (crane_model.boom.component).
+        """
+        if self.modal is None:
+            raise ValueError(f"vehicle {self.name} has no boom")
+        idx = [self.system.state_index(f"boom.y_{k + 1}") for k in range(self.modal.n_modes)]
+        return np.sqrt(self.modal.boom.total_mass_kg) * np.asarray(x)[idx]
+
+    def boom_node_displacements(self, x: np.ndarray) -> np.ndarray:
+        """Vertical displacement (m) of every boom node for state vector(s) ``x``: shape (n_nodes,) or (n_nodes, n).
+
+        The nodes sit at ``boom_x0_m + modal.boom.nodes_m`` behind the front axle.
+        """
+        eta = self.boom_eta(x)
+        fe = self.modal.boom
+        rows = np.array([self.modal.node_rows(n) for n in range(fe.n_nodes)])
+        return rows @ eta

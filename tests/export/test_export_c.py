@@ -1,0 +1,194 @@
+"""The stand-alone C simulator export: builds with make + SUNDIALS, matches the Python path."""
+
+from __future__ import annotations
+
+import filecmp
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from export_helpers import SPEED, needs_sundials, python_path, seeded_road
+
+from codegen.export_c import (
+    ExportError,
+    export_c,
+    read_forces_csv,
+    run_make,
+    write_road_file,
+)
+from crane_model.core.errors import InputError
+from crane_model.studies.quarter_truck import SUSPENSIONS, build_quarter_truck
+
+
+def _run(exe: Path, *args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([str(exe), *args], check=False, capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def road_file(tmp_path_factory) -> tuple[Path, np.ndarray, np.ndarray]:
+    t, z = seeded_road()
+    path = tmp_path_factory.mktemp("road") / "road.csv"
+    write_road_file(path, t, z)
+    return path, t, z
+
+
+@needs_sundials
+@pytest.mark.parametrize("suspension", SUSPENSIONS)
+def test_c_matches_python_path(tmp_path, road_file, suspension):
+    path, t, z = road_file
+    system = build_quarter_truck(suspension)
+    r = export_c(system, None, tmp_path / "sim", speed=SPEED, build=True)
+    out = tmp_path / "forces.csv"
+    proc = _run(r.executable, str(path), "-o", str(out), "--rtol", "1e-10", "--atol", "1e-12", "--stats")
+    assert proc.returncode == 0, proc.stderr
+    header, data = read_forces_csv(out)
+    assert header == ["t", *system.tire_names]
+    ref = python_path(suspension, t, z)
+    np.testing.assert_allclose(data[:, 0], ref.t, rtol=0, atol=1e-12)
+    err = np.abs(data[:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
+    assert err.max() < 1e-6, f"{suspension}: max tire-force error {err.max():.3g} of static load"
+    # the driver restarts only at road-velocity jumps, never more often than there are samples per tire
+    restarts = int(proc.stderr.split("restarts=")[1].split()[0])
+    assert 0 < restarts <= system.nu * (len(t) - 1)
+
+
+@needs_sundials
+def test_c_unaligned_delays_exact_and_interval_mean(tmp_path, road_file):
+    """Rear delay of 50.5 samples: --inputs exact follows the piecewise-linear road under every
+    tire (= the Python path on a half-sample grid); --inputs interval-mean reproduces the Python
+    path's interval-mean inputs on the sample grid."""
+    path, t, z = road_file
+    speed = 1.52 / 0.0505
+    system = build_quarter_truck("leaf-spring")
+    r = export_c(system, None, tmp_path / "sim", speed=speed, build=True)
+    static = None
+    for mode, ref_dt, step in (("exact", 0.5e-3, 2), ("interval-mean", 1e-3, 1)):
+        out = tmp_path / f"{mode}.csv"
+        proc = _run(r.executable, str(path), "-o", str(out), "--rtol", "1e-10", "--atol", "1e-12", "--inputs", mode)
+        assert proc.returncode == 0, proc.stderr
+        ref = python_path("leaf-spring", t, z, speed=speed, dt=ref_dt)
+        static = ref.equilibrium.tire_forces[:, None]
+        F = read_forces_csv(out)[1][:, 1:].T
+        err = np.abs(F - ref.tire_forces[:, ::step]) / static
+        assert err[:, :-1].max() < 1e-6, f"{mode}: {err.max():.3g}"
+    # the two input conventions differ measurably when the delays do not line up
+    a = read_forces_csv(tmp_path / "exact.csv")[1][:, 1:].T
+    b = read_forces_csv(tmp_path / "interval-mean.csv")[1][:, 1:].T
+    assert np.abs(a - b).max() / static.min() > 1e-4
+
+
+@needs_sundials
+def test_c_parameter_overrides_resolve_equilibrium(tmp_path, road_file):
+    """Overrides re-solve the static equilibrium in C (incl. the derived gas charge)."""
+    path, t, z = road_file
+    system = build_quarter_truck("hydro-pneumatic")
+    r = export_c(system, None, tmp_path / "sim", build=True)
+    over = {"sprung.M": 10000.0, "tandem.k_t": 1.4e6}
+    pfile = tmp_path / "over.txt"
+    pfile.write_text("# overrides\n" + "".join(f"{k} = {v!r}\n" for k, v in over.items()))
+    out = tmp_path / "f.csv"
+    proc = _run(r.executable, str(path), "-o", str(out), "-p", str(pfile), "--rtol", "1e-10", "--atol", "1e-12")
+    assert proc.returncode == 0, proc.stderr
+    _, data = read_forces_csv(out)
+    ref = python_path("hydro-pneumatic", t, z, p=system.parameter_vector(over))
+    err = np.abs(data[:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
+    assert err.max() < 1e-6
+    np.testing.assert_allclose(data[0, 1:], ref.equilibrium.tire_forces, rtol=1e-9)
+
+
+@needs_sundials
+def test_c_klu_matches_dense(tmp_path, road_file):
+    if not (os.path.exists("/usr/include/sunlinsol/sunlinsol_klu.h") and os.path.exists("/usr/include/suitesparse/klu.h")):
+        pytest.skip("SUNDIALS KLU or SuiteSparse headers not installed (libsuitesparse-dev)")
+    path = road_file[0]
+    system = build_quarter_truck("air-ride")
+    r = export_c(system, None, tmp_path / "sim", linsol="klu", build=True)
+    assert "LINSOL ?= klu" in (r.path / "Makefile").read_text()
+    a, b = tmp_path / "klu.csv", tmp_path / "dense.csv"
+    assert _run(r.executable, str(path), "-o", str(a), "--stats").returncode == 0
+    subprocess.run(["make", "-s", "-B", "-C", str(r.path), "LINSOL=dense"], check=True, capture_output=True)
+    proc = _run(r.executable, str(path), "-o", str(b), "--stats")
+    assert "linsol=dense" in proc.stderr
+    np.testing.assert_allclose(read_forces_csv(a)[1], read_forces_csv(b)[1], rtol=1e-7)
+
+
+def test_c_export_is_reproducible_and_documented(tmp_path):
+    system = build_quarter_truck("hydro-pneumatic")
+    a = export_c(system, None, tmp_path / "a", codes="QT-HP")
+    b = export_c(system, None, tmp_path / "b", codes="QT-HP")
+    match, mismatch, errors = filecmp.cmpfiles(a.path, b.path, a.files, shallow=False)
+    assert not mismatch and not errors and len(match) == len(a.files)
+    header = (a.path / "model.h").read_text()
+    for v in system.states:
+        assert f"{v.name}" in header
+    for name, q in zip(system.parameter_names, system.parameters):
+        assert f"[{q.unit}] {name}:" in header
+    for v in system.outputs:
+        assert v.name in header
+    assert "QT-HP" in header and "crane-sim" in header
+    assert "#define X_SPRUNG_Z" in header and "#define P_SPRUNG_M" in header
+
+
+def test_c_bad_path_writes_nothing(tmp_path):
+    system = build_quarter_truck("leaf-spring")
+    with pytest.raises(InputError, match="parent directory exists"):
+        export_c(system, None, tmp_path / "missing" / "sim")
+    assert not (tmp_path / "missing").exists()
+    (tmp_path / "taken").mkdir()
+    (tmp_path / "taken" / "keep.txt").write_text("x")
+    with pytest.raises(InputError, match="does not exist yet"):
+        export_c(system, None, tmp_path / "taken")
+    assert os.listdir(tmp_path / "taken") == ["keep.txt"]
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        if os.access(ro, os.W_OK):  # root ignores permissions
+            pytest.skip("running as root: cannot make a directory unwritable")
+        with pytest.raises(InputError, match="writable"):
+            export_c(system, None, ro / "sim")
+    finally:
+        ro.chmod(0o755)
+    assert sorted(os.listdir(tmp_path)) == ["ro", "taken"]
+
+
+@needs_sundials
+def test_c_failed_build_leaves_nothing(tmp_path, monkeypatch):
+    monkeypatch.setenv("CC", "false")
+    with pytest.raises(ExportError, match="make failed"):
+        export_c(build_quarter_truck("leaf-spring"), None, tmp_path / "sim", build=True)
+    assert os.listdir(tmp_path) == []
+
+
+@needs_sundials
+def test_c_driver_input_errors(tmp_path):
+    r = export_c(build_quarter_truck("leaf-spring"), None, tmp_path / "sim", build=True)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,z\n0,0\n0.1,0.0\n0.05,0.001\n")
+    proc = _run(r.executable, str(bad), "-o", str(tmp_path / "o.csv"))
+    assert proc.returncode == 2 and "increase strictly" in proc.stderr
+    assert not (tmp_path / "o.csv").exists()
+    good = tmp_path / "good.csv"
+    good.write_text("t,z\n0,0\n0.5,0.01\n1.0,0.0\n")
+    pf = tmp_path / "p.txt"
+    pf.write_text("no.such.parameter = 1\n")
+    proc = _run(r.executable, str(good), "-p", str(pf), "-o", str(tmp_path / "o.csv"))
+    assert proc.returncode == 2 and "no parameter named 'no.such.parameter'" in proc.stderr
+    pf.write_text("sprung.M = -5\n")
+    proc = _run(r.executable, str(good), "-p", str(pf), "-o", str(tmp_path / "o.csv"))
+    assert proc.returncode == 2 and "outside" in proc.stderr
+    proc = _run(r.executable, "--info")
+    assert proc.returncode == 0 and "axle_1.k_t [N/m]" in proc.stdout
+    # --dt output grid and stdout output
+    proc = _run(r.executable, str(good), "--dt", "0.25", "-o", "-")
+    assert proc.returncode == 0
+    rows = proc.stdout.strip().splitlines()
+    assert rows[0] == "t,axle_1.tire,axle_2.tire" and len(rows) == 6
+
+
+def test_run_make_reports_errors(tmp_path):
+    (tmp_path / "Makefile").write_text("all:\n\t@echo broken >&2; exit 1\n")
+    with pytest.raises(ExportError, match="broken"):
+        run_make(tmp_path)

@@ -1,0 +1,84 @@
+"""crane-sim export-c / export-fmu entry points: targets, messages, nothing half-written."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+from export_helpers import needs_sundials
+
+from codegen.export_c import write_road_file
+from crane_model import export_cli
+from crane_model.assembly import assemble
+from crane_model.bodies.rigid_body import build_rigid_body
+from crane_model.suspensions.leaf_spring import build_leaf_spring
+
+
+def test_export_c_cli_writes_project(tmp_path, capsys):
+    out = tmp_path / "qt"
+    assert export_cli.run_export_c(["quarter-truck:leaf-spring", "--out", str(out), "--set", "sprung.M=9000"]) == 0
+    assert "wrote" in capsys.readouterr().out
+    assert {"main.c", "model.h", "Makefile", "README.md"} <= set(os.listdir(out))
+    assert "    9000.0,  /* sprung.M */" in (out / "model_data.c").read_text()
+    # an existing DIR is kept unless --force
+    assert export_cli.run_export_c(["quarter-truck:leaf-spring", "--out", str(out)]) == 2
+    assert "does not exist yet" in capsys.readouterr().err
+    assert export_cli.run_export_c(["quarter-truck:leaf-spring", "--out", str(out), "--force"]) == 0
+
+
+@needs_sundials
+def test_export_c_cli_build(tmp_path):
+    out = tmp_path / "qt"
+    assert export_cli.run_export_c(["quarter-truck:walking-beam", "--out", str(out), "--build"]) == 0
+    assert (out / "qt_walking_beam_sim").exists()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["quarter-truck:bogus"], "suspension = 'bogus' is invalid"),
+    (["quarter-truck:leaf-spring", "--set", "sprung.M=-1"], "sprung.M"),
+    (["quarter-truck:leaf-spring", "--set", "no.such=1"], "parameter"),
+    (["quarter-truck:leaf-spring", "--set", "oops"], "NAME=VALUE"),
+])
+def test_bad_targets_give_messages_and_write_nothing(tmp_path, capsys, argv, message):
+    for run, out in ((export_cli.run_export_c, tmp_path / "dir"), (export_cli.run_export_fmu, tmp_path / "m.fmu")):
+        assert run([*argv, "--out", str(out)]) == 2
+        assert message in capsys.readouterr().err
+    assert os.listdir(tmp_path) == []
+
+
+def test_non_assembling_configuration(tmp_path, capsys, monkeypatch):
+    def broken(target, overrides=None):
+        body = build_rigid_body("sprung", 8880.0, None, {"front": 0.0})
+        return assemble("broken", [body, build_leaf_spring("axle_1", tire_x=0.0)], [])  # port left unconnected
+
+    monkeypatch.setattr(export_cli, "resolve_target", broken)
+    assert export_cli.run_export_c(["anything", "--out", str(tmp_path / "dir")]) == 2
+    assert "unconnected ports" in capsys.readouterr().err
+    assert export_cli.run_export_fmu(["anything", "--out", str(tmp_path / "m.fmu")]) == 2
+    assert "unconnected ports" in capsys.readouterr().err
+    assert os.listdir(tmp_path) == []
+
+
+def test_unknown_preset_without_vehicles_package(tmp_path, capsys):
+    try:
+        import crane_model.vehicles  # noqa: F401
+    except ImportError:
+        assert export_cli.run_export_c(["GMK6250", "--out", str(tmp_path / "d")]) == 2
+        assert "quarter-truck:<suspension>" in capsys.readouterr().err
+    else:
+        pytest.skip("crane_model.vehicles exists: presets resolve there")
+
+
+def test_export_fmu_cli(tmp_path, capsys):
+    out = tmp_path / "qt.fmu"
+    assert export_cli.run_export_fmu(["quarter-truck:air-ride", "--out", str(out)]) == 0
+    assert out.exists() and "GUID" in capsys.readouterr().out
+    road = tmp_path / "road.csv"
+    t = np.linspace(0, 1, 11)
+    write_road_file(road, t, 0.01 * np.sin(t))
+    out2 = tmp_path / "qt_internal.fmu"
+    assert export_cli.run_export_fmu(["quarter-truck:air-ride", "--out", str(out2), "--road", "internal", "--profile", str(road)]) == 0
+    assert export_cli.run_export_fmu(["quarter-truck:air-ride", "--out", str(tmp_path / "x.fmu"), "--road", "internal"]) == 2
+    assert "--profile" in capsys.readouterr().err
+    assert sorted(os.listdir(tmp_path)) == ["qt.fmu", "qt_internal.fmu", "road.csv"]

@@ -1,0 +1,43 @@
+"""Energy of the assembled vehicle is conserved without damping: carrier, pins, boom, dolly and suspensions couple consistently."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from codegen.model import compile_system
+from crane_model.equilibrium import solve_equilibrium
+from crane_model.linear import linearize, modes
+from crane_model.simulate import integrate, time_grid
+
+from vehicle_fixtures import preset
+
+#: Damping parameters (local names) set to zero; fluid viscosity 0 makes R_f = 0.
+DAMPING = ("b_t", "b_s", "b_m", "b_ab", "mu", "zeta")
+
+
+@pytest.mark.parametrize("name", ["lattice-8470", "telescoping-gmk6250", "truck-semi-wbm"])
+def test_energy_conserved_without_damping(name):
+    v = preset(name)
+    s = v.system
+    over = {n: 0.0 for n in s.parameter_names if n.split(".")[-1] in DAMPING}
+    p = s.parameter_vector({**v.parameters, **over})
+    eq = solve_equilibrium(s, p)
+    lin = linearize(s, eq)
+    sprung = sorted((m for m in modes(lin) if 0.5 < m.freq_hz < 5.0), key=lambda m: m.freq_hz)
+    pos = [i for i, st in enumerate(s.states) if st.unit == "m" and st.kind == "position"]
+    full = np.zeros(s.nx, dtype=complex)
+    full[lin.vehicle] = sprung[0].shape
+    k = pos[int(np.argmax(np.abs(full[pos])))]
+    shape = np.real(full * np.conj(full[k]) / abs(full[k]))  # phase: positions at their extreme, velocities ~ 0
+    x0 = eq.x + 1e-3 * shape / np.max(np.abs(shape[pos]))  # 1 mm of the first sprung mode
+    t = time_grid(0.5, 5e-3)
+    x, _y, _stats, _wall = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-9, atol=1e-12)
+    E = s.energy_function()
+    e = np.array([float(E(x[:, k], np.zeros(s.nu), eq.p)) for k in range(0, len(t), 20)])
+    e_eq = float(E(eq.x, np.zeros(s.nu), eq.p))
+    excess = e[0] - e_eq
+    assert excess > 0
+    assert np.max(np.abs(e - e[0])) < 1e-5 * excess
+    # and it did move: the mode oscillates
+    assert np.ptp(x[pos[0]]) > 1e-6

@@ -1,0 +1,67 @@
+"""Every crane carrier x crane dolly assembles, stands and runs; every boom option too; presets stay at rest.
+
+Compile time dominates (the test session has its own C cache), so the
+cross product is covered as: all 36 crane carrier x crane dolly pairs with
+the rigid lattice boom (pins, lumped fixed dollies and every suspension
+exercised), plus every boom option (lattice, telescoping, rigid:telescoping,
+none) with one carrier/dolly pair, plus the six presets.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from vehicle_fixtures import CRANE_CARRIERS, CRANE_DOLLIES, precompile, preset, vehicle
+
+from codegen.model import compile_system
+from crane_model.roads.spec import make_road
+from crane_model.simulate import simulate
+from crane_model.vehicles import preset_names
+
+SPEED, DURATION, DT = 20.0, 2.0, 5e-3
+PAIRS = list(itertools.product(CRANE_CARRIERS, CRANE_DOLLIES))
+BOOM_OPTIONS = ["lattice", "telescoping", "rigid:telescoping", None]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _compiled_all():
+    precompile([vehicle(c, d, "rigid:lattice") for c, d in PAIRS] + [vehicle("4-AC-HG", "3-AD-WB-IR", b) for b in BOOM_OPTIONS]
+               + [preset(n) for n in preset_names()])
+
+
+def _run(v) -> None:
+    model = compile_system(v.system)
+    road = make_road("average", speed=SPEED, duration=DURATION, seed=1, start_time=0.2)
+    r = simulate(model, road.elevation, speed=SPEED, duration=DURATION, dt=DT, p=v.parameter_vector())
+    F = r.tire_forces
+    assert F.shape == (len(v.axles), len(r.t))
+    assert np.all(np.isfinite(r.x)) and np.all(np.isfinite(F))
+    static = r.equilibrium.tire_forces
+    np.testing.assert_allclose(F[:, 0], static, rtol=1e-9)
+    assert np.all(F.std(axis=1) > 0)  # the road reached every axle
+    # a 2 s average road moves loads by tens of percent, not by orders of magnitude
+    assert np.all(np.abs(F.mean(axis=1) / static - 1) < 0.5)
+
+
+@pytest.mark.parametrize("carrier,dolly", PAIRS)
+def test_every_carrier_dolly_pair_runs(carrier, dolly):
+    _run(vehicle(carrier, dolly, "rigid:lattice"))
+
+
+@pytest.mark.parametrize("boom", BOOM_OPTIONS)
+def test_every_boom_option_runs(boom):
+    _run(vehicle("4-AC-HG", "3-AD-WB-IR", boom))
+
+
+@pytest.mark.parametrize("name", preset_names())
+def test_preset_rests_at_zero_input(name):
+    """1 s at zero road input: no state in m or rad drifts by more than 1e-9."""
+    v = preset(name)
+    model = compile_system(v.system)
+    r = simulate(model, lambda t: np.zeros_like(t), speed=SPEED, duration=1.0, dt=DT, p=v.parameter_vector())
+    units = np.array([s.unit for s in v.system.states])
+    pos = np.isin(units, ["m", "rad"])
+    drift = np.max(np.abs(r.x[pos] - r.x[pos, :1]))
+    assert drift < 1e-9, f"{name}: drift {drift:.3g}"
