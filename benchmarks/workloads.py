@@ -36,14 +36,15 @@ SEED = 1
 ROAD_START = 0.0
 
 #: (rtol, atol) per workload and path, tuned to ACCURACY (see docs/performance.md).
-#: CVODES: rtol 1e-4 exceeds 1e-3 on the quarter truck, 1e-5 leaves a 10x margin and costs
-#: the same number of steps per interval (the kHz plunger/pin modes set the step, not rtol).
-#: scipy BDF: 1e-4/1e-8 is the loosest that stays well inside 1e-3 (its step count, too, hardly
-#: changes with the tolerance), so scipy is not slowed by a needlessly tight setting.
+#: Tuned on steady-state windows (every axle on the road). CVODES: rtol 1e-4 reaches 9e-4 on the
+#: quarter truck, 1e-5 leaves a 5-10x margin and costs about the same steps per interval (the
+#: kHz plunger/pin modes, not rtol, set the step). scipy BDF: at rtol 1e-4 it steps over the
+#: kHz ringing and misses by 1.4e-3 within 50 ms; 3e-5 and 1e-5 both resolve it (2.6e-5 and
+#: 9e-6) at the same cost, so it runs at the same 1e-5 / 1e-9 as CVODES.
 TOLERANCES = {
-    "a": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-4, 1e-8)},
-    "b": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-4, 1e-8)},
-    "c": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-4, 1e-8)},
+    "a": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9)},
+    "b": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9)},
+    "c": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9)},
 }
 
 

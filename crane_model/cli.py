@@ -88,6 +88,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.set_defaults(func=_quarter_truck)
 
     sub.add_parser("boom", help="boom finite-element model: mass, frequencies, support forces", add_help=False)
+    sub.add_parser("export-c", help="write a stand-alone C simulator project (SUNDIALS CVODE)", add_help=False)
+    sub.add_parser("export-fmu", help="write an FMI 2.0 Model Exchange FMU", add_help=False)
 
     sm = sub.add_parser("simulate", help="a configured vehicle on a road: per-axle loads, run directory")
     sm.add_argument("target", metavar="PRESET_OR_FILE", help="preset name (crane-sim presets) or a configuration TOML file")
@@ -199,6 +201,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if argv and argv[0] == "boom":
             return _boom(argv[1:])
+        if argv and argv[0] in ("export-c", "export-fmu"):
+            from . import export_cli
+
+            run = export_cli.run_export_c if argv[0] == "export-c" else export_cli.run_export_fmu
+            return run(argv[1:])
         args = build_parser().parse_args(argv)
         return args.func(args)
     except CraneSimError as e:

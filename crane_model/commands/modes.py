@@ -38,23 +38,21 @@ def _body_lines(vehicle, lin, vec: np.ndarray) -> list[ShapeLine]:
     full = np.zeros(system.nx, dtype=complex)
     full[lin.vehicle] = vec
     lines = []
-    cg_x = getattr(vehicle, "body_cg_x", {}) or {}
+    cg_x = vehicle.body_cg_x
+    p = lin.equilibrium.p
     for comp in system.components:
         if not comp.points or comp.kind not in ("rigid_body", "sprung_mass") or comp.name not in cg_x:
             continue
         xs, ws = [], []
         for pt in comp.points:
-            J = np.asarray(ca.Function("j", [system.x], [ca.jacobian(pt.position, system.x)])(np.zeros(system.nx))).ravel()
+            J = np.asarray(ca.Function("j", [system.x, system.p], [ca.jacobian(pt.position, system.x)])(lin.equilibrium.x, p)).ravel()
             xs.append(cg_x[comp.name] + pt.x_m)
             ws.append(J @ full)
         order = np.argsort(xs)
         lines.append(ShapeLine(comp.name, np.asarray(xs)[order], np.asarray(ws)[order]))
     if vehicle.modal is not None:
-        modal = vehicle.modal
-        eta = np.array([full[system.state_index(f"boom.eta_{k + 1}")] for k in range(modal.n_modes)])
-        fe = modal.boom
-        w_nodes = np.array([modal.phi[fe.dof(n, "w"), :] @ eta for n in range(len(fe.nodes_m))])
-        lines.append(ShapeLine("boom", vehicle.boom_x0_m + np.asarray(fe.nodes_m), w_nodes))
+        fe = vehicle.modal.boom
+        lines.append(ShapeLine("boom", vehicle.boom_x0_m + np.asarray(fe.nodes_m), vehicle.boom_node_displacements(full)))
     peak = max((np.max(np.abs(l.w)) for l in lines if l.w.size), default=0.0)
     if peak > 0:
         ref = max((l.w[np.argmax(np.abs(l.w))] for l in lines if l.w.size), key=abs)

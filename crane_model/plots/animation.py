@@ -132,6 +132,9 @@ class _Geometry:
         if self.boom is not None:
             xs, rows, ix = self.boom
             out["boom"] = (xs, rows @ x[ix, :])
+        elif getattr(self.vehicle, "modal", None) is not None and hasattr(self.vehicle, "boom_node_displacements"):
+            xs = self.vehicle.boom_x0_m + np.asarray(self.vehicle.modal.boom.nodes_m)
+            out["boom"] = (xs, np.asarray(self.vehicle.boom_node_displacements(x)).reshape(len(xs), -1))
         return out
 
 

@@ -65,22 +65,41 @@ def _pc(x: float) -> str:
     return f"{100 * x:.0f} %" if np.isfinite(x) else "-"
 
 
-def format_power_tables(tables: PowerTables) -> str:
-    """Plain-text tables (upper: shares of the total; lower: 0-5 Hz vs above 5 Hz per axle)."""
-    w = max(12, max(len(g) for g, _, _ in tables.groups + tables.parts) + 2)
-    lines = ["Power percentage for axle groups (share of the total dynamic road power)"]
-    lines.append(f"{'':<{w}}" + "".join(f"{a:>9}" for a in tables.axle_labels))
-    lines.append(f"{'single axle':<{w}}" + "".join(f"{_pc(s):>9}" for s in tables.single))
-    for title, rows in (("group", tables.groups), ("part", tables.parts)):
+def _span_text(rows, n: int, cw: int) -> str | None:
+    """Shares centred over the columns of their axles (None if a group is not contiguous)."""
+    cells = [" " * cw] * n
+    out, col = "", 0
+    for g, ix, s in sorted(rows, key=lambda r: min(r[1])):
+        lo, hi = min(ix), max(ix)
+        if list(ix) != list(range(lo, hi + 1)) or lo < col:
+            return None
+        out += "".join(cells[col:lo])
+        out += f"{_pc(s)}".center(cw * (hi - lo + 1))
+        col = hi + 1
+    return out + "".join(cells[col:])
+
+
+def format_power_tables(tables: PowerTables, part_title: str = "parts") -> str:
+    """Plain-text tables in the layout of report Table 7.1 (group and part shares centred over their axles)."""
+    n, cw = len(tables.axle_labels), 10
+    w = 18
+    head = f"{'':<{w}}" + "".join(f"{a:^{cw}}" for a in tables.axle_labels)
+    lines = ["Power percentage for axle groups (share of the total dynamic road power)", head]
+    lines.append(f"{'single axle':<{w}}" + "".join(f"{_pc(s):^{cw}}" for s in tables.single))
+    for title, rows in (("suspension groups", tables.groups), (part_title, tables.parts)):
+        spans = _span_text(rows, n, cw)
+        if spans is not None:
+            lines.append(f"{title:<{w}}" + spans)
+    lines.append("")
+    for title, rows in (("suspension group", tables.groups), ("part", tables.parts)):
         for g, ix, s in rows:
-            axes = ", ".join(str(i + 1) for i in ix)
-            lines.append(f"{g:<{w}} {_pc(s):>6}  (axles {axes}; {title})")
+            lines.append(f"  {title} {g!r}: axles {', '.join(str(i + 1) for i in ix)}: {_pc(s)}")
     lines.append("")
     lines.append("Power percentage for each axle (share of that axle's power)")
-    lines.append(f"{'':<{w}}" + "".join(f"{a:>9}" for a in tables.axle_labels))
-    lines.append(f"{'0 to 5 Hz':<{w}}" + "".join(f"{_pc(s):>9}" for s in tables.below_5hz))
-    lines.append(f"{'above 5 Hz':<{w}}" + "".join(f"{_pc(s):>9}" for s in tables.above_5hz))
-    return "\n".join(lines) + "\n"
+    lines.append(head)
+    lines.append(f"{'0 to 5 Hz':<{w}}" + "".join(f"{_pc(s):^{cw}}" for s in tables.below_5hz))
+    lines.append(f"{'above 5 Hz':<{w}}" + "".join(f"{_pc(s):^{cw}}" for s in tables.above_5hz))
+    return "\n".join(line.rstrip() for line in lines) + "\n"
 
 
 def power_tables_csv(tables: PowerTables) -> str:

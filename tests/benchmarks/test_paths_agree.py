@@ -7,7 +7,11 @@ runs of the same workloads (same road, grid, equilibrium):
 
 * the reference (compiled CVODES, rtol 1e-10) agrees with an independent
   integrator (scipy Radau, analytic Jacobian) far below ACCURACY;
-* every path at its stated tolerances is within ACCURACY of the reference.
+* every path at its stated tolerances is within ACCURACY of the reference, on
+  a steady-state window (every axle on the road) started from the reference
+  state, where a too-loose tolerance shows first (scipy BDF at rtol 1e-4 misses
+  by 1.4e-3 there while it passes from rest), and the compiled path also over
+  the whole run.
 """
 
 import sys
@@ -20,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from benchmarks.paths import REFERENCE_TOL, NumpySystem, max_rel_error, run_cvodes, run_scipy  # noqa: E402
+from benchmarks.paths import REFERENCE_TOL, max_rel_error, run_cvodes, run_scipy  # noqa: E402
 from benchmarks.workloads import ACCURACY, TOLERANCES, _problem  # noqa: E402
 from codegen import compile_system  # noqa: E402
 
@@ -38,10 +42,22 @@ def gmk6250():
     return v.system, v.parameter_vector()
 
 
+def window_error(system, eq, t, u, ref, path, tol, k, n, model=None):
+    """Max tire-force error of ``path`` over intervals k..k+n, started from the reference state at t_k."""
+    tt, uu, x0 = t[k : k + n + 1], u[:, k : k + n], ref.x[:, k]
+    if path == "scipy":
+        run = run_scipy(system, tt, uu, x0, eq.p, *tol)
+    else:
+        m = model if path == "compiled" else compile_system(system, backend="interpreter")
+        run = run_cvodes(m, tt, uu, x0, eq.p, *tol, path)
+    # the last sample of a window uses the window's last input (the next one in the long run)
+    return max_rel_error(run.tire_forces[:, :n], ref.tire_forces[:, k : k + n], eq.tire_forces)
+
+
 @pytest.fixture(scope="module")
 def qt_problem():
     s, p = quarter_truck()
-    eq, t, u = _problem(s, p, 0.12)
+    eq, t, u = _problem(s, p, 0.4)
     model = compile_system(s)
     ref = run_cvodes(model, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
     return s, model, eq, t, u, ref
@@ -56,31 +72,26 @@ def test_reference_agrees_with_independent_radau(qt_problem):
     assert np.ptp(ref.tire_forces[0]) > 0.01 * eq.tire_forces[0]  # the road really excites it
 
 
+def test_quarter_truck_compiled_whole_run_within_accuracy(qt_problem):
+    s, model, eq, t, u, ref = qt_problem
+    run = run_cvodes(model, t, u, eq.x, eq.p, *TOLERANCES["a"]["compiled"], "compiled")
+    assert max_rel_error(run.tire_forces, ref.tire_forces, eq.tire_forces) <= ACCURACY
+
+
 @pytest.mark.parametrize("path", ["compiled", "interpreter", "scipy"])
 def test_quarter_truck_paths_within_accuracy(qt_problem, path):
+    # steady state (both axles on the road since 0.076 s), where loose tolerances fail first
     s, model, eq, t, u, ref = qt_problem
-    rtol, atol = TOLERANCES["a"][path]
-    if path == "scipy":
-        run = run_scipy(s, t, u, eq.x, eq.p, rtol, atol)
-    else:
-        m = model if path == "compiled" else compile_system(s, backend="interpreter")
-        run = run_cvodes(m, t, u, eq.x, eq.p, rtol, atol, path)
-    err = max_rel_error(run.tire_forces, ref.tire_forces, eq.tire_forces)
+    err = window_error(s, eq, t, u, ref, path, TOLERANCES["a"][path], 300, 80, model)
     assert err <= ACCURACY, (path, err)
 
 
 def test_gmk6250_paths_within_accuracy():
     s, p = gmk6250()
-    eq, t, u = _problem(s, p, 0.05)
+    eq, t, u = _problem(s, p, 0.95)  # every axle is on the road after 17.3 m / 20 m/s = 0.86 s
     model = compile_system(s)
     ref = run_cvodes(model, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
-    tol = TOLERANCES["b"]
-    runs = {
-        "compiled": run_cvodes(model, t, u, eq.x, eq.p, *tol["compiled"], "compiled"),
-        "interpreter": run_cvodes(compile_system(s, backend="interpreter"), t, u, eq.x, eq.p, *tol["interpreter"], "interpreter"),
-        "scipy": run_scipy(s, t, u, eq.x, eq.p, *tol["scipy"], numpy_system=NumpySystem.of(s)),
-    }
-    for name, run in runs.items():
-        err = max_rel_error(run.tire_forces, ref.tire_forces, eq.tire_forces)
-        assert err <= ACCURACY, (name, err)
-    assert np.ptp(ref.tire_forces[0]) > 0.001 * eq.tire_forces[0]
+    for path in ("compiled", "interpreter", "scipy"):
+        err = window_error(s, eq, t, u, ref, path, TOLERANCES["b"][path], 900, 40, model)
+        assert err <= ACCURACY, (path, err)
+    assert np.ptp(ref.tire_forces[-1, 900:]) > 0.001 * eq.tire_forces[-1]

@@ -60,14 +60,21 @@ def test_non_assembling_configuration(tmp_path, capsys, monkeypatch):
     assert os.listdir(tmp_path) == []
 
 
-def test_unknown_preset_without_vehicles_package(tmp_path, capsys):
+def test_vehicle_preset_target(tmp_path, capsys):
+    """Presets resolve through crane_model.vehicles (or a clear message without it)."""
     try:
         import crane_model.vehicles  # noqa: F401
     except ImportError:
         assert export_cli.run_export_c(["GMK6250", "--out", str(tmp_path / "d")]) == 2
         assert "quarter-truck:<suspension>" in capsys.readouterr().err
-    else:
-        pytest.skip("crane_model.vehicles exists: presets resolve there")
+        return
+    out = tmp_path / "ts"
+    assert export_cli.run_export_c(["truck-semi", "--out", str(out)]) == 0
+    header = (out / "model.h").read_text()
+    assert "carrier=" in header and "MODEL_CODES" in header
+    assert export_cli.run_export_c(["no-such-preset", "--out", str(tmp_path / "x")]) == 2
+    assert "error" in capsys.readouterr().err
+    assert sorted(os.listdir(tmp_path)) == ["ts"]
 
 
 def test_export_fmu_cli(tmp_path, capsys):

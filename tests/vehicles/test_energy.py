@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from vehicle_fixtures import preset
 
 from codegen.model import compile_system
 from crane_model.equilibrium import solve_equilibrium
 from crane_model.linear import linearize, modes
 from crane_model.simulate import integrate, time_grid
-
-from vehicle_fixtures import preset
 
 #: Damping parameters (local names) set to zero; fluid viscosity 0 makes R_f = 0.
 DAMPING = ("b_t", "b_s", "b_m", "b_ab", "mu", "zeta")
