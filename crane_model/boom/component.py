@@ -24,7 +24,11 @@ heave in metres, and the stiff pins' round-off (kappa = 1e10 N/m acting on
 differences of positions) stays far below the equilibrium solver's tolerance
 (``eta''`` rows would carry it times 1/sqrt(kg)). A load block, lumped dolly masses and inertias are already in the
 finite-element model. Bending-mode damping is the runtime parameter
-``zeta`` (one ratio for every kept bending mode; rigid modes undamped).
+``zeta`` (one ratio for every kept bending mode; rigid modes undamped);
+``stiffness_scale`` multiplies the bending stiffness (E I) of the whole boom,
+which scales every bending omega^2 by the same factor with unchanged mode
+shapes: a stiffness or boom-frequency sweep (report 7.2.2.1, 7.3.2.1) never
+recompiles.
 
 Energy: kinetic 0.5 |eta'|^2, strain 0.5 sum omega_k^2 eta_k^2, gravity
 -(g / g0) modal_gravity . eta (the work of the weights), with eta = sqrt(m_s) y.
@@ -63,7 +67,13 @@ def build_boom(name: str, modal: ModalBoom, points: Mapping[str, int], *, descri
     n = modal.n_modes
     bending = [k for k in range(n) if modal.omega[k] > 0.0]
     zeta0 = float(modal.zeta[bending[0]]) if bending else 0.0
-    specs = {"zeta": dict(unit="1", default=zeta0, description=f"{name} modal damping ratio of the bending modes", lower=0.0, upper=0.99)}
+    specs = {
+        "zeta": dict(unit="1", default=zeta0, description=f"{name} modal damping ratio of the bending modes", lower=0.0, upper=0.99),
+        "stiffness_scale": dict(
+            unit="1", default=1.0, positive=True,
+            description=f"{name} bending stiffness factor (E I x factor: every bending frequency x sqrt(factor))",
+        ),
+    }
     P = make_parameters(name, specs, None) if bending else {}
     g, g0 = GRAVITY.sym, float(boom.g)
 
@@ -74,7 +84,11 @@ def build_boom(name: str, modal: ModalBoom, points: Mapping[str, int], *, descri
     dy = ca.vertcat(*[s.sym for s in rates])
     eta, deta = sqrt_ms * y, sqrt_ms * dy
 
+    # A uniform factor s on E I scales K by s and leaves M and the mode shapes unchanged,
+    # so each bending omega^2 scales by s exactly: a boom-frequency sweep is a runtime change.
     omega = ca.DM(np.asarray(modal.omega, dtype=float))
+    if bending:
+        omega = omega * ca.sqrt(P["stiffness_scale"].sym)
     is_bending = ca.DM([1.0 if modal.omega[k] > 0.0 else 0.0 for k in range(n)])
     zeta = P["zeta"].sym * is_bending if bending else ca.DM.zeros(n)
     mg = ca.DM(np.asarray(modal.modal_gravity, dtype=float))

@@ -96,7 +96,8 @@ def test_boom_energy_and_points():
     e_expected = 0.5 * ddot @ fe.M @ ddot + 0.5 * d @ fe.K @ d - fe.F_g @ d
     from crane_model.core.constants import GRAVITY
 
-    e = ca.Function("e", [x, GRAVITY.sym], [comp.energy])(xv, fe.g)
+    scale = next(q for q in comp.parameters if q.name == "stiffness_scale").sym
+    e = ca.Function("e", [x, GRAVITY.sym, scale], [comp.energy])(xv, fe.g, 1.0)
     assert float(e) == pytest.approx(e_expected, rel=1e-9)
 
 
@@ -106,3 +107,30 @@ def test_pin_forces_are_equal_and_opposite():
     f = ca.Function("f", [a.position, b.position, pin.parameters[0].sym], [a.force, b.force, pin.outputs[0][2]])
     fa, fb, out = (float(v) for v in f(0.001, 0.0, 1e10))
     assert fa == pytest.approx(-1e7) and fb == pytest.approx(1e7) and out == pytest.approx(fb)
+
+
+
+def test_stiffness_scale_equals_a_stiffer_finite_element_model():
+    """Runtime stiffness_scale s: bending frequencies equal those of the FE model with E I x s."""
+    import casadi as ca
+    import numpy as np
+
+    from crane_model.boom import free_frequencies_hz, load_boom, modal_reduce
+    from crane_model.boom.component import build_boom
+
+    fe = load_boom("lattice-8470")
+    modal = modal_reduce(fe)
+    comp = build_boom("boom", modal, {"tip": fe.tip_node})
+    x = ca.vertcat(*[st.sym for st in comp.states])
+    p = ca.vertcat(*[q.sym for q in comp.parameters])
+    forces = ca.vertcat(*[pt.force for pt in comp.points])
+    rhs = ca.substitute(ca.vertcat(*comp.derivatives), forces, ca.DM.zeros(forces.numel()))
+    A = ca.Function("A", [x, p], [ca.jacobian(rhs, x)])
+    names = [q.name for q in comp.parameters]
+    values = np.array([q.default for q in comp.parameters])
+    values[names.index("zeta")] = 0.0
+    values[names.index("stiffness_scale")] = 2.0
+    lam = np.linalg.eigvals(np.asarray(A(np.zeros(x.numel()), values)))
+    f = np.sort(np.abs(lam.imag[lam.imag > 1e-6])) / (2 * np.pi)
+    expected = free_frequencies_hz(fe.with_stiffness_scale(2.0), f.size)
+    np.testing.assert_allclose(f, expected, rtol=1e-9)
