@@ -103,3 +103,19 @@ def command(args: argparse.Namespace) -> int:
     print("share of dynamic road power: " + ", ".join(f"{k} {100 * ps[k]:.0f} %" for k in parts))
     print(f"total weight {summary['total_weight_N'] / 1e3:.2f} kN; run directory {out_dir}")
     return 0
+
+
+def simulate_preset(name: str, *, duration: float = 60.0, road: str = "average", speed: float = 20.0, seed: int = 1, out_dir: str | None = None, verbose: bool = True) -> dict:
+    """Run a preset (or configuration file) and write its run directory; returns the summary.
+
+    The one-call API behind ``crane-sim simulate`` and the example scripts.
+    """
+    config, vehicle = load_vehicle(name)
+    res = simulate_vehicle(vehicle, config, road=road, speed=speed, duration=duration, seed=seed, progress=verbose)
+    summary = vehicle_summary(vehicle, res)
+    write_outputs(vehicle, config, res, out_dir or str(Path("runs") / vehicle.name), summary)
+    if verbose:
+        print(res.table())
+        parts = {k: v for k, v in summary["power_share"].items() if k in ("carrier", "dolly", "truck", "trailer")}
+        print("share of road power: " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in parts.items()))
+    return summary

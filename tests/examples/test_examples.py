@@ -25,3 +25,21 @@ def test_quarter_truck_study(tmp_path):
     # Figure 6.9: lighter sprung mass raises the leaf-spring bounce frequency
     leaf = [b for lab, b, _ in table["6.9"] if lab.startswith("leaf-spring")]
     assert leaf[0] > leaf[1] > leaf[2]
+
+
+PRESET_SCRIPTS = sorted(p.stem for p in (EXAMPLES / "presets").glob("*.py"))
+
+
+def test_every_preset_has_an_example():
+    from crane_model.vehicles import preset_names
+
+    assert PRESET_SCRIPTS == sorted(n.replace("-", "_") for n in preset_names())
+
+
+def test_preset_example_runs(tmp_path):
+    spec = importlib.util.spec_from_file_location("ex", EXAMPLES / "presets" / "truck_semi_wbm.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    summary = mod.main(duration=2.0, out_dir=str(tmp_path / "run"))
+    assert len(summary["axles"]) == 5 and (tmp_path / "run" / "summary.json").exists()
+    assert abs(summary["power_share"]["truck"] + summary["power_share"]["trailer"] - 1) < 1e-9
