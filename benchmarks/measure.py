@@ -93,7 +93,7 @@ class CompileCounter:
         self.cache_hits = 0
         self.compile_system_calls = 0
 
-    def __enter__(self) -> "CompileCounter":
+    def __enter__(self) -> CompileCounter:
         import codegen.model as cm
         import crane_model.run as cr
 

@@ -67,7 +67,7 @@ class NumpySystem:
     out: ca.Function
 
     @classmethod
-    def of(cls, system: System) -> "NumpySystem":
+    def of(cls, system: System) -> NumpySystem:
         x, u, p = system.x, system.u, system.p
         f = ca.Function("ode_f", [x, u, p], [system.ode])
         jac = ca.Function("ode_jac_x", [x, u, p], [ca.densify(ca.jacobian(system.ode, x))])
@@ -89,11 +89,11 @@ def run_scipy(system: System, t: np.ndarray, u: np.ndarray, x0: np.ndarray, p: n
     for k in range(n):
         uk = u[:, k]
         sol = solve_ivp(
-            lambda _t, xx: np.asarray(f(xx, uk, p)).ravel(),
+            lambda _t, xx, uk=uk: np.asarray(f(xx, uk, p)).ravel(),
             (t[k], t[k + 1]),
             x,
             method=method,
-            jac=lambda _t, xx: np.asarray(jac(xx, uk, p)),
+            jac=lambda _t, xx, uk=uk: np.asarray(jac(xx, uk, p)),
             rtol=rtol,
             atol=atol,
         )

@@ -22,7 +22,15 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from benchmarks.workloads import ACCURACY, TOLERANCES, Settings, workload_a, workload_b, workload_c, workload_d  # noqa: E402
+from benchmarks.workloads import (
+    ACCURACY,
+    TOLERANCES,
+    Settings,
+    workload_a,
+    workload_b,
+    workload_c,
+    workload_d,
+)
 
 TARGETS = {
     "b_speedup_vs_scipy": 20.0,

@@ -64,7 +64,7 @@ class Settings:
     slow_repeats: int
 
     @classmethod
-    def make(cls, quick: bool) -> "Settings":
+    def make(cls, quick: bool) -> Settings:
         if quick:
             return cls(True, 5.0, 0.4, 3.0, 0.25, 100, 0.5, 0.2, 3, 1)
         return cls(False, 60.0, 10.0, 60.0, 5.0, 100, 20.0, 2.0, 3, 1)
@@ -188,7 +188,11 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
 
 
 def workload_a(s: Settings, log) -> dict:
-    from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+    from crane_model.studies.quarter_truck import (
+        QuarterTruckCase,
+        build_quarter_truck,
+        case_overrides,
+    )
 
     system = build_quarter_truck("hydro-pneumatic")
     p = system.parameter_vector(case_overrides(system, QuarterTruckCase("hydro-pneumatic")))
@@ -283,7 +287,10 @@ def workload_d(s: Settings, log) -> dict:
         lin = linearize(system, p=p)
         ms = modes(lin)
         G = transfer(lin, freqs)[:, tires, :]
-        H = road_response(lin, freqs, SPEED)[:, tires]
+        # one road under every tire, tire j delayed by x_j / speed: road_response's exact-delay
+        # sum, applied to G instead of calling road_response (which would redo transfer)
+        E = np.exp(-np.outer(2j * np.pi * freqs, np.asarray(system.tire_x) / SPEED))
+        H = np.einsum("fyu,fu->fy", G, E)
         return lin, ms, G, H
 
     analysis()  # first call builds CasADi Jacobian functions; the timed calls repeat everything
@@ -306,12 +313,14 @@ def workload_d(s: Settings, log) -> dict:
         lam = np.linalg.eigvals(A)
         return out, lam
 
+    H_api = road_response(lin, freqs, SPEED)[:, tires]
+    assert np.allclose(H, H_api, rtol=1e-9, atol=1e-9 * np.abs(H_api).max()), "road response differs from road_response()"
     tn = timed(naive, 1)
     Gn, lam_n = tn.result
     scale = np.max(np.abs(Gn), axis=(0, 2))[None, :, None]
     err = float(np.max(np.abs(G - Gn) / scale))
     res = {
-        "workload": "d", "label": f"GMK6250 linear analysis: {len(lin.vehicle)} eigenvalues, {len(tires)} tire forces x {system.nu} inputs at {N_FREQ} frequencies",
+        "workload": "d", "label": f"GMK6250 linear analysis: {len(lin.vehicle)} eigenvalues, {len(tires)} tire forces x {system.nu} inputs (+ the delayed single road) at {N_FREQ} frequencies",
         "system": system.summary(),
         "wall_s": tr.median_s, "wall_times_s": tr.times_s, "peak_rss_mb": tr.peak_rss_mb,
         "eigenvalues": len(lin.vehicle), "modes_reported": len(ms), "frequencies": N_FREQ,

@@ -148,6 +148,7 @@ def _add_output_commands(sub) -> None:
     cp.add_argument("--what", default=None, help="some of gaussian,normalised_gaussian,load,dlc (default all)")
     cp.add_argument("--out", metavar="DIR", help="output folder (default ./comparison)")
     cp.add_argument("--svg", action="store_true", help="also write SVG")
+    cp.add_argument("--strict", action="store_true", help="also require the same suspension groups (tandems)")
     cp.set_defaults(func=_lazy("compare"))
 
     sw = sub.add_parser("sweep", help="parameter study: one runtime parameter over values, same seeded road, one compilation")

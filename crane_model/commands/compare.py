@@ -10,8 +10,11 @@ def command(args: argparse.Namespace) -> int:
     from ..results.compare import compare_runs
 
     out = Path(args.out) if args.out else Path("comparison")
-    res = compare_runs(args.run_dirs, args.labels, axles=args.axles, what=args.what, out_dir=out, svg=args.svg)
+    res = compare_runs(args.run_dirs, args.labels, axles=args.axles, what=args.what, out_dir=out, svg=args.svg,
+                       strict=args.strict)
     print(f"compared {len(res['runs'])} runs with the same axle layout ({res['runs'][0].n_axles} axles)")
+    for note in res["notes"]:
+        print(f"note: {note}")
     print(res["table"], end="")
     print(f"files in {out}: " + ", ".join(f.name for f in res["files"]))
     return 0

@@ -1,10 +1,11 @@
 """Comparison of several runs (the report's data manager, 5.4.3), without its six-run limit.
 
 :func:`check_comparable` accepts runs whose axle layouts match: the same
-number of axles, each axle in the same vehicle part (carrier / dolly /
-truck / trailer), and the same partition of the axles into suspension
-groups (which axles form a tandem). Otherwise it raises one
-:class:`InputError` saying which run differs and how.
+number of axles and each axle in the same vehicle part (carrier / dolly /
+truck / trailer). Otherwise it raises one :class:`InputError` saying which
+run differs and how. A different partition into suspension groups (a
+walking-beam tandem against two independent leaf springs, as in report
+Figure 7.4) is reported as a note, or refused with ``strict=True``.
 
 The figures put the runs side by side, one colour and one user label per run:
 Gaussian and normalised Gaussian (one panel per axle, one line per run),
@@ -31,29 +32,51 @@ def _partition(labels: list[str]) -> list[tuple[int, ...]]:
     return [tuple(v) for v in seen.values()]
 
 
-def layout_difference(a: RunData, b: RunData) -> str | None:
-    """Why the axle layouts of ``a`` and ``b`` are not comparable, or None if they are."""
+def _fmt_partition(p) -> str:
+    return " | ".join("+".join(str(i) for i in g) for g in p)
+
+
+def layout_difference(a: RunData, b: RunData, *, names: tuple[str, str] | None = None, strict: bool = False) -> str | None:
+    """Why the axle layouts of ``a`` and ``b`` are not comparable, or None if they are.
+
+    Comparable: the same number of axles and each axle in the same vehicle part
+    (carrier / dolly / truck / trailer). With ``strict`` the axles must also
+    form the same suspension groups (tandems).
+    """
+    na, nb = names or (a.name, b.name)
     if a.n_axles != b.n_axles:
-        return f"{b.name!r} has {b.n_axles} axles, {a.name!r} has {a.n_axles}"
+        return f"{nb!r} has {b.n_axles} axles, {na!r} has {a.n_axles}"
     for x, y in zip(a.axles, b.axles):
         if x.group != y.group:
-            return f"axle {x.index} belongs to the {x.group or '?'} in {a.name!r} but to the {y.group or '?'} in {b.name!r}"
-    pa, pb = _partition(a.suspensions), _partition(b.suspensions)
-    if pa != pb:
-        def fmt(p):
-            return " | ".join("+".join(str(i) for i in g) for g in p)
-        return f"suspension groups differ: {a.name!r} groups axles {fmt(pa)}, {b.name!r} groups {fmt(pb)}"
+            return f"axle {x.index} belongs to the {x.group or '?'} in {na!r} but to the {y.group or '?'} in {nb!r}"
+    if strict:
+        return grouping_difference(a, b, names=(na, nb))
     return None
 
 
-def check_comparable(runs: list[RunData]) -> None:
-    """Raise InputError unless every run has the axle layout of the first."""
+def grouping_difference(a: RunData, b: RunData, *, names: tuple[str, str] | None = None) -> str | None:
+    """How the suspension groups (tandems) of ``a`` and ``b`` differ, or None."""
+    na, nb = names or (a.name, b.name)
+    pa, pb = _partition(a.suspensions), _partition(b.suspensions)
+    if pa != pb:
+        return f"suspension groups differ: {na!r} groups axles {_fmt_partition(pa)}, {nb!r} groups {_fmt_partition(pb)}"
+    return None
+
+
+def check_comparable(runs: list[RunData], labels: list[str] | None = None, *, strict: bool = False) -> list[str]:
+    """Raise InputError unless every run has the axle layout of the first; returns notes on grouping differences."""
     if len(runs) < 1:
         raise InputError("runs", 0, "at least one run directory")
-    for r in runs[1:]:
-        why = layout_difference(runs[0], r)
+    labels = labels or [r.name for r in runs]
+    notes = []
+    for r, lab in zip(runs[1:], labels[1:]):
+        why = layout_difference(runs[0], r, names=(labels[0], lab), strict=strict)
         if why:
-            raise InputError("runs", str(r.path or r.name), f"runs with the same axle layout as {runs[0].name!r} ({why})")
+            raise InputError("runs", str(r.path or r.name), f"runs with the same axle layout as {labels[0]!r} ({why})")
+        note = grouping_difference(runs[0], r, names=(labels[0], lab))
+        if note:
+            notes.append(note)
+    return notes
 
 
 def load_runs(items, labels=None) -> tuple[list[RunData], list[str]]:
@@ -188,7 +211,7 @@ def comparison_csv(runs: list[RunData], labels: list[str], axles=None) -> str:
 
 
 def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os.PathLike | None = None,
-                 svg: bool = False) -> dict:
+                 svg: bool = False, strict: bool = False) -> dict:
     """Compare runs: check their layouts, build the figures, optionally write them into ``out_dir``.
 
     Args:
@@ -197,13 +220,14 @@ def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os
         axles: axle selection (1-based), default all.
         what: subset of ``gaussian, normalised_gaussian, load, dlc`` (default all).
         out_dir: where to write ``compare_<name>.png`` (+ .svg), ``comparison.txt`` and ``comparison.csv``.
+        strict: also require the same suspension groups (otherwise a difference is only a note).
 
     Returns:
-        ``{"runs", "labels", "figures": {name: Figure}, "table": str, "files": [Path]}``;
+        ``{"runs", "labels", "figures": {name: Figure}, "table": str, "files": [Path], "notes": [str]}``;
         figures are closed (and absent) when written to ``out_dir``.
     """
     runs, labels = load_runs(items, labels)
-    check_comparable(runs)
+    notes = check_comparable(runs, labels, strict=strict)
     runs[0].select(axles)
     if what is None:
         names = list(COMPARE_FIGURES)
@@ -222,6 +246,6 @@ def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os
         for n, f in figs.items():
             files += save(f, out / f"compare_{n}", svg=svg)
         figs = {}
-        files.append(atomic_write_text(out / "comparison.txt", table))
+        files.append(atomic_write_text(out / "comparison.txt", table + "".join(f"note: {n}\n" for n in notes)))
         files.append(atomic_write_text(out / "comparison.csv", comparison_csv(runs, labels, axles)))
-    return {"runs": runs, "labels": labels, "figures": figs, "table": table, "files": files}
+    return {"runs": runs, "labels": labels, "figures": figs, "table": table, "files": files, "notes": notes}

@@ -24,13 +24,17 @@ ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from benchmarks.paths import REFERENCE_TOL, max_rel_error, run_cvodes, run_scipy  # noqa: E402
-from benchmarks.workloads import ACCURACY, TOLERANCES, _problem  # noqa: E402
-from codegen import compile_system  # noqa: E402
+from benchmarks.paths import REFERENCE_TOL, max_rel_error, run_cvodes, run_scipy
+from benchmarks.workloads import ACCURACY, TOLERANCES, _problem
+from codegen import compile_system
 
 
 def quarter_truck():
-    from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+    from crane_model.studies.quarter_truck import (
+        QuarterTruckCase,
+        build_quarter_truck,
+        case_overrides,
+    )
 
     s = build_quarter_truck("hydro-pneumatic")
     return s, s.parameter_vector(case_overrides(s, QuarterTruckCase("hydro-pneumatic")))

@@ -59,7 +59,11 @@ def test_incomparable_layouts_say_why(qt_run):
     other_part = dataclasses.replace(qt_run, name="moved", axles=(qt_run.axles[0], dataclasses.replace(qt_run.axles[1], group="dolly")))
     assert "axle 2 belongs to the quarter truck" in layout_difference(qt_run, other_part)
     tandem = dataclasses.replace(qt_run, name="tandem", axles=tuple(dataclasses.replace(a, suspension="tandem") for a in qt_run.axles))
-    assert "suspension groups differ" in layout_difference(qt_run, tandem)
+    assert layout_difference(qt_run, tandem) is None  # other tandems, same parts: comparable (report Fig. 7.4) ...
+    assert "suspension groups differ" in layout_difference(qt_run, tandem, strict=True)  # ... unless strict
+    assert "suspension groups differ" in compare_runs([qt_run, tandem], "a,b", what="dlc")["notes"][0]
+    with pytest.raises(InputError, match="'b' groups 1\\+2"):
+        compare_runs([qt_run, tandem], "a,b", what="dlc", strict=True)
     relabelled = dataclasses.replace(qt_run, axles=tuple(dataclasses.replace(a, suspension=a.suspension + " x") for a in qt_run.axles))
     assert layout_difference(qt_run, relabelled) is None  # same grouping, other names: comparable
     with pytest.raises(InputError, match="same axle layout"):
