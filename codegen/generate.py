@@ -68,17 +68,12 @@ def generate(system: System) -> GeneratedSource:
     model = c_identifier(system.name)
     funcs = kernel_functions(system)
     with tempfile.TemporaryDirectory() as tmp:
-        cwd = os.getcwd()
-        os.chdir(tmp)
-        try:
-            cg = ca.CodeGenerator(f"{model}.c", {"with_header": False, "casadi_real": "double"})
-            for f in funcs:
-                cg.add(f)
-            cg.generate()
-            with open(f"{model}.c") as fh:
-                body = fh.read()
-        finally:
-            os.chdir(cwd)
+        cg = ca.CodeGenerator(f"{model}.c", {"with_header": False, "casadi_real": "double"})
+        for f in funcs:
+            cg.add(f)
+        cg.generate(tmp + os.sep)  # writes into tmp, no change of working directory
+        with open(os.path.join(tmp, f"{model}.c")) as fh:
+            body = fh.read()
     text = _stamp(system, model) + body
     digest = hashlib.sha256(text.encode()).hexdigest()
     return GeneratedSource(model=model, source=text, digest=digest, functions=tuple(f.name() for f in funcs))

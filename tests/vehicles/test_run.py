@@ -1,10 +1,10 @@
 """Every crane carrier x crane dolly assembles, stands and runs; every boom option too; presets stay at rest.
 
-Compile time dominates (the test session has its own C cache), so the
-cross product is covered as: all 36 crane carrier x crane dolly pairs with
-the rigid lattice boom (pins, lumped fixed dollies and every suspension
-exercised), plus every boom option (lattice, telescoping, rigid:telescoping,
-none) with one carrier/dolly pair, plus the six presets.
+The whole cross product of crane carrier x crane dolly x crane boom (6 x 6 x
+2 flexible booms = 72 vehicles) assembles, stands and runs 2 s; the other boom
+options (rigid, none) run on one carrier/dolly pair; the six presets rest.
+Compile time dominates (the test session has its own C cache): everything
+is compiled up front, two compilers at a time.
 """
 
 from __future__ import annotations
@@ -21,13 +21,14 @@ from crane_model.simulate import simulate
 from crane_model.vehicles import preset_names
 
 SPEED, DURATION, DT = 20.0, 2.0, 5e-3
-PAIRS = list(itertools.product(CRANE_CARRIERS, CRANE_DOLLIES))
-BOOM_OPTIONS = ["lattice", "telescoping", "rigid:telescoping", None]
+CRANE_BOOMS = ["lattice", "telescoping"]
+TRIPLES = list(itertools.product(CRANE_CARRIERS, CRANE_DOLLIES, CRANE_BOOMS))
+BOOM_OPTIONS = ["rigid:lattice", "rigid:telescoping", None]
 
 
 @pytest.fixture(scope="module", autouse=True)
 def _compiled_all():
-    precompile([vehicle(c, d, "rigid:lattice") for c, d in PAIRS] + [vehicle("4-AC-HG", "3-AD-WB-IR", b) for b in BOOM_OPTIONS]
+    precompile([vehicle(c, d, b) for c, d, b in TRIPLES] + [vehicle("4-AC-HG", "3-AD-WB-IR", b) for b in BOOM_OPTIONS]
                + [preset(n) for n in preset_names()])
 
 
@@ -45,9 +46,9 @@ def _run(v) -> None:
     assert np.all(np.abs(F.mean(axis=1) / static - 1) < 0.5)
 
 
-@pytest.mark.parametrize("carrier,dolly", PAIRS)
-def test_every_carrier_dolly_pair_runs(carrier, dolly):
-    _run(vehicle(carrier, dolly, "rigid:lattice"))
+@pytest.mark.parametrize("carrier,dolly,boom", TRIPLES)
+def test_every_carrier_dolly_boom_runs(carrier, dolly, boom):
+    _run(vehicle(carrier, dolly, boom))
 
 
 @pytest.mark.parametrize("boom", BOOM_OPTIONS)
