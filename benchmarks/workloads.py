@@ -60,14 +60,15 @@ class Settings:
     c_points: int
     c_duration: float
     c_baseline_duration: float
-    repeats: int
-    slow_repeats: int
+    repeats: int  # compiled path (median of these)
+    slow_repeats: int  # interpreter
+    scipy_repeats: int
 
     @classmethod
     def make(cls, quick: bool) -> Settings:
         if quick:
-            return cls(True, 5.0, 0.4, 3.0, 0.25, 100, 0.5, 0.2, 3, 1)
-        return cls(False, 60.0, 10.0, 60.0, 5.0, 100, 20.0, 2.0, 3, 1)
+            return cls(True, 5.0, 0.4, 3.0, 0.25, 100, 0.5, 0.2, 3, 1, 3)
+        return cls(False, 60.0, 10.0, 60.0, 5.0, 100, 20.0, 2.0, 3, 1, 1)
 
 
 def _road(duration: float):
@@ -168,7 +169,7 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
     k_s = 0 if n_s >= len(t) - 1 else (len(t) - 1 - n_s) // 2
     n_s = min(n_s, len(t) - 1 - k_s)
     ns = NumpySystem.of(system)
-    ts = timed(lambda: run_scipy(system, t[k_s : k_s + n_s + 1], u[:, k_s : k_s + n_s], ref.x[:, k_s], eq.p, *tol["scipy"], numpy_system=ns), s.slow_repeats)
+    ts = timed(lambda: run_scipy(system, t[k_s : k_s + n_s + 1], u[:, k_s : k_s + n_s], ref.x[:, k_s], eq.p, *tol["scipy"], numpy_system=ns), s.scipy_repeats)
     paths["scipy"] = _path_entry(ts.result, F_ref[:, k_s:], static, n_s * DT, tol["scipy"], ts)
     paths["scipy"]["window_s"] = [float(t[k_s]), float(t[k_s + n_s])]
     log(f"({key}) scipy BDF {paths['scipy']['wall_s']:.2f} s for {n_s * DT:g} s simulated (window {t[k_s]:g}-{t[k_s + n_s]:g} s), error {paths['scipy']['max_rel_error']:.2e}")
@@ -257,7 +258,7 @@ def workload_c(s: Settings, log) -> dict:
     tol = TOLERANCES["c"]
     tc = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol["compiled"], "compiled"), s.repeats)
     ti = timed(lambda: run_cvodes(compile_system(system, backend="interpreter"), t, u, eq.x, eq.p, *tol["interpreter"], "interpreter"), s.slow_repeats)
-    ts = timed(lambda: run_scipy(system, t, u, eq.x, eq.p, *tol["scipy"]), s.slow_repeats)
+    ts = timed(lambda: run_scipy(system, t, u, eq.x, eq.p, *tol["scipy"]), s.scipy_repeats)
     paths = {name: _path_entry(tr.result, ref.tire_forces, eq.tire_forces, d, tol[name], tr)
              for name, tr in (("compiled", tc), ("interpreter", ti), ("scipy", ts))}
     res["paths"] = paths
