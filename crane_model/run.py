@@ -47,6 +47,7 @@ class RunResult:
     psd: ForcePSD
     power_share: dict
     wall_s: float
+    start_time_s: float = 1.0
 
     def table(self) -> str:
         return format_table(list(self.statistics), list(self.groups))
@@ -63,6 +64,7 @@ class RunResult:
             "road": self.road.name,
             "speed_m_s": self.speed_m_s,
             "duration_s": float(self.simulation.t[-1]),
+            "start_time_s": self.start_time_s,
             "states": self.system.nx,
             "backend": self.simulation.backend,
             "wall_s": self.wall_s,
@@ -99,4 +101,4 @@ def run(
     stats = axle_statistics(names, sim.t, sim.tire_forces, sim.equilibrium.tire_forces, skip_s=start_time)
     psd = force_psd(sim.t, sim.tire_forces, skip_s=start_time)
     shares = power_shares(psd, list(groups), list(sgroups))
-    return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, time.perf_counter() - t0)
+    return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, time.perf_counter() - t0, start_time)

@@ -177,18 +177,20 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray]:
 
 
 def _start_time(config_text: str | None, summary: dict) -> float:
+    """Start time (s) of the run: from summary.json, else from the configuration it stored."""
     if "start_time_s" in summary:
         return float(summary["start_time_s"])
+    value: object = None
     if config_text:
         try:
-            v = tomllib.loads(config_text).get("start_time")
-            if isinstance(v, (int, float)):
-                return float(v)
-            if isinstance(v, str):
-                return float(v.split()[0])
+            value = tomllib.loads(config_text).get("start_time")
+            if isinstance(value, (int, float)):
+                return float(value)
+            if isinstance(value, str):
+                return float(value.split()[0])
         except (tomllib.TOMLDecodeError, ValueError, IndexError):
-            pass
-    return 1.0
+            raise InputError("config.toml start_time", value, "a start time in s") from None
+    raise InputError("summary.json", "no start_time_s", "a run directory written by crane-sim simulate (it records the start time)")
 
 
 def load_run(run_dir: str | os.PathLike, *, name: str | None = None) -> RunData:
