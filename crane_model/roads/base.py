@@ -175,3 +175,33 @@ def check_seed(field: str, seed: object) -> int | None:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or int(seed) < 0:
         raise InputError(field, seed, "an integer >= 0")
     return int(seed)
+
+
+class SplineRoad:
+    """Common behaviour of roads given by a spline of elevation against distance.
+
+    Subclasses set ``speed``, ``start_time``, ``_spline`` (elevation vs
+    distance, m) and ``_dspline`` (its derivative), and implement ``_x(t)``:
+    the distance (m) travelled by the front axle at time ``t`` (s).
+    """
+
+    speed: float
+    start_time: float
+
+    def _x(self, t: np.ndarray) -> np.ndarray:
+        raise TypeError(f"{type(self).__name__} must define _x(t)")
+
+    def elevation(self, t: np.ndarray) -> np.ndarray:
+        """Elevation (m) under the front axle at ``t`` (s), any shape; 0 before start."""
+        tt = np.asarray(t, dtype=float)
+        return np.where(tt <= self.start_time, 0.0, self._spline(self._x(tt)))
+
+    def velocity(self, t: np.ndarray) -> np.ndarray:
+        """Road velocity (m/s): speed * spline slope; 0 before start, right-continuous."""
+        tt = np.asarray(t, dtype=float)
+        return np.where(tt < self.start_time, 0.0, self.speed * self._dspline(self._x(tt)))
+
+    def breakpoints(self, t0: float, t1: float) -> np.ndarray:
+        """The only velocity jump is at start_time (s); returned if in [t0, t1]."""
+        s = self.start_time
+        return np.array([s]) if t0 <= s <= t1 else np.empty(0)

@@ -39,7 +39,7 @@ from scipy.interpolate import CubicSpline
 
 from crane_model.core.errors import InputError
 
-from .base import check_finite, check_nonnegative, check_positive, check_seed
+from .base import SplineRoad, check_finite, check_nonnegative, check_positive, check_seed
 from .random_road import DEFAULT_F_MAX, RandomRoad, random_seed
 
 #: ISO 8608 reference spatial frequency, cycles/m.
@@ -100,7 +100,7 @@ def iso_gd(n: np.ndarray, gd_n0: float, waviness: float = 2.0) -> np.ndarray:
     return gd_n0 * (np.asarray(n, dtype=float) / N0) ** (-waviness)
 
 
-class SpectralRoad:
+class SpectralRoad(SplineRoad):
     """Stationary random road from a one-sided spatial PSD (sum of cosines).
 
     ``y(x) = sum_k sqrt(2 Gd(n_k) dn) cos(2 pi n_k x + phi_k)`` over the FFT
@@ -193,20 +193,6 @@ class SpectralRoad:
             )
         return np.maximum(t - self.start_time, 0.0) * self.speed
 
-    def elevation(self, t: np.ndarray) -> np.ndarray:
-        """Elevation (m) under the front axle at ``t`` (s), any shape; 0 before start."""
-        tt = np.asarray(t, dtype=float)
-        return np.where(tt <= self.start_time, 0.0, self._spline(self._x(tt)))
-
-    def velocity(self, t: np.ndarray) -> np.ndarray:
-        """Road velocity (m/s) at ``t`` (s): speed * dy/dx; 0 before start, right-continuous."""
-        tt = np.asarray(t, dtype=float)
-        return np.where(tt < self.start_time, 0.0, self.speed * self._dspline(self._x(tt)))
-
-    def breakpoints(self, t0: float, t1: float) -> np.ndarray:
-        """The only velocity jump is at start_time (s); returned if in [t0, t1]."""
-        s = self.start_time
-        return np.array([s]) if t0 <= s <= t1 else np.empty(0)
 
     def check_covers(self, duration: float, max_delay: float) -> None:
         """Raise InputError if the generated road ends before ``duration`` (s)."""

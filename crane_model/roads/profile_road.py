@@ -35,7 +35,7 @@ from scipy.interpolate import CubicSpline
 
 from crane_model.core.errors import InputError
 
-from .base import check_finite, check_nonnegative, check_positive
+from .base import SplineRoad, check_finite, check_nonnegative, check_positive
 
 #: Caltrans profile sample spacing used in the report, m (6.4 cm = 0.21 ft).
 DEFAULT_SPACING = 0.064
@@ -80,7 +80,7 @@ def load_profile(path: str | Path) -> np.ndarray:
     return np.asarray(values, dtype=float)
 
 
-class ProfileRoad:
+class ProfileRoad(SplineRoad):
     """Road from equally spaced elevation samples, cubic spline in space.
 
     Args:
@@ -163,20 +163,6 @@ class ProfileRoad:
             )
         return np.maximum(t - self.start_time, 0.0) * self.speed
 
-    def elevation(self, t: np.ndarray) -> np.ndarray:
-        """Elevation (m) relative to the first sample under the front axle at ``t`` (s)."""
-        tt = np.asarray(t, dtype=float)
-        return np.where(tt <= self.start_time, 0.0, self._spline(self._x(tt)))
-
-    def velocity(self, t: np.ndarray) -> np.ndarray:
-        """Road velocity (m/s): speed * spline slope; 0 before start, right-continuous."""
-        tt = np.asarray(t, dtype=float)
-        return np.where(tt < self.start_time, 0.0, self.speed * self._dspline(self._x(tt)))
-
-    def breakpoints(self, t0: float, t1: float) -> np.ndarray:
-        """The only velocity jump is at start_time (s); returned if in [t0, t1]."""
-        s = self.start_time
-        return np.array([s]) if t0 <= s <= t1 else np.empty(0)
 
     def required_length(self, duration: float) -> float:
         """Road length (m) the front axle covers in a run of ``duration`` s."""
