@@ -59,16 +59,9 @@ def resolve_target(target: str, overrides: dict[str, float] | None = None) -> Ta
 
 
 def _overrides(items: Sequence[str]) -> dict[str, float]:
-    out = {}
-    for item in items:
-        name, sep, value = item.partition("=")
-        if not sep or not name.strip():
-            raise InputError("--set", item, "NAME=VALUE (SI units)")
-        try:
-            out[name.strip()] = float(value)
-        except ValueError:
-            raise InputError(f"--set {name.strip()}", value, "a number (SI units)") from None
-    return out
+    from .commands.simulate import parse_set
+
+    return parse_set(list(items))
 
 
 def _common(parser: argparse.ArgumentParser) -> None:

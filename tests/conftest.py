@@ -1,4 +1,4 @@
-"""Shared fixtures: an isolated C cache per test session."""
+"""Shared fixtures: an isolated C cache per test session, and a short quarter-truck run for the figure and result tests."""
 
 import os
 import tempfile
@@ -12,3 +12,36 @@ os.environ.setdefault("CRANE_SIM_CACHE", _CACHE)
 @pytest.fixture(scope="session")
 def cache_dir() -> str:
     return os.environ["CRANE_SIM_CACHE"]
+
+
+# ---- a short quarter-truck run shared by the figure and result tests ----
+
+
+@pytest.fixture(scope="session")
+def qt_result():
+    from crane_model.studies.quarter_truck import QuarterTruckCase
+    from crane_model.studies.quarter_truck_time import run_case
+
+    return run_case(QuarterTruckCase("leaf-spring"), duration=4.0)
+
+
+@pytest.fixture(scope="session")
+def qt_run(qt_result):
+    from crane_model.results.rundir import from_result
+
+    return from_result(qt_result, name="qt", connections=["axle_1.top.force", "axle_2.top.force"])
+
+
+@pytest.fixture(scope="session")
+def qt_dir(qt_run, tmp_path_factory):
+    from crane_model.results.rundir import save_run
+
+    return save_run(qt_run, tmp_path_factory.mktemp("runs") / "qt")
+
+
+@pytest.fixture(autouse=True)
+def _close_figures():
+    yield
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
