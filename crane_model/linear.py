@@ -147,4 +147,4 @@ def road_response(
 
 
 
-__all__ = ["LinearModel", "Mode", "linearize", "modes", "transfer", "road_response", "pade"]
+__all__ = ["LinearModel", "Mode", "linearize", "modes", "pade", "road_response", "transfer"]

@@ -17,7 +17,11 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from crane_model.commands.simulate import simulate_vehicle, vehicle_summary, write_outputs
+from crane_model.commands.simulate import (
+    simulate_vehicle,
+    vehicle_summary,
+    write_outputs,
+)
 from crane_model.plots import write_figures
 from crane_model.results.compare import compare_runs
 from crane_model.results.rundir import load_run

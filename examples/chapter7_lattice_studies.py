@@ -20,7 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
-from crane_model.commands.simulate import simulate_vehicle, vehicle_summary, write_outputs
+from crane_model.commands.simulate import (
+    simulate_vehicle,
+    vehicle_summary,
+    write_outputs,
+)
 from crane_model.plots import write_figures
 from crane_model.plots.power import format_power_tables, power_tables
 from crane_model.results.report_html import write_report

@@ -2,13 +2,13 @@
 
 import numpy as np
 import pytest
+from model_fixtures import beam_tandem, leaf_tandem
 
 from codegen import compile_system
 from crane_model.core.errors import InputError
 from crane_model.equilibrium import solve_equilibrium
 from crane_model.reference import integrate_scipy
 from crane_model.simulate import integrate, road_inputs, simulate, time_grid
-from model_fixtures import beam_tandem, leaf_tandem
 
 
 def sine(amp: float, freq: float, start: float = 0.2):
@@ -18,7 +18,9 @@ def sine(amp: float, freq: float, start: float = 0.2):
 def smwb_tandem():
     from crane_model.assembly import assemble
     from crane_model.bodies.rigid_body import build_rigid_body
-    from crane_model.suspensions.spring_mounted_walking_beam import build_spring_mounted_walking_beam
+    from crane_model.suspensions.spring_mounted_walking_beam import (
+        build_spring_mounted_walking_beam,
+    )
 
     body = build_rigid_body("body", 8880.0, None, {"pin": 0.0})
     return assemble("qt_smwb_test", [body, build_spring_mounted_walking_beam("tandem")], [("tandem.top", "body.pin")])

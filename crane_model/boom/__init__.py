@@ -14,11 +14,23 @@ Public API:
     summary, plot_modes, run                           -- boom tool / CLI
 """
 
-from .defaults import BENDING_DAMPING_RATIO, LOAD_BLOCK_KG, MODAL_CUTOFF_HZ, STEEL_E_PA, STEEL_RHO_KG_M3
+from .defaults import (
+    BENDING_DAMPING_RATIO,
+    LOAD_BLOCK_KG,
+    MODAL_CUTOFF_HZ,
+    STEEL_E_PA,
+    STEEL_RHO_KG_M3,
+)
 from .element import element_gravity, element_mass, element_stiffness
 from .fe_model import BeamElement, BoomFE, LumpedMass
 from .lattice import Section, lattice_boom
-from .modal import ModalBoom, free_frequencies_hz, modal_reduce, rigid_body_modes, supported_frequencies_hz
+from .modal import (
+    ModalBoom,
+    free_frequencies_hz,
+    modal_reduce,
+    rigid_body_modes,
+    supported_frequencies_hz,
+)
 from .presets import BoomDataError, boom_preset_names, load_boom
 from .scaling import first_bending_hz, scale_to_frequency
 from .statics import solve_static, support_forces
@@ -26,13 +38,34 @@ from .telescoping import Sleeve, telescoping_boom
 from .tool import plot_modes, run, summary
 
 __all__ = [
-    "BENDING_DAMPING_RATIO", "LOAD_BLOCK_KG", "MODAL_CUTOFF_HZ", "STEEL_E_PA", "STEEL_RHO_KG_M3",
-    "element_gravity", "element_mass", "element_stiffness",
-    "BeamElement", "BoomFE", "LumpedMass",
-    "Section", "lattice_boom", "Sleeve", "telescoping_boom",
-    "ModalBoom", "free_frequencies_hz", "modal_reduce", "rigid_body_modes", "supported_frequencies_hz",
-    "BoomDataError", "boom_preset_names", "load_boom",
-    "first_bending_hz", "scale_to_frequency",
-    "solve_static", "support_forces",
-    "plot_modes", "run", "summary",
+    "BENDING_DAMPING_RATIO",
+    "LOAD_BLOCK_KG",
+    "MODAL_CUTOFF_HZ",
+    "STEEL_E_PA",
+    "STEEL_RHO_KG_M3",
+    "BeamElement",
+    "BoomDataError",
+    "BoomFE",
+    "LumpedMass",
+    "ModalBoom",
+    "Section",
+    "Sleeve",
+    "boom_preset_names",
+    "element_gravity",
+    "element_mass",
+    "element_stiffness",
+    "first_bending_hz",
+    "free_frequencies_hz",
+    "lattice_boom",
+    "load_boom",
+    "modal_reduce",
+    "plot_modes",
+    "rigid_body_modes",
+    "run",
+    "scale_to_frequency",
+    "solve_static",
+    "summary",
+    "support_forces",
+    "supported_frequencies_hz",
+    "telescoping_boom",
 ]

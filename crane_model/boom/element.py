@@ -24,8 +24,8 @@ The derivation runs once (cached) and is turned into numpy functions.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import cache
-from typing import Callable
 
 import numpy as np
 import sympy as sp

@@ -300,7 +300,7 @@ class BoomFE:
         return max(self.nodes_m) - min(self.nodes_m)
 
     # ------------------------------------------------------------- variations
-    def with_lumped_mass(self, node: int, mass_kg: float, inertia_kgm2: float = 0.0) -> "BoomFE":
+    def with_lumped_mass(self, node: int, mass_kg: float, inertia_kgm2: float = 0.0) -> BoomFE:
         """New model with a rigidly attached mass (kg) and pitch inertia (kg m^2) at ``node``.
 
         Used for one- and two-axle dollies (report 2.3): their mass and inertia lump
@@ -308,11 +308,11 @@ class BoomFE:
         """
         return dataclasses.replace(self, lumped=self.lumped + (LumpedMass(int(node), mass_kg, inertia_kgm2),))
 
-    def with_tip_mass(self, tip_mass_kg: float) -> "BoomFE":
+    def with_tip_mass(self, tip_mass_kg: float) -> BoomFE:
         """New model with a different load block mass, kg."""
         return dataclasses.replace(self, tip_mass_kg=tip_mass_kg)
 
-    def with_stiffness_scale(self, factor: float) -> "BoomFE":
+    def with_stiffness_scale(self, factor: float) -> BoomFE:
         """New model with every element's E multiplied by ``factor`` (> 0).
 
         Equivalent to the report's scaling of the section inertias (7.2.2.1, 7.3.2.1):

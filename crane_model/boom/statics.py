@@ -10,7 +10,7 @@ so it equals rigid-body statics of the boom).
 
 from __future__ import annotations
 
-from typing import Iterable, Sequence
+from collections.abc import Iterable, Sequence
 
 import numpy as np
 

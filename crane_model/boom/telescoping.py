@@ -21,8 +21,8 @@ Each sleeve has a constant cross section (area, second moment).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 from crane_model.core.errors import InputError
 

@@ -20,7 +20,12 @@ from crane_model.core.errors import CraneSimError
 
 from .defaults import MODAL_CUTOFF_HZ
 from .fe_model import BoomFE
-from .modal import ModalBoom, free_frequencies_hz, modal_reduce, supported_frequencies_hz
+from .modal import (
+    ModalBoom,
+    free_frequencies_hz,
+    modal_reduce,
+    supported_frequencies_hz,
+)
 from .presets import load_boom
 from .statics import support_forces
 
@@ -157,7 +162,7 @@ def _modal_note(modal: dict[str, Any]) -> str:
 
 
 class _ArgumentError(Exception):
-    pass
+    """A command-line argument the boom tool rejects (reported as one line, exit 2)."""
 
 
 class _Parser(argparse.ArgumentParser):

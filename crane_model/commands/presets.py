@@ -26,5 +26,5 @@ def command(args: argparse.Namespace) -> int:
     w = max(len(r["name"]) for r in rows)
     print(f"{'name':<{w}}  {'carrier':<9} {'dolly':<11} {'boom':<12} description")
     for r in rows:
-        print(f"{r['name']:<{w}}  {r['carrier']:<9} {str(r['dolly']):<11} {str(r['boom']):<12} {r.get('description', '')}")
+        print(f"{r['name']:<{w}}  {r['carrier']:<9} {r['dolly']!s:<11} {r['boom']!s:<12} {r.get('description', '')}")
     return 0

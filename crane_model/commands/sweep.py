@@ -18,7 +18,11 @@ from ..progress import ProgressBar
 def _target(target: str):
     """(name, system, base parameters, groups, suspension groups, run defaults) of a sweep target."""
     if target.startswith("quarter-truck:"):
-        from ..studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+        from ..studies.quarter_truck import (
+            QuarterTruckCase,
+            build_quarter_truck,
+            case_overrides,
+        )
 
         susp = target.split(":", 1)[1]
         system = build_quarter_truck(susp)

@@ -5,6 +5,16 @@ from .errors import CraneSimError, InputError, ModelError, SolverError
 from .variables import Parameter, State, param, state
 
 __all__ = [
-    "Component", "Point", "Port", "Tire", "CraneSimError", "InputError", "ModelError", "SolverError",
-    "Parameter", "State", "param", "state",
+    "Component",
+    "CraneSimError",
+    "InputError",
+    "ModelError",
+    "Parameter",
+    "Point",
+    "Port",
+    "SolverError",
+    "State",
+    "Tire",
+    "param",
+    "state",
 ]

@@ -32,9 +32,20 @@ from ..core.errors import InputError
 from ..results.files import atomic_write_text
 from ..results.rundir import as_run
 from .common import save
-from .distributions import gaussian_plot, histogram_gaussian_plot, histogram_plot, normalised_gaussian_plot
+from .distributions import (
+    gaussian_plot,
+    histogram_gaussian_plot,
+    histogram_plot,
+    normalised_gaussian_plot,
+)
 from .loads import dlc_plot, load_plot
-from .power import format_power_tables, power_share_plot, power_tables, power_tables_csv, power_tables_html
+from .power import (
+    format_power_tables,
+    power_share_plot,
+    power_tables,
+    power_tables_csv,
+    power_tables_html,
+)
 from .spectra import psd_plot
 from .time_histories import connection_force_plot, force_plot, road_plot
 
@@ -104,8 +115,24 @@ def write_figures(run, out_dir: str | os.PathLike, what=None, axles=None, *, svg
 
 
 __all__ = [
-    "FIGURES", "parse_what", "make_figure", "write_figures", "save",
-    "road_plot", "force_plot", "connection_force_plot", "histogram_plot", "gaussian_plot", "histogram_gaussian_plot",
-    "normalised_gaussian_plot", "psd_plot", "power_share_plot", "power_tables", "format_power_tables",
-    "power_tables_csv", "power_tables_html", "load_plot", "dlc_plot",
+    "FIGURES",
+    "connection_force_plot",
+    "dlc_plot",
+    "force_plot",
+    "format_power_tables",
+    "gaussian_plot",
+    "histogram_gaussian_plot",
+    "histogram_plot",
+    "load_plot",
+    "make_figure",
+    "normalised_gaussian_plot",
+    "parse_what",
+    "power_share_plot",
+    "power_tables",
+    "power_tables_csv",
+    "power_tables_html",
+    "psd_plot",
+    "road_plot",
+    "save",
+    "write_figures",
 ]

@@ -185,4 +185,4 @@ def power_share_plot(run, *, title: str | None = None):
     return finish(fig, title or f"{run.name}: share of dynamic road power")
 
 
-__all__ = ["PowerTables", "power_tables", "format_power_tables", "power_tables_csv", "power_tables_html", "power_share_plot"]
+__all__ = ["PowerTables", "format_power_tables", "power_share_plot", "power_tables", "power_tables_csv", "power_tables_html"]

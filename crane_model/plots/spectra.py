@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 from ..results.rundir import as_run
 from .common import KN, colours, finish, subplots
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-
 from ..core.errors import InputError
 from ..results.rundir import RunData, as_run
 from .common import KN, colours, finish, pyplot, subplots
@@ -73,4 +72,4 @@ def connection_statistics(run: RunData) -> list[dict]:
     ]
 
 
-__all__ = ["road_plot", "force_plot", "connection_force_plot", "connection_statistics"]
+__all__ = ["connection_force_plot", "connection_statistics", "force_plot", "road_plot"]

@@ -11,7 +11,7 @@ import base64
 import html
 import io
 import os
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 from .files import atomic_write_text
@@ -53,7 +53,7 @@ def figure_png_base64(fig, dpi: int = 100) -> str:
 
 def _axle_table(run: RunData) -> str:
     head = ["axle", "name", "part", "suspension group", "x (m)", "static (kN)", "mean (kN)", "std (kN)", "DLC", "min (kN)", "max (kN)"]
-    rows = ['<table class="axles"><caption>Per-axle loads (after the first {:g} s at rest)</caption>'.format(run.start_time_s)]
+    rows = [f'<table class="axles"><caption>Per-axle loads (after the first {run.start_time_s:g} s at rest)</caption>']
     rows.append("<tr>" + "".join(f"<th>{h}</th>" for h in head) + "</tr>")
     for a, s in zip(run.axles, run.statistics):
         x = f"{a.x_m:.2f}" if a.x_m is not None else "-"
@@ -114,7 +114,7 @@ def render_report(run, *, what=None, axles=None, mode_freqs_hz=None, title: str 
     part_title = " vs ".join(p.capitalize() for p in parts) if len(parts) > 1 else "Vehicle part"
     body = [
         f"<h1>{html.escape(title or f'crane-sim run: {run.name}')}</h1>",
-        f'<p class="meta">{html.escape(run.description)}. Written {datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC by crane-sim {_version()}.</p>',
+        f'<p class="meta">{html.escape(run.description)}. Written {datetime.now(UTC):%Y-%m-%d %H:%M} UTC by crane-sim {_version()}.</p>',
         "<h2>Configuration</h2>", _config_table(run),
         "<h2>Axle loads</h2>", _axle_table(run),
         "<h2>Share of dynamic road power</h2>",

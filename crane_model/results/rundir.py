@@ -235,7 +235,7 @@ def load_run(run_dir: str | os.PathLike, *, name: str | None = None) -> RunData:
     if (d / "connection_forces.csv").is_file():
         ch, cd = _read_csv(d / "connection_forces.csv")
         if cd.shape[0] == t.size:
-            cnames = tuple(h[:-2] if h.endswith("_N") else h for h in ch[1:])
+            cnames = tuple(h.removesuffix("_N") for h in ch[1:])
             cforces = cd[:, 1:].T.copy()
     config_text = (d / "config.toml").read_text() if (d / "config.toml").is_file() else None
     return RunData(

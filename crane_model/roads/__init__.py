@@ -18,8 +18,8 @@ from .base import (
 from .iso8608 import (
     ISO_CLASSES,
     N0,
-    SpectralRoad,
     A_to_gd,
+    SpectralRoad,
     gd_to_A,
     iso_class_gd,
     iso_class_of,
@@ -28,19 +28,25 @@ from .iso8608 import (
     make_iso_road,
 )
 from .profile_road import DEFAULT_SPACING, ProfileRoad, load_profile
-from .random_road import DEFAULT_F_MAX, ROUGHNESS_A, RandomRoad, roughness_to_A, slope_bound
+from .random_road import (
+    DEFAULT_F_MAX,
+    ROUGHNESS_A,
+    RandomRoad,
+    roughness_to_A,
+    slope_bound,
+)
 from .sine_road import SineRoad
 from .spec import ROAD_STRINGS, make_road
 
 __all__ = [
-    "A_to_gd",
     "DEFAULT_F_MAX",
     "DEFAULT_SPACING",
     "ISO_CLASSES",
     "N0",
-    "ProfileRoad",
     "ROAD_STRINGS",
     "ROUGHNESS_A",
+    "A_to_gd",
+    "ProfileRoad",
     "RandomRoad",
     "Road",
     "SineRoad",
@@ -63,6 +69,6 @@ __all__ = [
     "tire_velocities",
 ]
 
-from .iri import golden_car_gain, international_roughness_index  # noqa: E402
+from .iri import golden_car_gain, international_roughness_index
 
 __all__ += ["golden_car_gain", "international_roughness_index"]

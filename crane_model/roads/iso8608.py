@@ -39,7 +39,13 @@ from scipy.interpolate import CubicSpline
 
 from crane_model.core.errors import InputError
 
-from .base import SplineRoad, check_finite, check_nonnegative, check_positive, check_seed
+from .base import (
+    SplineRoad,
+    check_finite,
+    check_nonnegative,
+    check_positive,
+    check_seed,
+)
 from .random_road import DEFAULT_F_MAX, RandomRoad, random_seed
 
 #: ISO 8608 reference spatial frequency, cycles/m.

@@ -138,7 +138,7 @@ class ProfileRoad(SplineRoad):
         speed: float,
         start_time: float = 1.0,
         padding: bool = True,
-    ) -> "ProfileRoad":
+    ) -> ProfileRoad:
         """Load ``path`` (see :func:`load_profile`) with sample ``spacing`` (m)."""
         return cls(
             load_profile(path), spacing, speed, start_time=start_time, padding=padding, source=path

@@ -5,7 +5,12 @@ import time
 import numpy as np
 import pytest
 
-from crane_model.boom.element import element_gravity, element_mass, element_stiffness, symbolic_element
+from crane_model.boom.element import (
+    element_gravity,
+    element_mass,
+    element_stiffness,
+    symbolic_element,
+)
 
 
 def test_derivation_is_fast_and_cached():

@@ -3,7 +3,11 @@
 import numpy as np
 import pytest
 
-from crane_model.boom.modal import free_frequencies_hz, modal_reduce, supported_frequencies_hz
+from crane_model.boom.modal import (
+    free_frequencies_hz,
+    modal_reduce,
+    supported_frequencies_hz,
+)
 from crane_model.boom.scaling import first_bending_hz, scale_to_frequency
 from crane_model.core.errors import InputError
 

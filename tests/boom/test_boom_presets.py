@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 
 from crane_model.boom.fe_model import BeamElement, BoomFE
-from crane_model.boom.presets import PRESET_DIR, BoomDataError, boom_from_dict, boom_preset_names, load_boom
+from crane_model.boom.presets import (
+    PRESET_DIR,
+    BoomDataError,
+    boom_from_dict,
+    boom_preset_names,
+    load_boom,
+)
 from crane_model.boom.telescoping import Sleeve, telescoping_boom
 from crane_model.core.errors import InputError
 

@@ -6,11 +6,11 @@ import warnings
 
 import numpy as np
 import pytest
+from model_fixtures import leaf_tandem
 
 import codegen.build as build_mod
 from codegen import compile_system
 from codegen.generate import generate
-from model_fixtures import leaf_tandem
 
 
 def test_compiled_kernels_match_symbolic():
@@ -42,8 +42,9 @@ def test_second_compile_comes_from_cache_and_parameters_do_not_recompile():
 
 def _compile_in_child(cache: str, q) -> None:
     os.environ["CRANE_SIM_CACHE"] = cache
-    from codegen import compile_system as cs
     from model_fixtures import leaf_tandem as lt
+
+    from codegen import compile_system as cs
 
     m = cs(lt("cg_race"))
     q.put((m.backend, str(m.library)))

@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
+from model_fixtures import leaf_tandem
 
 from crane_model.assembly import assemble
 from crane_model.bodies.rigid_body import build_rigid_body
 from crane_model.core.errors import InputError, ModelError
 from crane_model.suspensions.leaf_spring import build_leaf_spring
-from model_fixtures import leaf_tandem
 
 
 def test_named_states_inputs_outputs():

@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
+from model_fixtures import beam_tandem, leaf_tandem
 
 from crane_model.core.errors import SolverError
 from crane_model.equilibrium import solve_equilibrium
-from model_fixtures import beam_tandem, leaf_tandem
 
 G = 9.81
 

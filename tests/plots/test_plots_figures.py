@@ -6,8 +6,18 @@ from scipy.signal import welch
 
 from crane_model.core.errors import InputError
 from crane_model.plots import (
-    connection_force_plot, dlc_plot, force_plot, gaussian_plot, histogram_gaussian_plot, histogram_plot, load_plot,
-    normalised_gaussian_plot, power_share_plot, psd_plot, road_plot, write_figures,
+    connection_force_plot,
+    dlc_plot,
+    force_plot,
+    gaussian_plot,
+    histogram_gaussian_plot,
+    histogram_plot,
+    load_plot,
+    normalised_gaussian_plot,
+    power_share_plot,
+    psd_plot,
+    road_plot,
+    write_figures,
 )
 from crane_model.plots.power import format_power_tables, power_tables, power_tables_html
 

@@ -1,6 +1,11 @@
 """Power tables in the layout of report Table 7.1: groups and parts span their axles."""
 
-from crane_model.plots.power import PowerTables, format_power_tables, power_tables_csv, power_tables_html
+from crane_model.plots.power import (
+    PowerTables,
+    format_power_tables,
+    power_tables_csv,
+    power_tables_html,
+)
 
 
 def _lattice_like():

@@ -9,7 +9,11 @@ import crane_model.run as run_module
 from crane_model.cli import main
 from crane_model.core.errors import InputError
 from crane_model.progress import ProgressBar
-from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+from crane_model.studies.quarter_truck import (
+    QuarterTruckCase,
+    build_quarter_truck,
+    case_overrides,
+)
 from crane_model.studies.sweep import parse_values, sweep, sweep_std_plot, write_sweep
 
 

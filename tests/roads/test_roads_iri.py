@@ -6,7 +6,12 @@ import numpy as np
 import pytest
 
 from crane_model.core.errors import InputError
-from crane_model.roads import elevation_at_distance, golden_car_gain, international_roughness_index, make_road
+from crane_model.roads import (
+    elevation_at_distance,
+    golden_car_gain,
+    international_roughness_index,
+    make_road,
+)
 from crane_model.roads.iri import IRI_SPEED
 
 

@@ -9,7 +9,13 @@ import pytest
 from scipy.signal import welch
 
 from crane_model.core.errors import InputError
-from crane_model.roads import ROUGHNESS_A, RandomRoad, make_road, roughness_to_A, slope_bound
+from crane_model.roads import (
+    ROUGHNESS_A,
+    RandomRoad,
+    make_road,
+    roughness_to_A,
+    slope_bound,
+)
 
 F_MAX = 150.0
 

@@ -8,7 +8,12 @@ import numpy as np
 import pytest
 
 from crane_model.cli import main
-from crane_model.studies.quarter_truck import QuarterTruckCase, analyse, response_peaks, variation
+from crane_model.studies.quarter_truck import (
+    QuarterTruckCase,
+    analyse,
+    response_peaks,
+    variation,
+)
 
 # Report 6.3.1: bounce / wheel-hop peaks, and the tolerance the issue allows.
 REPORT = {

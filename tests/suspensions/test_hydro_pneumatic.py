@@ -14,7 +14,11 @@ from crane_model.bodies.rigid_body import build_rigid_body
 from crane_model.core.errors import InputError
 from crane_model.equilibrium import solve_equilibrium
 from crane_model.simulate import integrate
-from crane_model.suspensions.hydro_pneumatic import PARAMETERS, build_hydro_pneumatic, piston_area_for_pressure
+from crane_model.suspensions.hydro_pneumatic import (
+    PARAMETERS,
+    build_hydro_pneumatic,
+    piston_area_for_pressure,
+)
 
 G, P_ATM, M = 9.81, 101325.0, 4440.0
 D = {k: v["default"] for k, v in PARAMETERS.items()}

@@ -1,12 +1,12 @@
 """Leaf-spring axle: closed-form frequencies, energy, equilibrium holding."""
 
 import numpy as np
+from model_fixtures import quarter_car
 
 from codegen import compile_system
 from crane_model.equilibrium import solve_equilibrium
 from crane_model.linear import linearize, modes
 from crane_model.simulate import integrate
-from model_fixtures import quarter_car
 
 
 def test_two_dof_frequencies_closed_form():

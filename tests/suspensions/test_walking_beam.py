@@ -1,9 +1,9 @@
 """Walking beam: decoupled pitch (wheel-hop) frequency, bounce on the tires, statics."""
 
 import numpy as np
+from model_fixtures import beam_tandem
 
 from crane_model.linear import linearize, modes
-from model_fixtures import beam_tandem
 
 
 def test_beam_pitch_is_one_dof_closed_form():
@@ -26,7 +26,9 @@ def test_bounce_on_tires_with_stiff_pin():
 def test_spring_mounted_beam_bounce_closed_form():
     from crane_model.assembly import assemble
     from crane_model.bodies.rigid_body import build_rigid_body
-    from crane_model.suspensions.spring_mounted_walking_beam import build_spring_mounted_walking_beam
+    from crane_model.suspensions.spring_mounted_walking_beam import (
+        build_spring_mounted_walking_beam,
+    )
 
     M, Mb, km, kt = 8880.0, 1380.0, 4.0e6, 2.45e6
     body = build_rigid_body("body", M, None, {"pin": 0.0})
