@@ -43,7 +43,7 @@ class Equilibrium:
 
 
 @functools.cache
-def _static_functions(system: System) -> tuple[ca.Function, ca.Function, int]:
+def _static_functions(system: System) -> tuple[ca.Function, ca.Function, int, ca.Function]:
     x, p = system.x, system.p
     derived = list(system.derived_parameters)
     pd = ca.SX.sym("pd", len(derived))
@@ -62,14 +62,14 @@ def _static_functions(system: System) -> tuple[ca.Function, ca.Function, int]:
         raise ModelError(f"static equilibrium of {system.name}: {g.numel()} equations for {w.numel()} unknowns")
     G = ca.Function("static", [w, p], [g])
     J = ca.Function("static_jac", [w, p], [ca.jacobian(g, w)])
-    return G, J, len(derived)
+    return G, J, len(derived), system.output_function()
 
 
 def solve_equilibrium(
     system: System, p: np.ndarray | None = None, *, tol: float = 1e-9, max_iter: int = 60
 ) -> Equilibrium:
     """Solve the static equilibrium of ``system`` for parameters ``p`` (defaults if None)."""
-    G, J, nd = _static_functions(system)
+    G, J, _, out = _static_functions(system)
     p = system.default_parameters() if p is None else np.array(p, dtype=float)
     if not np.all(np.isfinite(p)):
         bad = [system.parameter_names[i] for i in np.flatnonzero(~np.isfinite(p))]
@@ -110,11 +110,11 @@ def solve_equilibrium(
         x[i] = value  # exact (Newton leaves round-off in these decoupled rows)
     p_out = p.copy()
     p_out[derived] = w[system.nx :]
-    y = np.asarray(system.output_function()(x, np.zeros(system.nu), p_out)).ravel()
+    y = np.asarray(out(x, np.zeros(system.nu), p_out)).ravel()
     tires = y[list(system.tire_outputs)]
     p_check = p_out.copy()
     p_check[system.parameter_index(LIFT_OFF.name)] = 0.0
-    y_lin = np.asarray(system.output_function()(x, np.zeros(system.nu), p_check)).ravel()[list(system.tire_outputs)]
+    y_lin = np.asarray(out(x, np.zeros(system.nu), p_check)).ravel()[list(system.tire_outputs)]
     pulling = [n for n, f in zip(system.tire_names, y_lin) if f <= 0]
     if pulling:
         raise SolverError(f"{system.name} cannot stand: tire(s) {pulling} would have to pull the road (static force <= 0)")

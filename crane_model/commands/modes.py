@@ -32,24 +32,32 @@ class ShapeLine:
     w: np.ndarray
 
 
-def _body_lines(vehicle, lin, vec: np.ndarray) -> list[ShapeLine]:
+def _point_jacobians(vehicle, lin) -> list[tuple[str, np.ndarray, np.ndarray]]:
+    """Per rigid body: (name, x of its points behind the front axle, d position / d state)."""
+    system = lin.system
+    cg_x = vehicle.body_cg_x
+    bodies = [c for c in system.components if c.points and c.kind in ("rigid_body", "sprung_mass") and c.name in cg_x]
+    if not bodies:
+        return []
+    rows = [ca.jacobian(pt.position, system.x) for c in bodies for pt in c.points]
+    J = np.asarray(ca.Function("point_jac", [system.x, system.p], [ca.vertcat(*rows)])(lin.equilibrium.x, lin.equilibrium.p))
+    out, k = [], 0
+    for c in bodies:
+        n = len(c.points)
+        out.append((c.name, np.array([cg_x[c.name] + pt.x_m for pt in c.points]), J[k : k + n]))
+        k += n
+    return out
+
+
+def _body_lines(vehicle, lin, vec: np.ndarray, jacobians) -> list[ShapeLine]:
     """Displacements of every body point (and boom node) for state-space eigenvector ``vec``."""
     system = lin.system
     full = np.zeros(system.nx, dtype=complex)
     full[lin.vehicle] = vec
     lines = []
-    cg_x = vehicle.body_cg_x
-    p = lin.equilibrium.p
-    for comp in system.components:
-        if not comp.points or comp.kind not in ("rigid_body", "sprung_mass") or comp.name not in cg_x:
-            continue
-        xs, ws = [], []
-        for pt in comp.points:
-            J = np.asarray(ca.Function("j", [system.x, system.p], [ca.jacobian(pt.position, system.x)])(lin.equilibrium.x, p)).ravel()
-            xs.append(cg_x[comp.name] + pt.x_m)
-            ws.append(J @ full)
+    for body, xs, J in jacobians:
         order = np.argsort(xs)
-        lines.append(ShapeLine(comp.name, np.asarray(xs)[order], np.asarray(ws)[order]))
+        lines.append(ShapeLine(body, xs[order], (J @ full)[order]))
     if vehicle.modal is not None:
         fe = vehicle.modal.boom
         lines.append(ShapeLine("boom", vehicle.boom_x0_m + np.asarray(fe.nodes_m), vehicle.boom_node_displacements(full)))
@@ -65,7 +73,8 @@ def vehicle_modes(vehicle) -> tuple[list[Mode], list[list[ShapeLine]], object]:
     """All modes of the linearised vehicle and the physical shapes of the sprung ones (< 5 Hz)."""
     lin = linearize(vehicle.system, p=vehicle.parameter_vector())
     ms = [m for m in modes(lin) if m.freq_hz > 1e-6]
-    shapes = [_body_lines(vehicle, lin, m.shape) if m.freq_hz < SPRUNG_LIMIT_HZ else [] for m in ms]
+    jac = _point_jacobians(vehicle, lin)
+    shapes = [_body_lines(vehicle, lin, m.shape, jac) if m.freq_hz < SPRUNG_LIMIT_HZ else [] for m in ms]
     return ms, shapes, lin
 
 

@@ -39,7 +39,7 @@ def _target(target: str):
 
 
 def command(args: argparse.Namespace) -> int:
-    from ..studies.sweep import check_parameter, parse_values, sweep, write_sweep
+    from ..studies.sweep import check_parameter, parse_values, sweep
     from .simulate import parse_set
 
     name, system, base, groups, sgroups, d = _target(args.target)
@@ -62,18 +62,12 @@ def command(args: argparse.Namespace) -> int:
         start_time=d["start_time"], dt=args.dt, groups=groups, suspension_groups=sgroups, name=name, progress=bar,
     )
     out = Path(args.out) if args.out else Path("sweeps") / re.sub(r"[^A-Za-z0-9_.-]+", "_", f"{name}_{args.param}")
-    files = write_sweep(res, out, svg=args.svg, axles=args.axles)
-    if args.json:
-        print(json.dumps(res.to_json(), indent=2))
-        return 0
-    print(f"{name}: {args.param} over {len(values)} values, road {res.road}, {res.speed_m_s:g} m/s, {res.duration_s:g} s, {res.wall_s:.1f} s wall")
-    print(res.table(), end="")
-    print(f"files in {out}: " + ", ".join(f.name for f in files))
-    return 0
+    head = f"{name}: {args.param} over {len(values)} values, road {res.road}, {res.speed_m_s:g} m/s, {res.duration_s:g} s, {res.wall_s:.1f} s wall"
+    return _report(res, out, args, head)
 
 
 def _config_sweep(args: argparse.Namespace) -> int:
-    from ..studies.sweep import parse_values, sweep_config, write_sweep
+    from ..studies.sweep import parse_values, sweep_config
     from .simulate import load_vehicle
 
     if args.target.startswith("quarter-truck:") or args.param:
@@ -84,11 +78,19 @@ def _config_sweep(args: argparse.Namespace) -> int:
     res = sweep_config(config, args.config_param, values, road=args.road, speed=args.speed, duration=args.duration,
                        seed=args.seed, dt=args.dt, progress=bar)
     out = Path(args.out) if args.out else Path("sweeps") / re.sub(r"[^A-Za-z0-9_.-]+", "_", f"{config.name}_{args.config_param}")
+    head = f"{config.name}: {args.config_param} over {len(values)} values (vehicle rebuilt per point), road {res.road}, {res.wall_s:.1f} s wall"
+    return _report(res, out, args, head)
+
+
+def _report(res, out: Path, args: argparse.Namespace, head: str) -> int:
+    """Write the sweep's files and print its JSON or its table."""
+    from ..studies.sweep import write_sweep
+
     files = write_sweep(res, out, svg=args.svg, axles=args.axles)
     if args.json:
         print(json.dumps(res.to_json(), indent=2))
         return 0
-    print(f"{config.name}: {args.config_param} over {len(values)} values (vehicle rebuilt per point), road {res.road}, {res.wall_s:.1f} s wall")
+    print(head)
     print(res.table(), end="")
     print(f"files in {out}: " + ", ".join(f.name for f in files))
     return 0

@@ -55,7 +55,7 @@ from ..core.constants import GRAVITY, LIFT_OFF, P_ATM
 from ..core.errors import InputError
 from ..core.params import make_parameters
 from ..core.variables import state
-from ..laws.gas import gas_energy, gas_pressure
+from ..laws.gas import charge_parameters, gas_energy, gas_pressure
 from ..laws.tire import tire_contact
 
 #: Static bag gauge pressure and volume: report Appendix E.5 (Holland RL-250).
@@ -78,20 +78,7 @@ PARAMETERS = {
 }
 
 #: The gas charge: derived (level) or from p_s (fixed).
-CHARGE_PARAMETERS = {
-    "level": {
-        "C": dict(
-            unit="Pa*m^4.2",
-            default=(STATIC_PRESSURE + 101325.0) * STATIC_VOLUME**1.4,
-            description="air bag gas charge p V^gamma (solved at static equilibrium: V = V_s)",
-            positive=True,
-            derived=True,
-        ),
-    },
-    "fixed": {
-        "p_s": dict(unit="Pa", default=STATIC_PRESSURE, description="bag gauge pressure at gas volume V_s", positive=True),
-    },
-}
+CHARGE_PARAMETERS = charge_parameters(STATIC_PRESSURE, STATIC_VOLUME, "air bag")
 
 
 def build_air_ride(

@@ -69,7 +69,7 @@ from ..core.errors import InputError
 from ..core.params import make_parameters
 from ..core.variables import state
 from ..laws.fluid_line import line_inertance, line_resistance
-from ..laws.gas import gas_energy, gas_pressure
+from ..laws.gas import charge_parameters, gas_energy, gas_pressure
 from ..laws.spring_damper import spring_energy
 from ..laws.tire import tire_contact
 
@@ -112,20 +112,7 @@ PARAMETERS = {
 }
 
 #: The gas charge, one per accumulator: derived (level) or from p_s (fixed).
-CHARGE_PARAMETERS = {
-    "level": {
-        "C": dict(
-            unit="Pa*m^4.2",
-            default=(STATIC_PRESSURE + 101325.0) * STATIC_VOLUME**1.4,
-            description="accumulator gas charge p V^gamma (solved at static equilibrium: V = V_s)",
-            positive=True,
-            derived=True,
-        ),
-    },
-    "fixed": {
-        "p_s": dict(unit="Pa", default=STATIC_PRESSURE, description="accumulator gauge pressure at gas volume V_s", positive=True),
-    },
-}
+CHARGE_PARAMETERS = charge_parameters(STATIC_PRESSURE, STATIC_VOLUME, "accumulator")
 
 
 def piston_area_for_pressure(static_load_per_ram_N: float, pressure_Pa: float) -> float:
