@@ -128,7 +128,7 @@ def _static_kernels(em: ExportModel) -> list[ca.Function]:
     from crane_model.equilibrium import _static_functions
 
     s, m = em.system, em.model
-    G, Jg, nd = _static_functions(s)
+    G, Jg, nd, _ = _static_functions(s)
     w = ca.SX.sym("w", s.nx + nd)
     p = ca.SX.sym("p", s.np)
     return [
