@@ -71,7 +71,14 @@ def targets(results: dict) -> list[dict]:
         add("(b) >= 20x faster than scipy at matched accuracy", v, 20.0, v >= 20.0 and acc,
             f"{v:.1f}x ({b['speedup_basis']}; errors compiled {b['paths']['compiled']['max_rel_error']:.1e}, scipy {b['paths']['scipy']['max_rel_error']:.1e})")
         v = b["realtime_factor"]
-        add("(b) >= 100x faster than real time", v, 100.0, v >= 100.0, f"{v:.2f}x real time ({b['duration_s']:g} s simulated in {b['paths']['compiled']['wall_s']:.2f} s)")
+        add("(b) >= 100x faster than real time (the preset's stiff joints)", v, 100.0, v >= 100.0,
+            f"{v:.2f}x real time ({b['duration_s']:g} s simulated in {b['paths']['compiled']['wall_s']:.2f} s)")
+        if "realtime_factor_exact" in b:
+            v = b["realtime_factor_exact"]
+            px = b["paths"]["compiled_exact"]
+            add("(b) >= 100x faster than real time (exact joints)", v, 100.0, v >= 100.0 and px["accuracy_met"],
+                f"{v:.2f}x real time ({b['duration_s']:g} s simulated in {px['wall_s']:.2f} s, error {px['max_rel_error']:.1e} of static "
+                f"against its own reference; the exact-joint model differs from the stiff one by {b['model_difference_exact_vs_stiff']:.1e})")
     c = results.get("c")
     if c:
         add("(c) exactly one compilation for the sweep", c["sweep_compiles"], 1, c["sweep_compiles"] == 1,
@@ -101,7 +108,7 @@ def table(results: dict, settings: Settings) -> str:
         if key == "c":
             lines.append(f"   sweep: {r['points']} runs x {r['duration_s']:g} s in {r['sweep_wall_s']:.1f} s ({r['wall_per_run_s']:.2f} s/run), "
                          f"compilations {r['sweep_compiles']}, cache hits {r['sweep_cache_hits']}; one point ({r['point_duration_s']:g} s) through every path:")
-        lines.append(f"   {'path':<12}{'sim s':>7}{'wall s':>9}{'wall/sim':>10}{'max err':>10}{'rtol':>8}{'atol':>8}{'steps/int':>10}{'f/int':>8}{'LU/int':>8}{'peak MB':>9}")
+        lines.append(f"   {'path':<15}{'sim s':>7}{'wall s':>9}{'wall/sim':>10}{'max err':>10}{'rtol':>8}{'atol':>8}{'steps/int':>10}{'f/int':>8}{'LU/int':>8}{'peak MB':>9}")
         for name, pth in r["paths"].items():
             st = pth.get("stats", {})
             n_int = st.get("intervals") or 1
@@ -112,11 +119,13 @@ def table(results: dict, settings: Settings) -> str:
                 return st[key] / n_int if key in st else None
 
             steps, fe, ls = per_int("nsteps"), per_int("nfevals"), per_int("nlinsetups")
-            lines.append(f"   {name:<12}{pth['simulated_s']:>7g}{pth['wall_s']:>9.3f}{pth['wall_per_simulated_s']:>10.3f}{pth['max_rel_error']:>10.1e}"
+            lines.append(f"   {name:<15}{pth['simulated_s']:>7g}{pth['wall_s']:>9.3f}{pth['wall_per_simulated_s']:>10.3f}{pth['max_rel_error']:>10.1e}"
                          f"{pth['rtol']:>8.0e}{pth['atol']:>8.0e}{_fmt(steps, '.3g'):>10}{_fmt(fe, '.3g'):>8}{_fmt(ls, '.3g'):>8}{_fmt(pth.get('peak_rss_mb'), '.0f'):>9}")
         extra = f", real-time factor {r['realtime_factor']:.2f}" if "realtime_factor" in r else ""
-        lines.append("   (solver statistics per 1 ms output interval: steps, right-hand-side evaluations, linear-solver setups;"
-                     " CVODES paths: sampled over 100-200 intervals)")
+        if "realtime_factor_exact" in r:
+            extra += (f"; exact joints: real-time factor {r['realtime_factor_exact']:.2f}, {r['speedup_exact_vs_scipy']:.1f}x vs scipy, "
+                      f"model difference to the stiff joints {r['model_difference_exact_vs_stiff']:.1e} of static")
+        lines.append("   (solver statistics per 1 ms output interval: steps, right-hand-side evaluations, linear-solver setups)")
         lines.append(f"   speed-up vs scipy {r['speedup_vs_scipy']:.1f}x, vs interpreter {r['speedup_vs_interpreter']:.2f}x ({r['speedup_basis']}){extra}; "
                      f"compile cold {r['compile_cold_s']:.2f} s, warm {r['compile_warm_s']:.3f} s")
     return "\n".join(lines)

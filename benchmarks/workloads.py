@@ -42,8 +42,8 @@ ROAD_START = 0.0
 #: kHz ringing and misses by 1.4e-3 within 50 ms; 3e-5 and 1e-5 both resolve it (2.6e-5 and
 #: 9e-6) at the same cost, so it runs at the same 1e-5 / 1e-9 as CVODES.
 TOLERANCES = {
-    "a": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9)},
-    "b": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9)},
+    "a": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9), "compiled_exact": (1e-4, 1e-7)},
+    "b": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9), "compiled_exact": (1e-4, 1e-7)},
     "c": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9)},
 }
 
@@ -82,34 +82,6 @@ def _problem(system, p, duration: float):
     return eq, t, u
 
 
-def _stats_sample(model, t, u, x0, p, rtol, atol, k0: int, n: int) -> dict:
-    """CVODES statistics per output interval, sampled by re-running intervals k0..k0+n one by one.
-
-    The timed compiled/interpreter path chains one-interval CVODES solves
-    inside CasADi (mapaccum), which does not expose per-solve statistics; this
-    re-runs ``n`` intervals through the identical one-interval integrator and
-    averages its statistics (not timed).
-    """
-    import casadi as ca
-
-    system = model.system
-    X, U, P = ca.MX.sym("x", system.nx), ca.MX.sym("u", system.nu), ca.MX.sym("p", system.np)
-    dt = float(t[1] - t[0])
-    step = ca.integrator("stats_step", "cvodes", {"x": X, "u": U, "p": P, "ode": model.ode(X, U, P)}, 0.0, dt,
-                         {"abstol": atol, "reltol": rtol, "max_num_steps": 100000})
-    x = np.array(x0, dtype=float)
-    tot: dict[str, float] = {}
-    for k in range(k0, min(k0 + n, u.shape[1])):
-        x = np.asarray(step(x0=x, u=u[:, k], p=p)["xf"]).ravel()
-        for key, v in step.stats().items():
-            if key in ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "n_call_jacF"):
-                tot[key] = tot.get(key, 0.0) + float(v)
-    m = max(1, min(n, u.shape[1] - k0))
-    out = {f"{k}_per_interval": v / m for k, v in tot.items()}
-    out["sampled_intervals"] = m
-    return out
-
-
 def _path_entry(run, F_ref, static, duration, tol, timed_run=None) -> dict:
     n = run.tire_forces.shape[1]
     # A shortened run's last sample uses its own last interval's input (the outputs depend on
@@ -133,8 +105,14 @@ def _path_entry(run, F_ref, static, duration, tol, timed_run=None) -> dict:
     return d
 
 
-def simulation_workload(key: str, label: str, system, p, duration: float, scipy_duration: float, s: Settings, log) -> dict:
-    """Workloads (a) and (b): every path on the same road, grid and equilibrium."""
+def simulation_workload(key: str, label: str, system, p, duration: float, scipy_duration: float, s: Settings, log,
+                        exact=None) -> dict:
+    """Workloads (a) and (b): every path on the same road, grid and equilibrium.
+
+    ``exact`` = (system, p) of the same vehicle with exact joints: its compiled
+    path runs too ("compiled_exact"), measured against its own reference, and
+    the difference of the two models' references is reported.
+    """
     tol = TOLERANCES[key]
     res: dict = {"workload": key, "label": label, "system": system.summary(), "duration_s": duration}
     res.update(compile_times(system))
@@ -153,13 +131,10 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
 
     tc = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol["compiled"], "compiled"), s.repeats)
     paths["compiled"] = _path_entry(tc.result, F_ref, static, duration, tol["compiled"], tc)
-    k0 = int(round(min(duration / 2, 1.0) / DT))
-    paths["compiled"]["stats"].update(_stats_sample(compiled, t, u, ref.x[:, k0], eq.p, *tol["compiled"], k0, 200))
     log(f"({key}) compiled {paths['compiled']['wall_s']:.2f} s, error {paths['compiled']['max_rel_error']:.2e}")
 
     ti = timed(lambda: run_cvodes(interp, t, u, eq.x, eq.p, *tol["interpreter"], "interpreter"), s.slow_repeats)
     paths["interpreter"] = _path_entry(ti.result, F_ref, static, duration, tol["interpreter"], ti)
-    paths["interpreter"]["stats"].update(_stats_sample(interp, t, u, ref.x[:, k0], eq.p, *tol["interpreter"], k0, 100))
     log(f"({key}) interpreter {paths['interpreter']['wall_s']:.2f} s, error {paths['interpreter']['max_rel_error']:.2e}")
 
     # scipy is ~50x slower: when it cannot run the whole duration it runs a window of the same
@@ -174,8 +149,25 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
     paths["scipy"]["window_s"] = [float(t[k_s]), float(t[k_s + n_s])]
     log(f"({key}) scipy BDF {paths['scipy']['wall_s']:.2f} s for {n_s * DT:g} s simulated (window {t[k_s]:g}-{t[k_s + n_s]:g} s), error {paths['scipy']['max_rel_error']:.2e}")
 
+    if exact is not None:
+        xs, xp = exact
+        res_exact = compile_times(xs)
+        eq_x = solve_equilibrium(xs, xp)
+        u_x = road_inputs(xs, _road(duration), t, SPEED)
+        cx = compile_system(xs)
+        ref_x = run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *REFERENCE_TOL, "reference_exact")
+        tx = timed(lambda: run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *tol["compiled_exact"], "compiled_exact"), s.repeats)
+        paths["compiled_exact"] = _path_entry(tx.result, ref_x.tire_forces, eq_x.tire_forces, duration, tol["compiled_exact"], tx)
+        paths["compiled_exact"].update({"system": xs.summary(), "error_basis": "against the exact-joint model's own reference",
+                                        "compile_cold_s": res_exact["compile_cold_s"], "compile_warm_s": res_exact["compile_warm_s"]})
+        res["model_difference_exact_vs_stiff"] = max_rel_error(ref_x.tire_forces, F_ref, static)
+        res["realtime_factor_exact"] = duration / paths["compiled_exact"]["wall_s"]
+        log(f"({key}) compiled, exact joints {paths['compiled_exact']['wall_s']:.2f} s, error {paths['compiled_exact']['max_rel_error']:.2e}; "
+            f"exact vs stiff model {res['model_difference_exact_vs_stiff']:.2e} of static")
     res["paths"] = paths
     c, i, sp = paths["compiled"], paths["interpreter"], paths["scipy"]
+    if exact is not None:
+        res["speedup_exact_vs_scipy"] = sp["wall_per_simulated_s"] / paths["compiled_exact"]["wall_per_simulated_s"]
     res["speedup_vs_scipy"] = sp["wall_per_simulated_s"] / c["wall_per_simulated_s"]
     w = paths["scipy"]["window_s"]
     res["speedup_basis"] = "wall time per simulated second" + (
@@ -195,20 +187,25 @@ def workload_a(s: Settings, log) -> dict:
         case_overrides,
     )
 
-    system = build_quarter_truck("hydro-pneumatic")
-    p = system.parameter_vector(case_overrides(system, QuarterTruckCase("hydro-pneumatic")))
-    return simulation_workload("a", "hydro-pneumatic quarter truck, average road, 20 m/s", system, p, s.a_duration, s.a_scipy_duration, s, log)
+    systems = {j: build_quarter_truck("hydro-pneumatic", j) for j in ("stiff", "exact")}
+    ps = {j: sy.parameter_vector(case_overrides(sy, QuarterTruckCase("hydro-pneumatic"))) for j, sy in systems.items()}
+    return simulation_workload("a", "hydro-pneumatic quarter truck, average road, 20 m/s", systems["stiff"], ps["stiff"],
+                               s.a_duration, s.a_scipy_duration, s, log, exact=(systems["exact"], ps["exact"]))
 
 
-def _vehicle(name: str):
+def _vehicle(name: str, joints: str = "stiff"):
+    import dataclasses
+
     from crane_model.vehicles import build_vehicle, load_config
 
-    return build_vehicle(load_config(name))
+    return build_vehicle(dataclasses.replace(load_config(name), joints=joints))
 
 
 def workload_b(s: Settings, log) -> dict:
     v = _vehicle("telescoping-gmk6250")
-    return simulation_workload("b", "GMK6250 preset, average road, 20 m/s, 1 kHz", v.system, v.parameter_vector(), s.b_duration, s.b_scipy_duration, s, log)
+    vx = _vehicle("telescoping-gmk6250", "exact")
+    return simulation_workload("b", "GMK6250 preset, average road, 20 m/s, 1 kHz", v.system, v.parameter_vector(), s.b_duration, s.b_scipy_duration, s, log,
+                               exact=(vx.system, vx.parameter_vector()))
 
 
 SWEEP_PARAMETER = "dolly_1.k_s"

@@ -17,6 +17,7 @@ outputs: tire forces first, then port (connection) forces, then the rest.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
@@ -24,7 +25,7 @@ import casadi as ca
 import numpy as np
 
 from .core.component import Component
-from .core.constants import SHARED
+from .core.constants import JOINT_RATE, SHARED
 from .core.errors import InputError, ModelError
 from .core.variables import Parameter
 
@@ -125,6 +126,16 @@ class System:
     def ode_function(self) -> ca.Function:
         return ca.Function(f"{self.name}_ode", [self.x, self.u, self.p], [self.ode], ["x", "u", "p"], ["ode"])
 
+    @functools.cached_property
+    def jacobian_density(self) -> float:
+        """Share of structurally non-zero entries of df/dx (exact joints couple whole bodies: denser)."""
+        return ca.jacobian_sparsity(self.ode, self.x).nnz() / max(1, self.nx) ** 2
+
+    @functools.cached_property
+    def road_input_jacobian(self) -> ca.Function:
+        """(x, u, p) -> df/du, shape (nx, nu): how the road velocities enter dx/dt."""
+        return ca.Function(f"{self.name}_dfdu", [self.x, self.u, self.p], [ca.jacobian(self.ode, self.u)], ["x", "u", "p"], ["dfdu"])
+
     def output_function(self) -> ca.Function:
         return ca.Function(f"{self.name}_out", [self.x, self.u, self.p], [self.y], ["x", "u", "p"], ["y"])
 
@@ -154,6 +165,31 @@ def _index(names: Sequence[str], name: str, what: str) -> int:
     except ValueError:
         close = [n for n in names if name.split(".")[-1] in n][:8]
         raise InputError(what, name, f"a {what} of this model, e.g. {close or list(names)[:8]}") from None
+
+
+def _joint_forces(name: str, labels: list[str], lam: ca.SX, gap: ca.SX, ode: ca.SX, x: ca.SX, u: ca.SX) -> ca.SX:
+    """Joint forces that hold every exact joint's gap at 0 (index reduction, Baumgarte).
+
+    The gaps e(x) are positions, so de/dt = (de/dx) f does not depend on the
+    joint forces and d2e/dt2 = G lam + r(x, u, p) is affine in them (constant
+    mass matrices). Requiring d2e/dt2 + 3 a de/dt + 2 a^2 e = 0 (a =
+    ``joint_rate``) gives lam = -G^-1 (r + 3 a de/dt + 2 a^2 e): the gaps stay
+    0 from a consistent start, and round-off drift decays at rates a and 2a.
+    """
+    for i, label in enumerate(labels):
+        if ca.depends_on(gap[i], ca.vertcat(lam, u)):
+            raise ModelError(f"system {name}: joint {label}'s gap depends on a joint force or road input")
+    e_dot = ca.jtimes(gap, x, ode)
+    for i, label in enumerate(labels):
+        if ca.depends_on(e_dot[i], ca.vertcat(lam, u)):
+            raise ModelError(f"system {name}: joint {label}'s gap is not a function of positions only")
+    e_ddot = ca.jtimes(e_dot, x, ode)
+    G = ca.jacobian(e_ddot, lam)
+    if ca.depends_on(G, x):
+        raise ModelError(f"system {name}: the exact joints' equations are not linear in the joint forces")
+    r = ca.substitute(e_ddot, lam, ca.DM.zeros(lam.numel()))
+    a = JOINT_RATE.sym
+    return ca.solve(G, -(r + 3 * a * e_dot + 2 * a**2 * gap))
 
 
 def assemble(name: str, components: Iterable[Component], connections: Iterable[Connection | tuple[str, str]]) -> System:
@@ -281,6 +317,12 @@ def assemble(name: str, components: Iterable[Component], connections: Iterable[C
             outputs.append(Variable(f"{c.name}.{oname}", unit, f"{c.name} {oname}", 1.0, "other"))
             ys.append(expr)
 
+    constraints = [(c, k) for c in comps for k in c.constraints]
+    if constraints and id(JOINT_RATE.sym) not in seen:
+        seen[id(JOINT_RATE.sym)] = len(params)
+        params.append(JOINT_RATE)
+        pnames.append(JOINT_RATE.name)
+
     x = ca.vertcat(*xs)
     u = ca.vertcat(*us) if us else ca.SX(0, 1)
     p = ca.vertcat(*[q.sym for q in params])
@@ -288,6 +330,11 @@ def assemble(name: str, components: Iterable[Component], connections: Iterable[C
     y = resolve(ca.vertcat(*ys))
     energy = resolve(energy)
     res = resolve(ca.vertcat(*residuals)) if residuals else ca.SX(0, 1)
+    if constraints:
+        lam = ca.vertcat(*[k.force for _, k in constraints])
+        lam_x = _joint_forces(name, [f"{c.name}.{k.name}" for c, k in constraints], lam,
+                              resolve(ca.vertcat(*[k.gap for _, k in constraints])), ode, x, u)
+        ode, y, energy, res = (ca.substitute(e, lam, lam_x) for e in (ode, y, energy, res))
 
     if internal.numel() and ca.depends_on(ca.vertcat(ode, y, energy, res), internal):
         raise ModelError(f"system {name}: port or point symbols left after assembly (unconnected point used?)")

@@ -64,6 +64,10 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"error: {self.prog}: {message}\n")
 
 
+JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1e10 N/m springs, faithful) or exact (rigid joints; "
+                    "no kHz modes, much faster to integrate; default: the configuration's, stiff)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .studies.quarter_truck import AXLES, SUSPENSIONS, TIRES
 
@@ -101,11 +105,13 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
     sm.add_argument("--out", metavar="DIR", help="run directory (default runs/<name>)")
     sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     sm.set_defaults(func=_lazy("simulate"))
 
     md = sub.add_parser("modes", help="eigenmodes of the linearised vehicle; sprung mode shapes below 5 Hz")
     md.add_argument("target", metavar="PRESET_OR_FILE")
     md.add_argument("--json", action="store_true")
+    md.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     md.add_argument("--plot", metavar="FILE", help="mode-shape plot (PNG or SVG)")
     md.add_argument("--freq-file", metavar="FILE", help="tab-separated frequency file with the mode shapes")
     md.set_defaults(func=_lazy("modes"))
@@ -170,10 +176,12 @@ def _add_output_commands(sub) -> None:
     sw.add_argument("--out", metavar="DIR", help="output folder (default sweeps/<name>_<param>)")
     sw.add_argument("--svg", action="store_true")
     sw.add_argument("--json", action="store_true", help="print the result as JSON")
+    sw.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     sw.set_defaults(func=_lazy("sweep"))
 
     an = sub.add_parser("animate", help="the crane movie: pitch-plane vehicle over a time window, axle forces beside it (GIF/MP4)")
     an.add_argument("target", metavar="PRESET_OR_FILE")
+    an.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     an.add_argument("--start", type=float, required=True, help="window start, s (after the last axle has met the road)")
     an.add_argument("--length", type=float, default=2.0, help="window length, s (default 2)")
     an.add_argument("--duration", type=float, default=None, help="simulated time, s (default start + length)")

@@ -70,11 +70,17 @@ def modes(lin: LinearModel) -> list[Mode]:
     """Oscillatory and real modes of the vehicle states, sorted by frequency.
 
     Each complex-conjugate pair is reported once (positive imaginary part).
+    With exact joints, the decay of a joint's gap error (real eigenvalues
+    -a and -2a, a = ``joint_rate``; no motion of the vehicle) is left out.
     """
     lam, vec = np.linalg.eig(lin.A_vv)
+    names = list(lin.system.parameter_names)
+    rate = float(lin.equilibrium.p[names.index("joint_rate")]) if "joint_rate" in names else None
     out = []
     for k, l in enumerate(lam):
         if l.imag < -1e-9 * max(1.0, abs(l)):
+            continue
+        if rate and abs(l.imag) < 1e-6 * rate and min(abs(l.real + rate), abs(l.real + 2 * rate)) < 1e-4 * rate:
             continue
         wn = abs(l)
         zeta = -l.real / wn if wn > 0 else 1.0

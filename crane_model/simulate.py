@@ -9,9 +9,9 @@ when its hold times fall on the grid). Tire i sees the front axle's profile
 delayed by its distance behind the front axle over the speed (report Eq. 4.2).
 
 CVODES integrates the compiled right-hand side with its compiled sparse
-Jacobian and is restarted at every grid point, where the input may jump (a
-jump of road velocity is a jump of tire damper force: stepping over it would
-cost CVODES many failed steps).
+Jacobian in road-shifted states (see :func:`integrate`), so the road
+velocity's jumps at the grid points are not jumps of the right-hand side and
+CVODES runs on without restarts.
 """
 
 from __future__ import annotations
@@ -103,26 +103,54 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
 
 
 #: Intervals integrated per call into CasADi (one progress update each).
-CHUNK = 2000
+CHUNK = 5000
+
+#: Above this share of non-zeros in df/dx, CVODES factorises with dense LAPACK LU instead of
+#: CasADi's sparse QR (GMK6250: stiff joints 10 %, QR faster; exact joints 41 %, LU 1.7x faster).
+DENSE_JACOBIAN = 0.25
 
 
-def _chunk_function(model: CompiledModel, n: int, dt: float, rtol: float, atol: float, max_step: float | None) -> ca.Function:
-    """``n`` chained one-interval CVODES solves (cached on the model)."""
-    key = (n, dt, rtol, atol, max_step)
+def road_input_matrix(system: System, x0: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """B0 = df/du at (x0, u = 0, p), shape (nx, nu): how the road velocities enter dx/dt.
+
+    With every tire on the road f is affine in u with this constant slope
+    (tire dampers, road states), which is what makes the change of variables
+    in :func:`integrate` remove the input jumps.
+    """
+    return np.asarray(system.road_input_jacobian(x0, np.zeros(system.nu), p))
+
+
+def _chunk_integrator(model: CompiledModel, Y: np.ndarray, dt: float, m: int, rtol: float, atol: float,
+                      max_step: float | None, B0: np.ndarray) -> ca.Function:
+    """CVODES over m output intervals of length dt, for the road Y (cached on the model).
+
+    Inputs: x0 = z at the chunk start, p = [parameters; chunk start time].
+    """
+    key = (hash(Y.tobytes()), Y.shape, dt, m, rtol, atol, max_step, hash(B0.tobytes()))
     F = model._integrators.get(key)
     if F is None:
+        if len(model._integrators) > 16:  # roads of earlier runs
+            model._integrators.clear()
         system = model.system
-        X = ca.MX.sym("x", system.nx)
-        U = ca.MX.sym("u", system.nu)
-        P = ca.MX.sym("p", system.np)
-        dae = {"x": X, "u": U, "p": P, "ode": model.ode(X, U, P)}
-        opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 100000}
+        z = ca.MX.sym("z", system.nx)
+        pp = ca.MX.sym("p", system.np + 1)
+        tau = ca.MX.sym("t")
+        t_abs = tau + pp[system.np]
+        n_road = Y.shape[1]
+        grid = [list(dt * np.arange(n_road))]
+        road = ca.interpolant(f"{system.name}_road", "linear", grid, np.ascontiguousarray(Y.T).ravel().tolist())
+        # Road velocity of the interval holding t: the slope of the piecewise-linear elevation.
+        k = ca.fmin(ca.fmax(ca.floor(t_abs / dt), 0), n_road - 2)
+        u_t = (road(dt * (k + 1)) - road(dt * k)) / dt
+        B = ca.DM(B0)
+        x = z + ca.mtimes(B, road(t_abs))
+        ode = model.ode(x, u_t, pp[: system.np]) - ca.mtimes(B, u_t)
+        opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 10**7,
+                "linear_solver": "lapacklu" if system.jacobian_density > DENSE_JACOBIAN else "qr"}
         if max_step:
             opts["max_step_size"] = max_step
-        # One interval per CVODES solve, chained by mapaccum: the solver starts
-        # afresh at every input change instead of stepping over a discontinuity.
-        step = ca.integrator(f"{system.name}_step", "cvodes", dae, 0.0, dt, opts)
-        F = step.mapaccum(f"{system.name}_sim{n}", n, ["x0"], ["xf"])
+        F = ca.integrator(f"{system.name}_chunk{m}", "cvodes", {"x": z, "p": pp, "t": tau, "ode": ode},
+                          0.0, list(dt * np.arange(1, m + 1)), opts)
         model._integrators[key] = F
     return F
 
@@ -141,34 +169,57 @@ def integrate(
 ) -> tuple[np.ndarray, np.ndarray, dict, float]:
     """Integrate from x0 at t[0] over grid ``t`` with interval inputs ``u``.
 
-    ``progress(fraction)`` is called after every chunk of :data:`CHUNK`
-    intervals. Returns (x samples, y samples, solver stats, wall seconds).
+    The road velocity u jumps at the grid points, and with it every tire's
+    damper force. Instead of restarting CVODES at every jump, the states are
+    shifted by the road: with Y(t) the road elevation under each tire (the
+    integral of u, piecewise linear and continuous) and B0 = df/du,
+
+        x = z + B0 Y(t),    dz/dt = f(z + B0 Y(t), u(t), p) - B0 u(t),
+
+    an exact change of variables whose right-hand side does not jump while
+    the tires touch the road (f is affine in u with slope B0 there). One
+    CVODES run then covers :data:`CHUNK` intervals, with outputs on the grid
+    from its interpolation. ``progress(fraction)`` is called after every
+    chunk. Returns (x samples, y samples, solver stats, wall seconds).
     """
     system = model.system
     n = len(t) - 1
     dt = float(t[1] - t[0])
     if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
         raise InputError("t", "grid", "an evenly spaced time grid")
+    x0 = np.asarray(x0, dtype=float).ravel()
+    p = np.asarray(p, dtype=float).ravel()
+    B0 = road_input_matrix(system, x0, p)
+    Y = np.zeros((system.nu, n + 1))
+    np.cumsum(u * dt, axis=1, out=Y[:, 1:])
     xs = np.empty((system.nx, n + 1))
     xs[:, 0] = x0
-    p_col = np.reshape(p, (-1, 1))
+    stats = {"intervals": n, "solver": "cvodes (BDF, Newton), road-shifted states, one run per chunk",
+             "nsteps": 0, "nfevals": 0, "nlinsetups": 0, "netfails": 0, "nniters": 0}
     t0 = time.perf_counter()
     k = 0
+    z = x0.copy()
     while k < n:
         m = min(CHUNK, n - k)
-        F = _chunk_function(model, m, dt, rtol, atol, max_step)
+        F = _chunk_integrator(model, Y, dt, m, rtol, atol, max_step, B0)
         try:
-            r = F(x0=xs[:, k], p=np.tile(p_col, (1, m)), u=u[:, k : k + m])
+            r = F(x0=z, p=np.append(p, t[k] - t[0]))
         except RuntimeError as e:
             raise SolverError(f"CVODES failed on {system.name} after t = {t[k]:.3f} s: {str(e).splitlines()[-1][:300]}") from None
-        xs[:, k + 1 : k + m + 1] = np.asarray(r["xf"])
+        zs = np.asarray(r["xf"])
+        xs[:, k + 1 : k + m + 1] = zs + B0 @ Y[:, k + 1 : k + m + 1]
+        z = zs[:, -1]
+        for key, v in F.stats().items():
+            if key in stats and key not in ("intervals", "solver"):
+                stats[key] += int(v)
         k += m
         if progress:
             progress(k / n)
     wall = time.perf_counter() - t0
     u_out = np.hstack([u, u[:, -1:]]) if n else np.zeros((system.nu, 1))
+    p_col = np.reshape(p, (-1, 1))
     ys = np.asarray(model.out.map(n + 1)(xs, u_out, np.tile(p_col, (1, n + 1))))
-    return xs, ys, {"intervals": n, "solver": "cvodes (BDF, Newton, restarted per interval)"}, wall
+    return xs, ys, stats, wall
 
 
 def simulate(

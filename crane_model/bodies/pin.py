@@ -20,23 +20,24 @@ import casadi as ca
 
 from ..core.component import Component, Port
 from ..core.params import make_parameters
-from ..laws.spring_damper import spring_energy
+from ..laws.joint import check_joints, joint_force
 
 #: Stiffness of the pin spring, report 1.3 / E.3: kappa = 1e10 N/m.
 PIN_KAPPA = 1e10
 
 
-def build_pin(name: str, kappa: float = PIN_KAPPA) -> Component:
-    """Stiff-spring pin between ports ``a`` and ``b``; ``kappa`` in N/m (runtime parameter)."""
-    P = make_parameters(
-        name,
-        {"kappa": dict(unit="N/m", default=kappa, description=f"{name} pin stiffness (stiff spring for the pin, report 2.3)", positive=True)},
-        None,
-    )
-    k = P["kappa"].sym
+def build_pin(name: str, kappa: float = PIN_KAPPA, joints: str = "stiff") -> Component:
+    """Pin between ports ``a`` and ``b``: stiff spring ``kappa`` (N/m, runtime parameter), or exact.
+
+    ``joints = "exact"`` holds z_a = z_b exactly (``laws.joint``) and has no kappa.
+    """
+    check_joints(joints, f"{name}.joints")
+    specs = {"kappa": dict(unit="N/m", default=kappa, description=f"{name} pin stiffness (stiff spring for the pin, report 2.3)", positive=True)}
+    P = make_parameters(name, specs if joints == "stiff" else {}, None)
+    k = P["kappa"].sym if joints == "stiff" else None
     az, av = ca.SX.sym(f"{name}.a.z"), ca.SX.sym(f"{name}.a.v")
     bz, bv = ca.SX.sym(f"{name}.b.z"), ca.SX.sym(f"{name}.b.v")
-    f_b = k * (az - bz)
+    f_b, energy, constraints = joint_force("pin", az - bz, k, joints)
     return Component(
         name=name,
         kind="pin",
@@ -45,6 +46,7 @@ def build_pin(name: str, kappa: float = PIN_KAPPA) -> Component:
         parameters=tuple(P.values()),
         ports=(Port("a", az, av, -f_b), Port("b", bz, bv, f_b)),
         outputs=(("force", "N", f_b),),
-        energy=spring_energy(az - bz, k),
+        constraints=constraints,
+        energy=energy,
         description="pin joint as a stiff spring (report 2.3)",
     )

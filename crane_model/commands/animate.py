@@ -22,7 +22,7 @@ def command(args: argparse.Namespace) -> int:
         raise InputError("--out", str(out), "a .gif or .mp4 file")
     if not (args.length > 0):
         raise InputError("--length", args.length, "a window length > 0 s")
-    config, vehicle = load_vehicle(args.target)
+    config, vehicle = load_vehicle(args.target, args.joints)
     duration = args.duration if args.duration is not None else args.start + args.length
     speed = args.speed if args.speed is not None else config.speed_m_s
     if speed > 0:  # check the window before spending time on the run

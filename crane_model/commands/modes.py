@@ -118,7 +118,7 @@ def plot_shapes(vehicle, ms: list[Mode], shapes: list[list[ShapeLine]], path: st
 def command(args: argparse.Namespace) -> int:
     from .simulate import load_vehicle
 
-    _, vehicle = load_vehicle(args.target)
+    _, vehicle = load_vehicle(args.target, args.joints)
     ms, shapes, _ = vehicle_modes(vehicle)
     if args.freq_file:
         atomic_write_text(args.freq_file, frequency_file(ms, shapes))

@@ -29,11 +29,19 @@ def parse_set(items: list[str] | None) -> dict[str, float]:
     return out
 
 
-def load_vehicle(target: str):
-    """Vehicle of a preset name or a configuration file, plus its config."""
+def load_vehicle(target: str, joints: str | None = None):
+    """Vehicle of a preset name or a configuration file, plus its config.
+
+    ``joints`` (``"stiff"`` or ``"exact"``) overrides the configuration's joint mode.
+    """
+    import dataclasses
+
+    from ..laws.joint import check_joints
     from ..vehicles import build_vehicle, load_config
 
     config = load_config(target)
+    if joints is not None:
+        config = dataclasses.replace(config, joints=check_joints(joints, "--joints"))
     return config, build_vehicle(config)
 
 
@@ -84,7 +92,7 @@ def write_outputs(vehicle, config, res: RunResult, out_dir: str, summary: dict) 
 
 
 def command(args: argparse.Namespace) -> int:
-    config, vehicle = load_vehicle(args.target)
+    config, vehicle = load_vehicle(args.target, args.joints)
     res = simulate_vehicle(
         vehicle, config, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed,
         overrides=parse_set(args.set), dt=args.dt, progress=not args.json,

@@ -15,7 +15,7 @@ from ..core.errors import InputError
 from ..progress import ProgressBar
 
 
-def _target(target: str):
+def _target(target: str, joints: str | None = None):
     """(name, system, base parameters, groups, suspension groups, run defaults) of a sweep target."""
     if target.startswith("quarter-truck:"):
         from ..studies.quarter_truck import (
@@ -25,13 +25,13 @@ def _target(target: str):
         )
 
         susp = target.split(":", 1)[1]
-        system = build_quarter_truck(susp)
+        system = build_quarter_truck(susp, joints or "stiff")
         base = case_overrides(system, QuarterTruckCase(susp))
         defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0}
         return f"quarter-truck-{susp}", system, base, ["quarter truck"] * 2, ["front axle", "rear axle"], defaults
     from .simulate import load_vehicle
 
-    config, vehicle = load_vehicle(target)
+    config, vehicle = load_vehicle(target, joints)
     defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
                 "start_time": config.start_time_s}
     return (vehicle.name, vehicle.system, dict(vehicle.parameters), [a.group for a in vehicle.axles],
@@ -42,7 +42,7 @@ def command(args: argparse.Namespace) -> int:
     from ..studies.sweep import check_parameter, parse_values, sweep
     from .simulate import parse_set
 
-    name, system, base, groups, sgroups, d = _target(args.target)
+    name, system, base, groups, sgroups, d = _target(args.target, args.joints)
     if args.list_params:
         for full, p in zip(system.parameter_names, system.parameters):
             if not p.derived:
@@ -72,7 +72,7 @@ def _config_sweep(args: argparse.Namespace) -> int:
 
     if args.target.startswith("quarter-truck:") or args.param:
         raise InputError("--config-param", args.config_param, "a preset or configuration file target, without --param")
-    config, _ = load_vehicle(args.target)
+    config, _ = load_vehicle(args.target, args.joints)
     values = parse_values(args.values, args.range)
     bar = None if args.json else ProgressBar(f"sweep {args.config_param} ({len(values)} points)", delay_s=0.0)
     res = sweep_config(config, args.config_param, values, road=args.road, speed=args.speed, duration=args.duration,

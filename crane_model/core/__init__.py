@@ -1,11 +1,12 @@
 """Framework: variables with units, components, errors, shared constants."""
 
-from .component import Component, Point, Port, Tire
+from .component import Component, Constraint, Point, Port, Tire
 from .errors import CraneSimError, InputError, ModelError, SolverError
 from .variables import Parameter, State, param, state
 
 __all__ = [
     "Component",
+    "Constraint",
     "CraneSimError",
     "InputError",
     "ModelError",

@@ -17,6 +17,9 @@ A component declares, symbolically in CasADi SX:
 * **static relations**: states whose equilibrium value is prescribed (road
   states are 0) and residuals that fix *derived* parameters (an
   accumulator's gas charge, set so its gas volume is the static volume).
+* **constraints** (exact joints): a joint force symbol the component uses in
+  its equations and the gap (a function of positions) that must stay 0. The
+  assembly solves for the joint forces (see ``assembly``).
 * its stored **energy** (kinetic + elastic + gravity + gas), for tests.
 
 Nothing else lives here: assembly, code generation, solving and
@@ -92,6 +95,22 @@ class Tire:
 
 
 @dataclass(frozen=True)
+class Constraint:
+    """An exact joint: the force that keeps ``gap`` at 0.
+
+    Attributes:
+        name: local name (``"pin"``, ``"plunger_1"``).
+        force: input symbol, the joint force as the component uses it (N).
+        gap: expression of positions (m) that the joint holds at 0 (the stiff
+            spring it replaces has force ``kappa * gap``).
+    """
+
+    name: str
+    force: ca.SX
+    gap: ca.SX
+
+
+@dataclass(frozen=True)
 class Component:
     """An immutable sub-model. See the module docstring for the contract."""
 
@@ -106,6 +125,7 @@ class Component:
     outputs: tuple[tuple[str, str, ca.SX], ...] = ()
     static_fixed: tuple[tuple[str, float], ...] = ()
     static_residuals: tuple[ca.SX, ...] = ()
+    constraints: tuple[Constraint, ...] = ()
     energy: ca.SX = field(default_factory=lambda: ca.SX(0))
     sides: int = 1
     description: str = ""

@@ -19,4 +19,8 @@ LIFT_OFF = param(
     upper=1.0,
 )
 
-SHARED = (GRAVITY, P_ATM, LIFT_OFF)
+#: Baumgarte rate of the exact joints (``joints = "exact"``): a joint's gap e obeys
+#: e'' + 3 a e' + 2 a^2 e = 0 (roots -a, -2a), so round-off drift decays without ringing.
+JOINT_RATE = param("joint_rate", "1/s", 200.0, "decay rate of an exact joint's gap error (Baumgarte stabilisation)", positive=True)
+
+SHARED = (GRAVITY, P_ATM, LIFT_OFF, JOINT_RATE)

@@ -29,6 +29,7 @@ from ..assembly import System, assemble
 from ..bodies.rigid_body import build_rigid_body
 from ..core.errors import InputError
 from ..core.variables import param
+from ..laws.joint import check_joints
 from ..linear import linearize, modes, road_response
 from ..suspensions.leaf_spring import build_leaf_spring
 from ..suspensions.spring_mounted_walking_beam import build_spring_mounted_walking_beam
@@ -87,23 +88,28 @@ class QuarterTruckCase:
 
 
 @functools.cache
-def build_quarter_truck(suspension: str) -> System:
-    """The assembled quarter truck for one suspension type (default parameters)."""
+def build_quarter_truck(suspension: str, joints: str = "stiff") -> System:
+    """The assembled quarter truck for one suspension type (default parameters).
+
+    ``joints``: ``"stiff"`` (the report's kappa springs in pins and plungers) or
+    ``"exact"`` (rigid joints, ``crane_model.laws.joint``).
+    """
     if suspension not in SUSPENSIONS:
         raise InputError("suspension", suspension, f"one of {', '.join(SUSPENSIONS)}")
+    check_joints(joints)
     body = build_rigid_body("sprung", 2 * SPRUNG["medium"], None, {"front": 0.0, "rear": SPACING_M}, description="quarter-truck block")
-    name = "qt_" + suspension.replace("-", "_")
+    name = "qt_" + suspension.replace("-", "_") + ("_exact" if joints == "exact" else "")
     if suspension == "leaf-spring":
         parts = [build_leaf_spring("axle_1", tire_x=0.0), build_leaf_spring("axle_2", tire_x=SPACING_M)]
         conns = [("axle_1.top", "sprung.front"), ("axle_2.top", "sprung.rear")]
     elif suspension in ("walking-beam", "spring-mount-walking-beam"):
         build = build_walking_beam if suspension == "walking-beam" else build_spring_mounted_walking_beam
-        parts = [build("tandem", tire_x=(0.0, SPACING_M))]
+        parts = [build("tandem", tire_x=(0.0, SPACING_M), **({"joints": joints} if suspension == "walking-beam" else {}))]
         conns = [("tandem.top", "sprung.front")]
     elif suspension == "hydro-pneumatic":
         from ..suspensions.hydro_pneumatic import build_hydro_pneumatic
 
-        parts = [build_hydro_pneumatic("tandem", n_rams=2, tire_x=(0.0, SPACING_M))]
+        parts = [build_hydro_pneumatic("tandem", n_rams=2, tire_x=(0.0, SPACING_M), joints=joints)]
         conns = [("tandem.top_1", "sprung.front"), ("tandem.top_2", "sprung.rear")]
     else:
         from ..suspensions.air_ride import build_air_ride

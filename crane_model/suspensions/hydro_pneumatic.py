@@ -70,7 +70,7 @@ from ..core.params import make_parameters
 from ..core.variables import state
 from ..laws.fluid_line import line_inertance, line_resistance
 from ..laws.gas import charge_parameters, gas_energy, gas_pressure
-from ..laws.spring_damper import spring_energy
+from ..laws.joint import check_joints, joint_force
 from ..laws.tire import tire_contact
 
 #: Default static gauge pressure: report Appendix E.4 and Sec. 6.4 (10342 kPa, 1500 psi).
@@ -139,6 +139,7 @@ def build_hydro_pneumatic(
     tire_x: Sequence[float] | None = None,
     gas_charge: str = "level",
     sides: int = 2,
+    joints: str = "stiff",
 ) -> Component:
     """Hydro-pneumatic group of ``n_rams`` rams on one accumulator (one side).
 
@@ -146,7 +147,8 @@ def build_hydro_pneumatic(
     0, 1.52, 3.04, ... ``gas_charge`` is ``"level"`` or ``"fixed"`` (module
     docstring). ``sides = 2`` carries both sides of the pitch-plane model
     (report 3.9); ``sides = 1`` for a one-side model such as the quarter truck.
-    Ports: ``top_1`` .. ``top_N``; tires ``tire_1`` .. ``tire_N``.
+    ``joints = "exact"`` makes each plunger rigid instead of the stiff spring
+    kappa (``laws.joint``). Ports: ``top_1`` .. ``top_N``; tires ``tire_1`` .. ``tire_N``.
     """
     if isinstance(n_rams, bool) or not isinstance(n_rams, int) or n_rams < 1:
         raise InputError(f"{name}.n_rams", n_rams, "an integer >= 1")
@@ -154,14 +156,17 @@ def build_hydro_pneumatic(
         raise InputError(f"{name}.gas_charge", gas_charge, f"one of {sorted(CHARGE_PARAMETERS)}")
     if sides not in (1, 2):
         raise InputError(f"{name}.sides", sides, "1 or 2")
+    check_joints(joints, f"{name}.joints")
     xs = tuple(1.52 * i for i in range(n_rams)) if tire_x is None else tuple(tire_x)
     if len(xs) != n_rams or not all(math.isfinite(float(x)) for x in xs):
         raise InputError(f"{name}.tire_x", tire_x, f"{n_rams} finite distances (m), one per ram")
 
-    P = make_parameters(name, {**PARAMETERS, **CHARGE_PARAMETERS[gas_charge]}, params)
-    m_a, k_t, b_t, A_p, V_s, gam, L, D, rho, mu, R_ov, kappa = (
-        P[n].sym for n in ("m_a", "k_t", "b_t", "A_p", "V_s", "gamma", "L", "D", "rho", "mu", "R_f_override", "kappa")
+    specs = {k: v for k, v in PARAMETERS.items() if joints == "stiff" or k != "kappa"}
+    P = make_parameters(name, {**specs, **CHARGE_PARAMETERS[gas_charge]}, params)
+    m_a, k_t, b_t, A_p, V_s, gam, L, D, rho, mu, R_ov = (
+        P[n].sym for n in ("m_a", "k_t", "b_t", "A_p", "V_s", "gamma", "L", "D", "rho", "mu", "R_f_override")
     )
+    kappa = P["kappa"].sym if joints == "stiff" else None
     g, p_atm = GRAVITY.sym, P_ATM.sym
     C = P["C"].sym if gas_charge == "level" else (P["p_s"].sym + p_atm) * V_s**gam
 
@@ -181,11 +186,12 @@ def build_hydro_pneumatic(
     V = V_s - sum(r[2].sym for r in rams)
     p_gauge = gas_pressure(V, C, gam) - p_atm
 
-    states, derivs, ports, tires, outputs, fixed = [], [], [], [], [], []
+    states, derivs, ports, tires, outputs, fixed, constraints = [], [], [], [], [], [], []
     energy = gas_energy(V, C, gam, p_atm)
     for i, (z, v, vf, q, top_z, top_v, road, v_road, tire, e_tire) in enumerate(rams, start=1):
         delta = (z.sym - top_z) - vf.sym / A_p
-        f_ram = kappa * delta
+        f_ram, e_plunger, joint = joint_force(f"plunger_{i}", delta, kappa, joints)
+        constraints += joint
         p_ram = f_ram / A_p
         states += [z, v, vf, q, road]
         derivs += [v.sym, (tire.force - f_ram) / m_a - g, q.sym, (p_ram - p_gauge - R_f * q.sym) / I_f, v_road]
@@ -193,7 +199,7 @@ def build_hydro_pneumatic(
         tires.append(tire)
         outputs += [(f"ram_{i}_force", "N", f_ram), (f"ram_{i}_pressure", "Pa", p_ram)]
         fixed.append((road.name, 0.0))
-        energy = energy + 0.5 * m_a * v.sym**2 + m_a * g * z.sym + e_tire + spring_energy(delta, kappa) + 0.5 * I_f * q.sym**2
+        energy = energy + 0.5 * m_a * v.sym**2 + m_a * g * z.sym + e_tire + e_plunger + 0.5 * I_f * q.sym**2
     outputs = [("p_gauge", "Pa", p_gauge), ("V_gas", "m^3", V), ("R_f", "Pa*s/m^3", R_f), ("I_f", "kg/m^4", I_f)] + outputs
 
     residuals = (sum(r[2].sym for r in rams) / A_p,) if gas_charge == "level" else ()
@@ -208,6 +214,7 @@ def build_hydro_pneumatic(
         outputs=tuple(outputs),
         static_fixed=tuple(fixed),
         static_residuals=residuals,
+        constraints=tuple(constraints),
         energy=energy,
         sides=sides,
         description=f"hydro-pneumatic group, {n_rams} rams on one accumulator, per side (report 3.7)",

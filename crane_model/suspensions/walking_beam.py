@@ -26,7 +26,7 @@ from ..core.component import Component, Port
 from ..core.constants import GRAVITY, LIFT_OFF
 from ..core.params import make_parameters
 from ..core.variables import Parameter, state
-from ..laws.spring_damper import spring_energy
+from ..laws.joint import check_joints, joint_force
 from ..laws.tire import tire_contact
 
 #: Beam and tire defaults per tandem (both sides): report Appendix E.1 and E.3
@@ -49,8 +49,8 @@ MountLaw = Callable[[ca.SX, ca.SX, dict[str, Parameter]], tuple[ca.SX, ca.SX]]
 
 def pin_mount(q: ca.SX, q_rate: ca.SX, P: dict[str, Parameter]) -> tuple[ca.SX, ca.SX]:
     """The beam pin as a stiff spring (no damping)."""
-    kappa = P["kappa"].sym
-    return kappa * q, spring_energy(q, kappa)
+    force, energy, _ = joint_force("pin", q, P["kappa"].sym, "stiff")
+    return force, energy
 
 
 def build_walking_beam(
@@ -62,8 +62,17 @@ def build_walking_beam(
     mount_parameters: Mapping[str, dict] = PIN_PARAMETERS,
     kind: str = "walking_beam",
     description: str = "walking-beam tandem pinned to the body (report 3.5)",
+    joints: str = "stiff",
 ) -> Component:
-    """Walking-beam tandem; ``tire_x`` are front and rear tire distances behind the front axle (m)."""
+    """Walking-beam tandem; ``tire_x`` are front and rear tire distances behind the front axle (m).
+
+    With the pin mount, ``joints = "exact"`` makes the pin rigid instead of the
+    stiff spring kappa (``laws.joint``); other mounts ignore ``joints``.
+    """
+    check_joints(joints, f"{name}.joints")
+    exact_pin = mount is pin_mount and joints == "exact"
+    if exact_pin:
+        mount_parameters = {}
     P = make_parameters(name, {**BEAM_PARAMETERS, **mount_parameters}, params)
     M_b, I_b, L, k_t, b_t = (P[n].sym for n in ("M_b", "I_b", "L", "k_t", "b_t"))
     g = GRAVITY.sym
@@ -80,7 +89,10 @@ def build_walking_beam(
     road2, u2, t2, e2 = tire_contact("tire_2", z2, v2, k_t, b_t, tire_x[1])
 
     q_m = z.sym - top_z
-    f_m, mount_energy = mount(q_m, v.sym - top_v, P)
+    if exact_pin:
+        f_m, mount_energy, constraints = joint_force("pin", q_m, None, "exact")
+    else:
+        (f_m, mount_energy), constraints = mount(q_m, v.sym - top_v, P), ()
 
     energy = 0.5 * M_b * v.sym**2 + 0.5 * I_b * w.sym**2 + M_b * g * z.sym + mount_energy + e1 + e2
     return Component(
@@ -93,6 +105,7 @@ def build_walking_beam(
         tires=(t1, t2),
         outputs=(("mount_force", "N", f_m),),
         static_fixed=((road1.name, 0.0), (road2.name, 0.0)),
+        constraints=constraints,
         energy=energy,
         description=description,
     )

@@ -156,7 +156,7 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
             if name in a_p:
                 gp["A_p"] = a_p[name]
             xs = [axle_x[a - 1] for a in g.axles]
-            bg = build_group(name, kind, xs, gp, x0)
+            bg = build_group(name, kind, xs, gp, x0, joints=config.joints)
             out.append(bg)
             built.append((name, bg))
         return out
@@ -190,7 +190,7 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
             boom_x0 = float(c_body["pin"]) - fe.nodes_m[fe.carrier_node]
             x_node = boom_x0 + fe.nodes_m[fe.dolly_node]
             comps.append(build_boom("boom", modal, boom_points))
-            comps.append(build_pin("carrier_pin"))
+            comps.append(build_pin("carrier_pin", joints=config.joints))
             conns += [("carrier_pin.a", "carrier.pin"), ("carrier_pin.b", "boom.carrier")]
             connection_outputs.append("carrier_pin.force")
             fixed_mass = fe.total_mass_kg
@@ -223,13 +223,13 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
             comps.append(build_rigid_body("dolly", float(d_body["mass"]), float(d_body["inertia"]), dpoints, description=f"{dolly.code} dolly body"))
             mass_terms.append(("dolly.M", 1.0))
             if boom_code is not None:
-                comps.append(build_pin("dolly_pin"))
+                comps.append(build_pin("dolly_pin", joints=config.joints))
                 conns += [("dolly_pin.a", "dolly.pin"), ("dolly_pin.b", "boom.dolly")]
                 connection_outputs.append("dolly_pin.force")
         comps += [g.component for g in dgroups]
         mass_terms += [(f"{g.component.name}.{n}", m) for g in dgroups for n, m in g.mass_terms]
 
-    label = config.name or "vehicle"
+    label = (config.name or "vehicle") + ("_exact" if config.joints == "exact" else "")
     system = assemble("veh_" + "".join(ch if ch.isalnum() else "_" for ch in label), comps, conns)
 
     axles = []

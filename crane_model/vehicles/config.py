@@ -40,6 +40,7 @@ from pathlib import Path
 from typing import Any
 
 from ..core.errors import InputError
+from ..laws.joint import JOINT_MODES
 from .booms import BOOM_KEYS
 from .catalogue import CARRIERS, DOLLIES, TANDEM_KINDS, split_boom_code
 from .groups import parameter_units
@@ -51,7 +52,7 @@ SCHEMA_VERSION = 1
 BODY_UNITS = {"mass": "kg", "inertia": "kg*m^2", "cg": "m", "pin": "m"}
 RUN_UNITS = {"speed": "m/s", "duration": "s", "start_time": "s"}
 TOP_KEYS = {
-    "kind", "schema_version", "name", "description", "carrier", "dolly", "boom", "road", "seed", *RUN_UNITS,
+    "kind", "schema_version", "name", "description", "carrier", "dolly", "boom", "joints", "road", "seed", *RUN_UNITS,
     "carrier_params", "dolly_params", "boom_params",
 }
 PART_TABLE_KEYS = {*BODY_UNITS, "axle_spacing", "suspension", "groups", "tandem"}
@@ -83,6 +84,9 @@ class VehicleConfig:
         boom_params: ``preset``, ``dolly_position`` (m), ``load_block`` (kg),
             ``cutoff`` (Hz), ``zeta``, ``rigid``, ``elements``, ``stiffness_target``
             (Hz); trailer: ``mass``, ``length``, ``suspension_position``.
+        joints: ``"stiff"`` (the report's kappa = 1e10 N/m springs in pins and
+            plungers, the faithful mode) or ``"exact"`` (rigid joints,
+            ``crane_model.laws.joint``).
         road, speed_m_s, duration_s, seed, start_time_s: the run.
     """
 
@@ -93,6 +97,7 @@ class VehicleConfig:
     carrier_params: dict = field(default_factory=dict)
     dolly_params: dict = field(default_factory=dict)
     boom_params: dict = field(default_factory=dict)
+    joints: str = "stiff"
     road: str | dict = "average"
     speed_m_s: float = 20.0
     duration_s: float = 60.0
@@ -278,6 +283,9 @@ def config_from_dict(doc: dict, source: str = "configuration", base_dir: Path | 
             if (key != "start_time" and not v > 0) or v < 0:
                 pr.add(key, doc.get(key), f"a number {'>' if key != 'start_time' else '>='} 0 {unit}")
             run[key] = v
+    joints = doc.get("joints", "stiff")
+    if joints not in JOINT_MODES:
+        pr.add("joints", joints, f"one of {', '.join(JOINT_MODES)}")
     seed = doc.get("seed", 1)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         pr.add("seed", seed, "an integer >= 0")
@@ -288,7 +296,7 @@ def config_from_dict(doc: dict, source: str = "configuration", base_dir: Path | 
         raise ConfigError(source, pr.items)
     return VehicleConfig(
         name=name, carrier=carrier, dolly=dolly, boom=boom,
-        carrier_params=carrier_params, dolly_params=dolly_params, boom_params=boom_params,
+        carrier_params=carrier_params, dolly_params=dolly_params, boom_params=boom_params, joints=joints,
         road=road, speed_m_s=run["speed"], duration_s=run["duration"], seed=seed,
         start_time_s=run["start_time"], description=str(doc.get("description", "")),
     )
@@ -359,6 +367,7 @@ def config_to_toml(config: VehicleConfig) -> str:
         f"carrier = {_value(config.carrier)}",
         f"dolly = {_value(config.dolly or 'none')}",
         f"boom = {_value(config.boom or 'none')}",
+        f"joints = {_value(config.joints)}",
     ]
     if isinstance(config.road, str):
         lines.append(f"road = {_value(config.road)}")

@@ -80,13 +80,14 @@ class BuiltGroup:
 
 
 def build_group(
-    name: str, kind: str, axle_x: Sequence[float], params: Mapping[str, object], x_offset: float
+    name: str, kind: str, axle_x: Sequence[float], params: Mapping[str, object], x_offset: float, *, joints: str = "stiff"
 ) -> BuiltGroup:
     """Build group ``name`` of ``kind`` over axles at ``axle_x`` (m behind the part's first axle).
 
     ``params`` are SI values (sub-model parameters plus :data:`EXTRA_KEYS`);
     ``x_offset`` is the part's first axle behind the vehicle's front axle (m),
-    used for the tires' road delays.
+    used for the tires' road delays. ``joints`` (``"stiff"`` or ``"exact"``)
+    is how walking-beam pins and hydro-pneumatic plungers are modelled.
     """
     p = dict(params)
     gas = p.pop("gas_charge", "level")
@@ -100,13 +101,13 @@ def build_group(
         if len(xs) != 2:
             raise InputError(f"{name}.axles", len(xs), "2 axles for a walking beam")
         p.setdefault("L", xs[1] - xs[0])
-        build = walking_beam.build_walking_beam if kind == "walking-beam" else spring_mounted_walking_beam.build_spring_mounted_walking_beam
-        comp = build(name, p, tire_x=(tx[0], tx[1]))
+        comp = (walking_beam.build_walking_beam(name, p, tire_x=(tx[0], tx[1]), joints=joints) if kind == "walking-beam"
+                else spring_mounted_walking_beam.build_spring_mounted_walking_beam(name, p, tire_x=(tx[0], tx[1])))
         centre = 0.5 * (xs[0] + xs[1])
         half = 0.5 * float(p["L"])
         return BuiltGroup(comp, kind, (("top", centre),), (centre - half, centre + half), None, (("M_b", 1.0),))
     if kind == "hydro-pneumatic":
-        comp = hydro_pneumatic.build_hydro_pneumatic(name, p, n_rams=len(xs), tire_x=tx, gas_charge=str(gas), sides=2)
+        comp = hydro_pneumatic.build_hydro_pneumatic(name, p, n_rams=len(xs), tire_x=tx, gas_charge=str(gas), sides=2, joints=joints)
         mounts = tuple((f"top_{i + 1}", x) for i, x in enumerate(xs))
         sizing = None if pressure is None else float(pressure)
         return BuiltGroup(comp, kind, mounts, tuple(xs), sizing, (("m_a", 2.0 * len(xs)),))

@@ -99,3 +99,17 @@ def test_gmk6250_paths_within_accuracy():
         err = window_error(s, eq, t, u, ref, path, TOLERANCES["b"][path], 900, 40, model)
         assert err <= ACCURACY, (path, err)
     assert np.ptp(ref.tire_forces[-1, 900:]) > 0.001 * eq.tire_forces[-1]
+
+
+def test_gmk6250_exact_joints_path_within_accuracy_of_its_reference():
+    import dataclasses
+
+    vehicles = pytest.importorskip("crane_model.vehicles")
+    v = vehicles.build_vehicle(dataclasses.replace(vehicles.load_config("telescoping-gmk6250"), joints="exact"))
+    s, p = v.system, v.parameter_vector()
+    eq, t, u = _problem(s, p, 1.5)
+    model = compile_system(s)
+    ref = run_cvodes(model, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
+    run = run_cvodes(model, t, u, eq.x, eq.p, *TOLERANCES["b"]["compiled_exact"], "compiled_exact")
+    assert max_rel_error(run.tire_forces, ref.tire_forces, eq.tire_forces) <= ACCURACY
+    assert np.ptp(ref.tire_forces[-1, 900:]) > 0.01 * eq.tire_forces[-1]
