@@ -21,6 +21,10 @@ load                   :func:`.loads.load_plot`
 dlc                    :func:`.loads.dlc_plot`
 connections            :func:`.time_histories.connection_force_plot`
 =====================  ====================================================
+
+Several runs: :func:`crane_model.results.compare.compare_runs` (same axle
+layout) and :func:`.axle_comparison.rear_axle_comparison` (one chosen axle
+per run, any layouts: report Figure 7.30).
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ from pathlib import Path
 from ..core.errors import InputError
 from ..results.files import atomic_write_text
 from ..results.rundir import as_run
+from .axle_comparison import rear_axle_comparison, rear_carrier_axle
 from .common import save
 from .distributions import (
     gaussian_plot,
@@ -89,7 +94,7 @@ def make_figure(run, name: str, axles=None, *, mode_freqs_hz=None, **kwargs):
 
 
 def write_figures(run, out_dir: str | os.PathLike, what=None, axles=None, *, svg: bool = False,
-                  mode_freqs_hz=None) -> list[Path]:
+                  mode_freqs_hz=None, dpi: float | None = None) -> list[Path]:
     """Write the selected figures of ``run`` into ``out_dir`` as ``<name>.png`` (and .svg).
 
     The power tables are also written as ``power_shares.txt`` and ``power_shares.csv``.
@@ -106,7 +111,7 @@ def write_figures(run, out_dir: str | os.PathLike, what=None, axles=None, *, svg
         if not explicit and ((name == "connections" and not run.connection_names) or (name == "road" and run.road is None)):
             continue
         fig = make_figure(run, name, axles, mode_freqs_hz=mode_freqs_hz)
-        written += save(fig, out / name, svg=svg)
+        written += save(fig, out / name, svg=svg, dpi=dpi)
         if name == "power":
             t = power_tables(run)
             written.append(atomic_write_text(out / "power_shares.txt", format_power_tables(t)))
@@ -132,6 +137,8 @@ __all__ = [
     "power_tables_csv",
     "power_tables_html",
     "psd_plot",
+    "rear_axle_comparison",
+    "rear_carrier_axle",
     "road_plot",
     "save",
     "write_figures",

@@ -59,12 +59,15 @@ def finish(fig, title: str | None = None):
     return fig
 
 
-def save(fig, path: str | os.PathLike, *, svg: bool = False, close: bool = True) -> list[Path]:
-    """Save ``fig`` as PNG at ``path`` (suffix replaced by .png), plus .svg when ``svg``; atomically."""
+def save(fig, path: str | os.PathLike, *, svg: bool = False, close: bool = True, dpi: float | None = None) -> list[Path]:
+    """Save ``fig`` as PNG at ``path`` (suffix replaced by .png), plus .svg when ``svg``; atomically.
+
+    ``dpi``: PNG resolution (default 120; documentation figures use about 100 to stay small).
+    """
     from ..results.files import atomic_savefig
 
     path = Path(path)
-    out = [atomic_savefig(fig, path.with_suffix(".png"))]
+    out = [atomic_savefig(fig, path.with_suffix(".png"), **({"dpi": dpi} if dpi else {}))]
     if svg:
         out.append(atomic_savefig(fig, path.with_suffix(".svg")))
     if close:

@@ -178,6 +178,38 @@ def compare_dlc_plot(runs, labels, axles=None, *, title: str | None = None):
     return finish(fig, title or f"comparison of {len(runs)} runs: dynamic load coefficient")
 
 
+def compare_connection_plot(runs, labels, *, title: str | None = None):
+    """Boom connection forces (report Figures 7.5, 7.13, 7.20, 7.25): grouped bars per connection, one per run.
+
+    Bar: mean force after the start (kN, up on the boom); red / black whiskers +-1 / +-2 std. A run
+    without a connection (no boom) has no bar there. Connections are matched by name.
+    """
+    from ..plots.common import KN, colours, finish, pyplot
+
+    names = list(dict.fromkeys(n for r in runs for n in r.connection_names))
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(max(7.0, 1.2 * len(names) * max(1, len(runs) / 2) + 3), 4.5))
+    n = len(runs)
+    width = 0.8 / max(n, 1)
+    x = np.arange(len(names))
+    for k, (r, lab, c) in enumerate(zip(runs, labels, colours(n))):
+        mean, std = np.full(len(names), np.nan), np.full(len(names), np.nan)
+        for j, name in enumerate(names):
+            if name in r.connection_names and r.connection_forces is not None:
+                f = r.connection_forces[r.connection_names.index(name)][r.keep]
+                mean[j], std[j] = f.mean() / KN, f.std() / KN
+        xs = x - 0.4 + width * (k + 0.5)
+        ax.bar(xs, mean, width=width * 0.95, color=c, alpha=0.75, label=lab)
+        ax.errorbar(xs, mean, yerr=2 * std, fmt="none", ecolor="k", elinewidth=0.8, capsize=max(1.5, 6 / n))
+        ax.errorbar(xs, mean, yerr=std, fmt="none", ecolor="r", elinewidth=2.0, capsize=max(1.0, 4 / n))
+    ax.set_xticks(x, names)
+    ax.set_xlabel("boom connection")
+    ax.set_ylabel("connection force on the boom (kN)")
+    ax.legend(fontsize=8, title="mean, ±1 std (red), ±2 std (black)", title_fontsize=7)
+    ax.grid(alpha=0.3, axis="y")
+    return finish(fig, title or f"comparison of {len(runs)} runs: boom connection forces")
+
+
 COMPARE_FIGURES = {
     "gaussian": lambda runs, labels, axles: compare_gaussian_plot(runs, labels, axles),
     "normalised_gaussian": lambda runs, labels, axles: compare_gaussian_plot(runs, labels, axles, normalised=True),
@@ -211,7 +243,7 @@ def comparison_csv(runs: list[RunData], labels: list[str], axles=None) -> str:
 
 
 def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os.PathLike | None = None,
-                 svg: bool = False, strict: bool = False) -> dict:
+                 svg: bool = False, strict: bool = False, dpi: float | None = None) -> dict:
     """Compare runs: check their layouts, build the figures, optionally write them into ``out_dir``.
 
     Args:
@@ -221,6 +253,7 @@ def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os
         what: subset of ``gaussian, normalised_gaussian, load, dlc`` (default all).
         out_dir: where to write ``compare_<name>.png`` (+ .svg), ``comparison.txt`` and ``comparison.csv``.
         strict: also require the same suspension groups (otherwise a difference is only a note).
+        dpi: PNG resolution (default 120).
 
     Returns:
         ``{"runs", "labels", "figures": {name: Figure}, "table": str, "files": [Path], "notes": [str]}``;
@@ -244,7 +277,7 @@ def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os
 
         out = Path(out_dir)
         for n, f in figs.items():
-            files += save(f, out / f"compare_{n}", svg=svg)
+            files += save(f, out / f"compare_{n}", svg=svg, dpi=dpi)
         figs = {}
         files.append(atomic_write_text(out / "comparison.txt", table + "".join(f"note: {n}\n" for n in notes)))
         files.append(atomic_write_text(out / "comparison.csv", comparison_csv(runs, labels, axles)))

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import difflib
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -123,13 +124,24 @@ class SweepResult:
         }
 
 
-def sweep(system, param: str, values, *, base: dict | np.ndarray | None = None, road="average", speed: float = 20.0,
-          duration: float = 10.0, seed: int | None = 1, start_time: float = 1.0, dt: float = 1e-3,
+def tied_names(param: str | Sequence[str]) -> list[str]:
+    """The runtime parameter names of ``param``: one name, or several set to the same value at every point."""
+    names = [param] if isinstance(param, str) else [str(n) for n in param]
+    if not names or len(set(names)) < len(names):
+        raise InputError("--param", param, "one runtime parameter name, or several distinct names set together")
+    return names
+
+
+def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray | None = None, road="average",
+          speed: float = 20.0, duration: float = 10.0, seed: int | None = 1, start_time: float = 1.0, dt: float = 1e-3,
           groups: list[str] | None = None, suspension_groups: list[str] | None = None, name: str | None = None,
           progress=None) -> SweepResult:
     """Run ``system`` once per value of runtime parameter ``param`` (SI) on one seeded road.
 
     Args:
+        param: a runtime parameter name, or a sequence of names that all take the value of the point
+            (e.g. the line diameter of every hydro-pneumatic group: ``("carrier_1.D", "carrier_2.D")``;
+            their units must agree). The result's ``param`` joins them with ``" = "``.
         base: the other parameters: a {name: value} dict of overrides or a full vector (default: system defaults).
         progress: callable taking the overall fraction 0-1 (e.g. :class:`crane_model.progress.ProgressBar`).
     """
@@ -137,12 +149,17 @@ def sweep(system, param: str, values, *, base: dict | np.ndarray | None = None, 
 
     from ..run import compiled, run
 
-    i = check_parameter(system, param)
+    names = tied_names(param)
+    idx = [check_parameter(system, n) for n in names]
+    units = {getattr(system.parameters[k], "unit", "") or "" for k in idx}
+    if len(units) > 1:
+        raise InputError("--param", " = ".join(names), f"parameters with one unit (these have {', '.join(sorted(units))})")
+    i = idx[0]
     values = [float(v) for v in values]
     if not values:
         raise InputError("--values", values, "at least one value")
     p0 = system.parameter_vector(base) if isinstance(base, dict) or base is None else np.asarray(base, dtype=float)
-    ps = [system.parameter_vector({param: v}, base=p0) for v in values]  # range-checks every value up front
+    ps = [system.parameter_vector(dict.fromkeys(names, v), base=p0) for v in values]  # range-checks every value up front
     rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
     t0 = time.perf_counter()
     static, mean, std, shares = [], [], [], []
@@ -162,7 +179,7 @@ def sweep(system, param: str, values, *, base: dict | np.ndarray | None = None, 
     parts = list(dict.fromkeys(gr))
     lib = compiled(system, "compiled")  # the cached kernels run() used (same cache key)
     return SweepResult(
-        name=name or system.name, param=param, unit=getattr(system.parameters[i], "unit", "") or "",
+        name=name or system.name, param=" = ".join(names), unit=getattr(system.parameters[i], "unit", "") or "",
         values=np.array(values), axle_labels=tuple(f"axle {k + 1} ({g})" for k, g in enumerate(gr)), groups=gr,
         static_N=np.array(static), mean_N=np.array(mean), std_N=np.array(std),
         part_share={p: [float(s.get(p, np.nan)) for s in shares] for p in parts}, road=rd.name, speed_m_s=speed,
@@ -182,10 +199,11 @@ class _Monotonic:
             self.fn(fraction)
 
 
-def sweep_vehicle(vehicle, config, param: str, values, *, road=None, speed=None, duration=None, seed=None,
-                  overrides: dict | None = None, dt: float = 1e-3, progress=None) -> SweepResult:
+def sweep_vehicle(vehicle, config, param: str | Sequence[str], values, *, road=None, speed=None, duration=None,
+                  seed=None, overrides: dict | None = None, dt: float = 1e-3, progress=None) -> SweepResult:
     """:func:`sweep` of a configured vehicle (road, speed, duration, seed from its configuration unless given)."""
-    check_parameter(vehicle.system, param)
+    for n in tied_names(param):
+        check_parameter(vehicle.system, n)
     return sweep(
         vehicle.system, param, values, base={**vehicle.parameters, **(overrides or {})},
         road=config.road if road is None else road, speed=config.speed_m_s if speed is None else speed,
@@ -219,7 +237,7 @@ def sweep_std_plot(result: SweepResult, axles=None, *, title: str | None = None)
     return finish(fig, title or f"{result.name}: standard deviation of the dynamic axle load vs {result.param}")
 
 
-def write_sweep(result: SweepResult, out_dir, *, svg: bool = False, axles=None) -> list[Path]:
+def write_sweep(result: SweepResult, out_dir, *, svg: bool = False, axles=None, dpi: float | None = None) -> list[Path]:
     """Write sweep.txt, sweep.csv, sweep.json and std_per_axle.png (+ .svg) into ``out_dir``."""
     from ..plots.common import save
     from ..results.files import atomic_write_text
@@ -230,7 +248,7 @@ def write_sweep(result: SweepResult, out_dir, *, svg: bool = False, axles=None) 
         atomic_write_text(out / "sweep.csv", result.to_csv()),
         atomic_write_text(out / "sweep.json", json.dumps(result.to_json(), indent=2) + "\n"),
     ]
-    files += save(sweep_std_plot(result, axles), out / "std_per_axle", svg=svg)
+    files += save(sweep_std_plot(result, axles), out / "std_per_axle", svg=svg, dpi=dpi)
     return files
 
 
