@@ -1,17 +1,18 @@
 """Time-domain simulation of a compiled system with SUNDIALS CVODES (BDF, Newton).
 
-The road enters as the vertical road velocity under each tire. On the output
-grid ``t_k`` every tire gets, for each interval [t_k, t_k+1], the *interval
-mean* of its road velocity, (y_i(t_k+1) - y_i(t_k)) / dt, so the integrated
-road elevation under every tire is exact at every sample (and the report's
-random road, whose slope is held piecewise constant, is reproduced exactly
-when its hold times fall on the grid). Tire i sees the front axle's profile
-delayed by its distance behind the front axle over the speed (report Eq. 4.2).
+The road enters as the vertical road velocity under each tire. Tire i sees
+the front axle's profile delayed by its distance behind the front axle over
+the speed (report Eq. 4.2). :func:`simulate` follows the road between the
+samples through a :class:`RoadTable`: knots at every sample time and at every
+tire's own road breakpoints (the random road's hold boundaries, delayed), so
+the report's piecewise-linear random road is reproduced exactly, between the
+samples too. A road given as a plain function ``elevation(t)`` is taken
+piecewise linear between the samples (the *interval mean* of its velocity on
+each output interval: the elevation is exact at every sample).
 
-CVODES integrates the compiled right-hand side with its compiled sparse
-Jacobian in road-shifted states (see :func:`integrate`), so the road
-velocity's jumps at the grid points are not jumps of the right-hand side and
-CVODES runs on without restarts.
+CVODES integrates the compiled right-hand side with its compiled Jacobian in
+road-shifted states (see :func:`integrate`), so the jumps of road velocity are
+not jumps of the right-hand side and CVODES runs on without restarts.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from codegen.model import CompiledModel
 from .assembly import System
 from .core.errors import InputError, SolverError
 from .equilibrium import Equilibrium, solve_equilibrium
-from .roads.base import Road, interval_mean_velocities
+from .roads.base import Road, interval_mean_velocities, tire_breakpoints, tire_elevations
 
 
 @dataclass(frozen=True)
@@ -38,9 +39,9 @@ class SimulationResult:
     Attributes:
         t: sample times (s).
         x: states, shape (nx, len(t)).
-        y: outputs, shape (ny, len(t)); y at t_k uses the input of the interval
-           starting at t_k (the last sample uses the last interval's input).
-        u: road velocity per tire and interval, shape (nu, len(t) - 1).
+        y: outputs, shape (ny, len(t)); y at t_k uses the road velocity just
+           after t_k (the last sample: just before it).
+        u: interval-mean road velocity per tire, shape (nu, len(t) - 1).
         p: runtime parameter vector used.
         equilibrium: the static equilibrium the run started from.
         stats: solver statistics (steps, function and Jacobian evaluations, ...).
@@ -92,6 +93,57 @@ class _ElevationFunction:
     elevation: Callable[[np.ndarray], np.ndarray]
 
 
+@dataclass(frozen=True)
+class RoadTable:
+    """Road elevation under every tire, piecewise linear between knots.
+
+    Attributes:
+        T: knot times (s), strictly increasing; they include every output time.
+        Y: elevation under each tire at the knots (m), shape (nu, len(T)),
+           relative to its value at T[0].
+    """
+
+    T: np.ndarray
+    Y: np.ndarray
+
+    def at(self, t: np.ndarray) -> np.ndarray:
+        """Elevations (m) at times ``t`` (s), shape (nu, len(t))."""
+        return np.array([np.interp(t, self.T, y) for y in self.Y]).reshape(len(self.Y), -1)
+
+    def slope_after(self, t: np.ndarray) -> np.ndarray:
+        """Road velocity (m/s) on the segment starting at each ``t`` (right limit), shape (nu, len(t))."""
+        j = np.clip(np.searchsorted(self.T, t, side="right") - 1, 0, len(self.T) - 2)
+        return (self.Y[:, j + 1] - self.Y[:, j]) / (self.T[j + 1] - self.T[j])[None, :]
+
+
+def grid_road_table(t: np.ndarray, u: np.ndarray) -> RoadTable:
+    """The road of interval inputs ``u`` (m/s, held on each grid interval): knots on the grid ``t``."""
+    Y = np.zeros((u.shape[0], len(t)))
+    np.cumsum(u * np.diff(t)[None, :], axis=1, out=Y[:, 1:])
+    return RoadTable(np.asarray(t, dtype=float), Y)
+
+
+def road_table(system: System, road: Road | Callable[[np.ndarray], np.ndarray], t: np.ndarray, speed: float) -> RoadTable:
+    """Road under every tire on the output grid plus every tire's own road breakpoints.
+
+    A :class:`~crane_model.roads.base.Road` reports where its velocity jumps
+    (the random road's hold boundaries); delayed to each tire, these become
+    knots, so a piecewise-linear road is followed exactly between samples,
+    not only at them. A plain function ``elevation(t)`` gets knots on the grid.
+    """
+    u = road_inputs(system, road, t, speed)  # checks speed and finiteness
+    if not hasattr(road, "breakpoints"):
+        return grid_road_table(t, u)
+    delays = np.asarray(system.tire_x, dtype=float) / speed
+    tb = tire_breakpoints(road, float(t[0]), float(t[-1]), delays)
+    T = np.union1d(t, tb)
+    # drop knots closer than 1e-9 s to a grid time (round-off duplicates)
+    keep = np.r_[True, np.diff(T) > 1e-9 * max(1.0, abs(float(T[-1])))]
+    T = T[keep]
+    Y = tire_elevations(road, T, delays)
+    return RoadTable(T, Y - Y[:, :1])
+
+
 def time_grid(duration: float, dt: float) -> np.ndarray:
     """Sample times 0, dt, ..., duration (s)."""
     if not (np.isfinite(duration) and duration > 0):
@@ -120,13 +172,13 @@ def road_input_matrix(system: System, x0: np.ndarray, p: np.ndarray) -> np.ndarr
     return np.asarray(system.road_input_jacobian(x0, np.zeros(system.nu), p))
 
 
-def _chunk_integrator(model: CompiledModel, Y: np.ndarray, dt: float, m: int, rtol: float, atol: float,
+def _chunk_integrator(model: CompiledModel, road: RoadTable, dt: float, m: int, rtol: float, atol: float,
                       max_step: float | None, B0: np.ndarray) -> ca.Function:
-    """CVODES over m output intervals of length dt, for the road Y (cached on the model).
+    """CVODES over m output intervals of length dt on ``road`` (cached on the model).
 
     Inputs: x0 = z at the chunk start, p = [parameters; chunk start time].
     """
-    key = (hash(Y.tobytes()), Y.shape, dt, m, rtol, atol, max_step, hash(B0.tobytes()))
+    key = (hash(road.T.tobytes()), hash(road.Y.tobytes()), road.Y.shape, dt, m, rtol, atol, max_step, hash(B0.tobytes()))
     F = model._integrators.get(key)
     if F is None:
         if len(model._integrators) > 16:  # roads of earlier runs
@@ -136,14 +188,17 @@ def _chunk_integrator(model: CompiledModel, Y: np.ndarray, dt: float, m: int, rt
         pp = ca.MX.sym("p", system.np + 1)
         tau = ca.MX.sym("t")
         t_abs = tau + pp[system.np]
-        n_road = Y.shape[1]
-        grid = [list(dt * np.arange(n_road))]
-        road = ca.interpolant(f"{system.name}_road", "linear", grid, np.ascontiguousarray(Y.T).ravel().tolist())
-        # Road velocity of the interval holding t: the slope of the piecewise-linear elevation.
-        k = ca.fmin(ca.fmax(ca.floor(t_abs / dt), 0), n_road - 2)
-        u_t = (road(dt * (k + 1)) - road(dt * k)) / dt
+        n_knots = len(road.T)
+        knots = road.T.tolist()
+        elevation = ca.interpolant(f"{system.name}_road", "linear", [knots], np.ascontiguousarray(road.Y.T).ravel().tolist())
+        # Road velocity of the segment holding t (only felt by a tire that is off the ground).
+        index = ca.interpolant(f"{system.name}_knot_index", "linear", [knots], list(range(n_knots)))
+        knot_time = ca.interpolant(f"{system.name}_knot_time", "linear", [list(range(n_knots))], knots)
+        k = ca.fmin(ca.fmax(ca.floor(index(t_abs)), 0), n_knots - 2)
+        t_k, t_k1 = knot_time(k), knot_time(k + 1)
+        u_t = (elevation(t_k1) - elevation(t_k)) / (t_k1 - t_k)
         B = ca.DM(B0)
-        x = z + ca.mtimes(B, road(t_abs))
+        x = z + ca.mtimes(B, elevation(t_abs))
         ode = model.ode(x, u_t, pp[: system.np]) - ca.mtimes(B, u_t)
         opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 10**7,
                 "linear_solver": "lapacklu" if system.jacobian_density > DENSE_JACOBIAN else "qr"}
@@ -166,8 +221,13 @@ def integrate(
     atol: float = 1e-10,
     max_step: float | None = None,
     progress: Callable[[float], None] | None = None,
+    road: RoadTable | None = None,
 ) -> tuple[np.ndarray, np.ndarray, dict, float]:
     """Integrate from x0 at t[0] over grid ``t`` with interval inputs ``u``.
+
+    ``road`` (from :func:`road_table`) replaces the interval inputs by the
+    road with its own knots between the samples; outputs at t_k then use the
+    road velocity just after t_k.
 
     The road velocity u jumps at the grid points, and with it every tire's
     damper force. Instead of restarting CVODES at every jump, the states are
@@ -190,8 +250,8 @@ def integrate(
     x0 = np.asarray(x0, dtype=float).ravel()
     p = np.asarray(p, dtype=float).ravel()
     B0 = road_input_matrix(system, x0, p)
-    Y = np.zeros((system.nu, n + 1))
-    np.cumsum(u * dt, axis=1, out=Y[:, 1:])
+    table = grid_road_table(t, u) if road is None else road
+    Y = table.Y if road is None else table.at(t)
     xs = np.empty((system.nx, n + 1))
     xs[:, 0] = x0
     stats = {"intervals": n, "solver": "cvodes (BDF, Newton), road-shifted states, one run per chunk",
@@ -201,7 +261,7 @@ def integrate(
     z = x0.copy()
     while k < n:
         m = min(CHUNK, n - k)
-        F = _chunk_integrator(model, Y, dt, m, rtol, atol, max_step, B0)
+        F = _chunk_integrator(model, table, dt, m, rtol, atol, max_step, B0)
         try:
             r = F(x0=z, p=np.append(p, t[k] - t[0]))
         except RuntimeError as e:
@@ -216,7 +276,10 @@ def integrate(
         if progress:
             progress(k / n)
     wall = time.perf_counter() - t0
-    u_out = np.hstack([u, u[:, -1:]]) if n else np.zeros((system.nu, 1))
+    if road is None:
+        u_out = np.hstack([u, u[:, -1:]]) if n else np.zeros((system.nu, 1))
+    else:
+        u_out = table.slope_after(t)
     p_col = np.reshape(p, (-1, 1))
     ys = np.asarray(model.out.map(n + 1)(xs, u_out, np.tile(p_col, (1, n + 1))))
     return xs, ys, stats, wall
@@ -244,5 +307,6 @@ def simulate(
     eq = solve_equilibrium(system, p)
     t = time_grid(duration, dt)
     u = road_inputs(system, road, t, speed)
-    x, y, stats, wall = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol, progress=progress)
+    table = road_table(system, road, t, speed)
+    x, y, stats, wall = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol, progress=progress, road=table)
     return SimulationResult(system, t, x, y, u, eq.p, eq, stats, wall, model.backend)

@@ -74,3 +74,31 @@ def test_bad_speed_and_duration():
         road_inputs(s, sine(0.01, 1.0), time_grid(1.0, 0.01), speed=-1.0)
     with pytest.raises(InputError, match="duration"):
         time_grid(float("nan"), 0.01)
+
+
+def test_road_breakpoints_between_samples_are_followed_exactly():
+    """The random road's holds (1/150 s) fall between the 1 ms samples: the road table follows them.
+
+    Reference: interval means on a 1/3 ms grid, on which every hold boundary and
+    the 76 ms delay of the rear axle fall, i.e. the exact road, sampled at 1 ms.
+    """
+    from crane_model.roads.spec import make_road
+    from crane_model.simulate import road_table
+
+    s = leaf_tandem()
+    model = compile_system(s)
+    eq = solve_equilibrium(s)
+    road = make_road("average", speed=20.0, duration=0.6, seed=2, start_time=0.0)
+    t = time_grid(0.6, 1e-3)
+    t_fine = np.linspace(0.0, 0.6, 1801)
+    _, y_ref, _, _ = integrate(model, t_fine, road_inputs(s, road, t_fine, 20.0), eq.x, eq.p, rtol=1e-10, atol=1e-12)
+    idx = list(s.tire_outputs)
+    F_ref = y_ref[idx][:, ::3]
+    u = road_inputs(s, road, t, 20.0)
+    _, y_exact, _, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12, road=road_table(s, road, t, 20.0))
+    _, y_mean, _, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12)
+    # compare the right limits: the reference's input at t_k is its interval [t_k, t_k + dt/3]
+    err_exact = np.max(np.abs(y_exact[idx][:, :-1] - F_ref[:, :-1])) / eq.tire_forces.min()
+    err_mean = np.max(np.abs(y_mean[idx][:, :-1] - F_ref[:, :-1])) / eq.tire_forces.min()
+    assert err_exact < 1e-6, err_exact
+    assert err_mean > 1e-3  # interval means on the 1 ms grid miss the holds inside an interval

@@ -97,3 +97,15 @@ def test_truck_tandem_choice_changes_the_model():
     kinds = [c.kind for c in build_vehicle(plain).system.components]
     assert "walking_beam" in kinds and "spring_mounted_walking_beam" not in kinds
     assert "spring_mounted_walking_beam" in [c.kind for c in build_vehicle(wbm).system.components]
+
+
+def test_joint_mode_is_read_checked_and_written(tmp_path):
+    c = config_from_dict({**BASE, "joints": "exact"})
+    assert c.joints == "exact"
+    assert load_config(write_config(c, tmp_path / "exact.toml")).joints == "exact"
+    assert config_from_dict(BASE).joints == "stiff"  # the report's stiff springs by default
+    with pytest.raises(ConfigError) as e:
+        config_from_dict({**BASE, "joints": "rigid"})
+    assert e.value.field == "joints" and "stiff" in str(e.value) and "exact" in str(e.value)
+    v = build_vehicle(c)
+    assert v.system.name.endswith("_exact") and "joint_rate" in v.system.parameter_names
