@@ -29,7 +29,12 @@ from codegen.model import CompiledModel
 from .assembly import System
 from .core.errors import InputError, SolverError
 from .equilibrium import Equilibrium, solve_equilibrium
-from .roads.base import Road, interval_mean_velocities, tire_breakpoints, tire_elevations
+from .roads.base import (
+    Road,
+    interval_mean_velocities,
+    tire_breakpoints,
+    tire_elevations,
+)
 
 
 @dataclass(frozen=True)
