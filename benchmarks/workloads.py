@@ -40,9 +40,11 @@ ROAD_START = 0.0
 #: quarter truck, 1e-5 leaves a 5-10x margin and costs about the same steps per interval (the
 #: kHz plunger/pin modes, not rtol, set the step). scipy BDF: at rtol 1e-4 it steps over the
 #: kHz ringing and misses by 1.4e-3 within 50 ms; 3e-5 and 1e-5 both resolve it (2.6e-5 and
-#: 9e-6) at the same cost, so it runs at the same 1e-5 / 1e-9 as CVODES.
+#: 9e-6) at the same cost, so it runs at the same 1e-5 / 1e-9 as CVODES. The exact-joint models
+#: (no kHz modes) are checked against their own references: GMK6250 at 1e-4 / 1e-7 reaches 1.9e-4
+#: (3 s); the quarter truck needs 1e-5 / 1e-8 (4.3e-4; at 1e-4 it misses with 2.1e-3).
 TOLERANCES = {
-    "a": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9), "compiled_exact": (1e-4, 1e-7)},
+    "a": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9), "compiled_exact": (1e-5, 1e-8)},
     "b": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9), "compiled_exact": (1e-4, 1e-7)},
     "c": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9)},
 }

@@ -181,7 +181,7 @@ def _chunk_integrator(model: CompiledModel, road: RoadTable, dt: float, m: int, 
                       max_step: float | None, B0: np.ndarray) -> ca.Function:
     """CVODES over m output intervals of length dt on ``road`` (cached on the model).
 
-    Inputs: x0 = z at the chunk start, p = [parameters; chunk start time].
+    Inputs: x0 = z at the chunk start, p = [parameters; chunk start time (s, the time of road.T)].
     """
     key = (hash(road.T.tobytes()), hash(road.Y.tobytes()), road.Y.shape, dt, m, rtol, atol, max_step, hash(B0.tobytes()))
     F = model._integrators.get(key)
@@ -202,7 +202,7 @@ def _chunk_integrator(model: CompiledModel, road: RoadTable, dt: float, m: int, 
         k = ca.fmin(ca.fmax(ca.floor(index(t_abs)), 0), n_knots - 2)
         t_k, t_k1 = knot_time(k), knot_time(k + 1)
         u_t = (elevation(t_k1) - elevation(t_k)) / (t_k1 - t_k)
-        B = ca.DM(B0)
+        B = ca.sparsify(ca.DM(B0))  # only tire-damper and road-state rows are non-zero
         x = z + ca.mtimes(B, elevation(t_abs))
         ode = model.ode(x, u_t, pp[: system.np]) - ca.mtimes(B, u_t)
         opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 10**7,
@@ -268,7 +268,7 @@ def integrate(
         m = min(CHUNK, n - k)
         F = _chunk_integrator(model, table, dt, m, rtol, atol, max_step, B0)
         try:
-            r = F(x0=z, p=np.append(p, t[k] - t[0]))
+            r = F(x0=z, p=np.append(p, t[k]))
         except RuntimeError as e:
             raise SolverError(f"CVODES failed on {system.name} after t = {t[k]:.3f} s: {str(e).splitlines()[-1][:300]}") from None
         zs = np.asarray(r["xf"])

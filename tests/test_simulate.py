@@ -102,3 +102,17 @@ def test_road_breakpoints_between_samples_are_followed_exactly():
     err_mean = np.max(np.abs(y_mean[idx][:, :-1] - F_ref[:, :-1])) / eq.tire_forces.min()
     assert err_exact < 1e-6, err_exact
     assert err_mean > 1e-3  # interval means on the 1 ms grid miss the holds inside an interval
+
+
+def test_a_run_started_mid_road_continues_the_long_run():
+    """integrate() on a grid that starts at t > 0, from the long run's state there, reproduces it."""
+    s = leaf_tandem()
+    model = compile_system(s)
+    eq = solve_equilibrium(s)
+    t = time_grid(0.5, 1e-3)
+    u = road_inputs(s, sine(0.01, 4.0, start=0.05), t, speed=20.0)
+    x, y, _, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12)
+    k = 200
+    xw, yw, _, _ = integrate(model, t[k:], u[:, k:], x[:, k], eq.p, rtol=1e-10, atol=1e-12)
+    idx = list(s.tire_outputs)
+    assert np.max(np.abs(yw[idx] - y[idx][:, k:])) < 1e-6 * eq.tire_forces.min()

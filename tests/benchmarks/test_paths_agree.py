@@ -113,3 +113,14 @@ def test_gmk6250_exact_joints_path_within_accuracy_of_its_reference():
     run = run_cvodes(model, t, u, eq.x, eq.p, *TOLERANCES["b"]["compiled_exact"], "compiled_exact")
     assert max_rel_error(run.tire_forces, ref.tire_forces, eq.tire_forces) <= ACCURACY
     assert np.ptp(ref.tire_forces[-1, 900:]) > 0.01 * eq.tire_forces[-1]
+
+
+def test_quarter_truck_exact_joints_path_within_accuracy_of_its_reference():
+    from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+
+    s = build_quarter_truck("hydro-pneumatic", "exact")
+    eq, t, u = _problem(s, s.parameter_vector(case_overrides(s, QuarterTruckCase("hydro-pneumatic"))), 2.0)
+    model = compile_system(s)
+    ref = run_cvodes(model, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
+    run = run_cvodes(model, t, u, eq.x, eq.p, *TOLERANCES["a"]["compiled_exact"], "compiled_exact")
+    assert max_rel_error(run.tire_forces, ref.tire_forces, eq.tire_forces) <= ACCURACY
