@@ -186,8 +186,10 @@ def _chunk_integrator(model: CompiledModel, road: RoadTable, dt: float, m: int, 
     key = (hash(road.T.tobytes()), hash(road.Y.tobytes()), road.Y.shape, dt, m, rtol, atol, max_step, hash(B0.tobytes()))
     F = model._integrators.get(key)
     if F is None:
-        if len(model._integrators) > 16:  # roads of earlier runs
-            model._integrators.clear()
+        old = [k for k in model._integrators if k[0] != "out"]
+        if len(old) >= 4:  # roads of earlier runs (each integrator holds its road table)
+            for k in old:
+                del model._integrators[k]
         system = model.system
         z = ca.MX.sym("z", system.nx)
         pp = ca.MX.sym("p", system.np + 1)
@@ -212,6 +214,15 @@ def _chunk_integrator(model: CompiledModel, road: RoadTable, dt: float, m: int, 
         F = ca.integrator(f"{system.name}_chunk{m}", "cvodes", {"x": z, "p": pp, "t": tau, "ode": ode},
                           0.0, list(dt * np.arange(1, m + 1)), opts)
         model._integrators[key] = F
+    return F
+
+
+def _output_map(model: CompiledModel, m: int) -> ca.Function:
+    """The output kernel over m samples (parameters broadcast), cached on the model."""
+    key = ("out", m)
+    F = model._integrators.get(key)
+    if F is None:
+        F = model._integrators[key] = model.out.map(m)
     return F
 
 
@@ -285,8 +296,10 @@ def integrate(
         u_out = np.hstack([u, u[:, -1:]]) if n else np.zeros((system.nu, 1))
     else:
         u_out = table.slope_after(t)
-    p_col = np.reshape(p, (-1, 1))
-    ys = np.asarray(model.out.map(n + 1)(xs, u_out, np.tile(p_col, (1, n + 1))))
+    ys = np.empty((len(system.outputs), n + 1))
+    for k in range(0, n + 1, CHUNK):  # in chunks: bounded memory for long runs
+        m = min(CHUNK, n + 1 - k)
+        ys[:, k : k + m] = np.asarray(_output_map(model, m)(xs[:, k : k + m], u_out[:, k : k + m], p))
     return xs, ys, stats, wall
 
 
