@@ -37,14 +37,22 @@ def c_identifier(name: str) -> str:
 
 
 def kernel_functions(system: System) -> list[ca.Function]:
-    """The functions compiled for ``system``: ODE right-hand side, its Jacobian, outputs."""
+    """The functions compiled for ``system``: ODE right-hand side, its Jacobian, outputs.
+
+    With exact joints also the DAE form (x, joint forces z) -> (dx/dt, joint residual)
+    and its Jacobian, which stays sparse (``crane_model.simulate`` integrates it with IDAS).
+    """
     model = c_identifier(system.name)
     x, u, p = system.x, system.u, system.p
     ode = ca.Function(f"{model}_ode", [x, u, p], [system.ode], ["x", "u", "p"], ["ode"])
     # CasADi's external() looks for "jac_<name>" to get the Jacobian of an external function.
     jac = ode.jacobian()
     out = ca.Function(f"{model}_out", [x, u, p], [system.y], ["x", "u", "p"], ["y"])
-    return [ode, jac, out]
+    if system.joints is None:
+        return [ode, jac, out]
+    j = system.joints
+    dae = ca.Function(f"{model}_dae", [x, j.forces, u, p], [j.ode, j.residual], ["x", "z", "u", "p"], ["ode", "alg"])
+    return [ode, jac, out, dae, dae.jacobian()]
 
 
 def _stamp(system: System, model: str) -> str:

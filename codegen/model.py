@@ -23,6 +23,8 @@ class CompiledModel:
         system: the assembled system.
         ode: CasADi Function (x, u, p) -> ode.
         out: CasADi Function (x, u, p) -> y.
+        dae: with exact joints, CasADi Function (x, z, u, p) -> (ode, alg), z the
+            joint forces (None otherwise).
         backend: ``"compiled"`` (generated C, shared library) or ``"interpreter"``.
         library: path of the shared library (None for the interpreter).
         from_cache: True when the library came from the cache.
@@ -34,6 +36,7 @@ class CompiledModel:
     out: ca.Function
     backend: str
     library: Path | None = None
+    dae: ca.Function | None = None
     from_cache: bool = False
     generate_s: float = 0.0
     compile_s: float = 0.0
@@ -59,6 +62,8 @@ def compile_system(system: System, *, backend: str = "compiled") -> CompiledMode
         else:
             ode = ca.external(f"{src.model}_ode", str(lib.path))
             out = ca.external(f"{src.model}_out", str(lib.path))
-            return CompiledModel(system, ode, out, "compiled", lib.path, lib.from_cache, t_gen, lib.compile_s)
-    ode, _, out = kernel_functions(system)
-    return CompiledModel(system, ode, out, "interpreter")
+            dae = ca.external(f"{src.model}_dae", str(lib.path)) if system.joints is not None else None
+            return CompiledModel(system, ode, out, "compiled", lib.path, dae, lib.from_cache, t_gen, lib.compile_s)
+    funcs = kernel_functions(system)
+    dae = funcs[3] if system.joints is not None else None
+    return CompiledModel(system, funcs[0], funcs[2], "interpreter", dae=dae)

@@ -50,6 +50,23 @@ class Variable:
 
 
 @dataclass(frozen=True, eq=False)
+class JointDAE:
+    """The exact joints kept as unknowns: dx/dt = f(x, lam, u, p), 0 = residual(x, lam, u, p).
+
+    Attributes:
+        forces: joint-force symbols lam (N), one per exact joint.
+        ode: f with the joint forces as symbols.
+        residual: d2e/dt2 + 3 a de/dt + 2 a^2 e per joint (m/s^2), affine in lam.
+        solution: lam(x, u, p) solving residual = 0 (what ``System.ode`` substitutes).
+    """
+
+    forces: ca.SX
+    ode: ca.SX
+    residual: ca.SX
+    solution: ca.SX
+
+
+@dataclass(frozen=True, eq=False)
 class System:
     """An assembled model: symbolic, named, ready for equilibrium, codegen, linearisation."""
 
@@ -72,6 +89,7 @@ class System:
     static_fixed: tuple[tuple[int, float], ...]
     static_residuals: ca.SX
     derived_parameters: tuple[int, ...]
+    joints: JointDAE | None = None
 
     # ---- sizes and lookups -------------------------------------------------
     @property
@@ -132,6 +150,16 @@ class System:
         return ca.jacobian_sparsity(self.ode, self.x).nnz() / max(1, self.nx) ** 2
 
     @functools.cached_property
+    def joint_force_function(self) -> ca.Function:
+        """(x, u, p) -> the exact joints' forces (N); only for systems with exact joints."""
+        return ca.Function(f"{self.name}_joint_forces", [self.x, self.u, self.p], [self.joints.solution])
+
+    @functools.cached_property
+    def joint_force_input_jacobian(self) -> ca.Function:
+        """(x, u, p) -> d(joint forces)/du, shape (n_joints, nu)."""
+        return ca.Function(f"{self.name}_djoint_du", [self.x, self.u, self.p], [ca.jacobian(self.joints.solution, self.u)])
+
+    @functools.cached_property
     def road_input_jacobian(self) -> ca.Function:
         """(x, u, p) -> df/du, shape (nx, nu): how the road velocities enter dx/dt."""
         return ca.Function(f"{self.name}_dfdu", [self.x, self.u, self.p], [ca.jacobian(self.ode, self.u)], ["x", "u", "p"], ["dfdu"])
@@ -167,8 +195,8 @@ def _index(names: Sequence[str], name: str, what: str) -> int:
         raise InputError(what, name, f"a {what} of this model, e.g. {close or list(names)[:8]}") from None
 
 
-def _joint_forces(name: str, labels: list[str], lam: ca.SX, gap: ca.SX, ode: ca.SX, x: ca.SX, u: ca.SX) -> ca.SX:
-    """Joint forces that hold every exact joint's gap at 0 (index reduction, Baumgarte).
+def _joint_forces(name: str, labels: list[str], lam: ca.SX, gap: ca.SX, ode: ca.SX, x: ca.SX, u: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """Joint forces that hold every exact joint's gap at 0 (index reduction, Baumgarte), and the residual they solve.
 
     The gaps e(x) are positions, so de/dt = (de/dx) f does not depend on the
     joint forces and d2e/dt2 = G lam + r(x, u, p) is affine in them (constant
@@ -189,7 +217,8 @@ def _joint_forces(name: str, labels: list[str], lam: ca.SX, gap: ca.SX, ode: ca.
         raise ModelError(f"system {name}: the exact joints' equations are not linear in the joint forces")
     r = ca.substitute(e_ddot, lam, ca.DM.zeros(lam.numel()))
     a = JOINT_RATE.sym
-    return ca.solve(G, -(r + 3 * a * e_dot + 2 * a**2 * gap))
+    residual = e_ddot + 3 * a * e_dot + 2 * a**2 * gap
+    return ca.solve(G, -(r + 3 * a * e_dot + 2 * a**2 * gap)), residual
 
 
 def assemble(name: str, components: Iterable[Component], connections: Iterable[Connection | tuple[str, str]]) -> System:
@@ -332,9 +361,12 @@ def assemble(name: str, components: Iterable[Component], connections: Iterable[C
     res = resolve(ca.vertcat(*residuals)) if residuals else ca.SX(0, 1)
     if constraints:
         lam = ca.vertcat(*[k.force for _, k in constraints])
-        lam_x = _joint_forces(name, [f"{c.name}.{k.name}" for c, k in constraints], lam,
-                              resolve(ca.vertcat(*[k.gap for _, k in constraints])), ode, x, u)
+        lam_x, residual = _joint_forces(name, [f"{c.name}.{k.name}" for c, k in constraints], lam,
+                                        resolve(ca.vertcat(*[k.gap for _, k in constraints])), ode, x, u)
+        joints = JointDAE(lam, ode, residual, lam_x)
         ode, y, energy, res = (ca.substitute(e, lam, lam_x) for e in (ode, y, energy, res))
+    else:
+        joints = None
 
     if internal.numel() and ca.depends_on(ca.vertcat(ode, y, energy, res), internal):
         raise ModelError(f"system {name}: port or point symbols left after assembly (unconnected point used?)")
@@ -366,4 +398,5 @@ def assemble(name: str, components: Iterable[Component], connections: Iterable[C
         static_fixed=tuple(fixed),
         static_residuals=res,
         derived_parameters=derived,
+        joints=joints,
     )

@@ -178,12 +178,14 @@ def road_input_matrix(system: System, x0: np.ndarray, p: np.ndarray) -> np.ndarr
 
 
 def _chunk_integrator(model: CompiledModel, road: RoadTable, dt: float, m: int, rtol: float, atol: float,
-                      max_step: float | None, B0: np.ndarray) -> ca.Function:
-    """CVODES over m output intervals of length dt on ``road`` (cached on the model).
+                      max_step: float | None, B0: np.ndarray, L0: np.ndarray | None) -> ca.Function:
+    """CVODES (or IDAS, with exact joints) over m output intervals of length dt on ``road``, cached on the model.
 
-    Inputs: x0 = z at the chunk start, p = [parameters; chunk start time (s, the time of road.T)].
+    Inputs: x0 = z at the chunk start, p = [parameters; chunk start time (s, the time of road.T)];
+    IDAS also z0 = the shifted joint forces mu at the chunk start (see :func:`integrate`).
     """
-    key = (hash(road.T.tobytes()), hash(road.Y.tobytes()), road.Y.shape, dt, m, rtol, atol, max_step, hash(B0.tobytes()))
+    key = (hash(road.T.tobytes()), hash(road.Y.tobytes()), road.Y.shape, dt, m, rtol, atol, max_step, hash(B0.tobytes()),
+           None if L0 is None else hash(L0.tobytes()))
     F = model._integrators.get(key)
     if F is None:
         old = [k for k in model._integrators if k[0] != "out"]
@@ -206,13 +208,21 @@ def _chunk_integrator(model: CompiledModel, road: RoadTable, dt: float, m: int, 
         u_t = (elevation(t_k1) - elevation(t_k)) / (t_k1 - t_k)
         B = ca.sparsify(ca.DM(B0))  # only tire-damper and road-state rows are non-zero
         x = z + ca.mtimes(B, elevation(t_abs))
-        ode = model.ode(x, u_t, pp[: system.np]) - ca.mtimes(B, u_t)
-        opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 10**7,
-                "linear_solver": "lapacklu" if system.jacobian_density > DENSE_JACOBIAN else "qr"}
+        opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 10**7}
         if max_step:
             opts["max_step_size"] = max_step
-        F = ca.integrator(f"{system.name}_chunk{m}", "cvodes", {"x": z, "p": pp, "t": tau, "ode": ode},
-                          0.0, list(dt * np.arange(1, m + 1)), opts)
+        grid = list(dt * np.arange(1, m + 1))
+        if L0 is None:
+            ode = model.ode(x, u_t, pp[: system.np]) - ca.mtimes(B, u_t)
+            opts["linear_solver"] = "lapacklu" if system.jacobian_density > DENSE_JACOBIAN else "qr"
+            F = ca.integrator(f"{system.name}_chunk{m}", "cvodes", {"x": z, "p": pp, "t": tau, "ode": ode}, 0.0, grid, opts)
+        else:
+            # Joint forces lam = mu + L0 u: lam jumps with the road velocity, mu does not.
+            mu = ca.MX.sym("mu", L0.shape[0])
+            f, g = model.dae(x, mu + ca.mtimes(ca.sparsify(ca.DM(L0)), u_t), u_t, pp[: system.np])
+            opts.update({"suppress_algebraic": True, "calc_ic": True})  # dx/dt at the start (and checks z0)
+            F = ca.integrator(f"{system.name}_dae_chunk{m}", "idas",
+                              {"x": z, "z": mu, "p": pp, "t": tau, "ode": f - ca.mtimes(B, u_t), "alg": g}, 0.0, grid, opts)
         model._integrators[key] = F
     return F
 
@@ -238,12 +248,19 @@ def integrate(
     max_step: float | None = None,
     progress: Callable[[float], None] | None = None,
     road: RoadTable | None = None,
+    formulation: str = "dae",
 ) -> tuple[np.ndarray, np.ndarray, dict, float]:
     """Integrate from x0 at t[0] over grid ``t`` with interval inputs ``u``.
 
     ``road`` (from :func:`road_table`) replaces the interval inputs by the
     road with its own knots between the samples; outputs at t_k then use the
     road velocity just after t_k.
+
+    With exact joints (``system.joints``) and ``formulation="dae"`` (default)
+    IDAS integrates the joint forces as algebraic unknowns: its Jacobian stays
+    as sparse as the stiff model's, where the eliminated form (``"ode"``,
+    CVODES on ``System.ode``) is dense. The joint forces are shifted as the
+    states are, lam = mu + L0 u with L0 = d lam / du, so mu does not jump.
 
     The road velocity u jumps at the grid points, and with it every tire's
     damper force. Instead of restarting CVODES at every jump, the states are
@@ -263,25 +280,38 @@ def integrate(
     dt = float(t[1] - t[0])
     if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
         raise InputError("t", "grid", "an evenly spaced time grid")
+    if formulation not in ("dae", "ode"):
+        raise InputError("formulation", formulation, "'dae' or 'ode'")
     x0 = np.asarray(x0, dtype=float).ravel()
     p = np.asarray(p, dtype=float).ravel()
     B0 = road_input_matrix(system, x0, p)
+    joints = system.joints if model.dae is not None and formulation == "dae" else None
+    if joints is not None:
+        lam_of = system.joint_force_function
+        L0 = np.asarray(system.joint_force_input_jacobian(x0, np.zeros(system.nu), p))
+    else:
+        L0 = None
     table = grid_road_table(t, u) if road is None else road
     Y = table.Y if road is None else table.at(t)
     xs = np.empty((system.nx, n + 1))
     xs[:, 0] = x0
-    stats = {"intervals": n, "solver": "cvodes (BDF, Newton), road-shifted states, one run per chunk",
+    solver = ("idas (BDF, Newton), exact joints as algebraic unknowns" if joints is not None else "cvodes (BDF, Newton)")
+    stats = {"intervals": n, "solver": solver + ", road-shifted states, one run per chunk",
              "nsteps": 0, "nfevals": 0, "nlinsetups": 0, "netfails": 0, "nniters": 0}
     t0 = time.perf_counter()
     k = 0
     z = x0.copy()
     while k < n:
         m = min(CHUNK, n - k)
-        F = _chunk_integrator(model, table, dt, m, rtol, atol, max_step, B0)
+        F = _chunk_integrator(model, table, dt, m, rtol, atol, max_step, B0, L0)
+        args = {"x0": z, "p": np.append(p, t[k])}
+        if joints is not None:  # consistent joint forces at the chunk start
+            u_k = table.slope_after(np.array([t[k]]))[:, 0]
+            args["z0"] = np.asarray(lam_of(xs[:, k], u_k, p)).ravel() - L0 @ u_k
         try:
-            r = F(x0=z, p=np.append(p, t[k]))
+            r = F(**args)
         except RuntimeError as e:
-            raise SolverError(f"CVODES failed on {system.name} after t = {t[k]:.3f} s: {str(e).splitlines()[-1][:300]}") from None
+            raise SolverError(f"{solver.split()[0].upper()} failed on {system.name} after t = {t[k]:.3f} s: {str(e).splitlines()[-1][:300]}") from None
         zs = np.asarray(r["xf"])
         xs[:, k + 1 : k + m + 1] = zs + B0 @ Y[:, k + 1 : k + m + 1]
         z = zs[:, -1]

@@ -105,3 +105,25 @@ def test_unknown_joint_mode_is_a_clear_error():
         joint_force("pin", 0.0, 1e10, "rigid")
     with pytest.raises(InputError, match="joints"):
         build_quarter_truck("walking-beam", "rigid")
+
+
+@pytest.mark.parametrize("suspension", ["walking-beam", "hydro-pneumatic"])
+def test_dae_and_eliminated_forms_of_the_exact_joints_agree_through_lift_off(suspension):
+    """IDAS on (x, joint forces) and CVODES on the eliminated ODE solve the same model."""
+    from crane_model.simulate import road_table
+
+    s, eq = _qt(suspension, "exact")
+    model = compile_system(s)
+    assert model.dae is not None
+    t = time_grid(1.0, 1e-3)
+    road = make_road("poor", speed=25.0, duration=1.0, seed=5, start_time=0.0)  # violent: tires lift off
+    u = road_inputs(s, road, t, 25.0)
+    table = road_table(s, road, t, 25.0)
+    F = {}
+    for form in ("ode", "dae"):
+        _, y, stats, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12, road=table, formulation=form)
+        F[form] = y[list(s.tire_outputs)] / eq.tire_forces[:, None]
+        assert stats["solver"].startswith("idas" if form == "dae" else "cvodes")
+    assert np.mean(F["dae"] == 0.0) > 0.005  # it did lift off
+    assert F["dae"].min() >= 0.0
+    assert np.max(np.abs(F["dae"] - F["ode"])) < 1e-5
