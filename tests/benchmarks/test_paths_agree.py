@@ -116,7 +116,11 @@ def test_gmk6250_exact_joints_path_within_accuracy_of_its_reference():
 
 
 def test_quarter_truck_exact_joints_path_within_accuracy_of_its_reference():
-    from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+    from crane_model.studies.quarter_truck import (
+        QuarterTruckCase,
+        build_quarter_truck,
+        case_overrides,
+    )
 
     s = build_quarter_truck("hydro-pneumatic", "exact")
     eq, t, u = _problem(s, s.parameter_vector(case_overrides(s, QuarterTruckCase("hydro-pneumatic"))), 2.0)
