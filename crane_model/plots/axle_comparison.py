@@ -107,21 +107,21 @@ def rear_axle_comparison(runs, axles=None, labels=None, *, title: str | None = N
     ax1.set_ylabel("tire force (kN)")
     ax1.legend(fontsize=8)
     ax1.grid(alpha=0.3, axis="y")
-    ax2.bar(x, std, width=0.6, color=cs, label="standard deviation")
-    for xi, v in zip(x, std):
-        ax2.annotate(f"{v:.1f}", (xi, v), ha="center", va="bottom", fontsize=8)
-    ax2.set_ylabel("std of tire force (kN)")
-    ax2.legend(fontsize=8)
-    ax2.grid(alpha=0.3, axis="y")
-    ax3.bar(x, dlc, width=0.6, color=cs, label="DLC = std / mean")
-    for xi, v in zip(x, dlc):
-        ax3.annotate(f"{v:.3f}", (xi, v), ha="center", va="bottom", fontsize=8)
-    ax3.set_ylabel("dynamic load coefficient (-)")
-    ax3.legend(fontsize=8)
-    ax3.grid(alpha=0.3, axis="y")
+    _labelled_bars(ax2, x, std, cs, "standard deviation", "std of tire force (kN)", "{:.1f}")
+    _labelled_bars(ax3, x, dlc, cs, "DLC = std / mean", "dynamic load coefficient (-)", "{:.3f}")
     ax3.set_xticks(x, [f"{c.label}\naxle {c.axle}" for c in cases], rotation=20, ha="right", fontsize=8)
     ax3.set_xlabel("case (compared axle)")
     return finish(fig, title or "rear carrier (truck drive) axle of each case: static load, peak, std and DLC")
 
 
 __all__ = ["AxleCase", "axle_cases", "format_axle_cases", "rear_axle_comparison", "rear_carrier_axle"]
+
+
+def _labelled_bars(ax, x: np.ndarray, values: np.ndarray, colors, label: str, ylabel: str, fmt: str) -> None:
+    """One bar per case with its value written on top."""
+    ax.bar(x, values, width=0.6, color=colors, label=label)
+    for xi, v in zip(x, values):
+        ax.annotate(fmt.format(v), (xi, v), ha="center", va="bottom", fontsize=8)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, axis="y")
