@@ -192,3 +192,23 @@ def test_run_make_reports_errors(tmp_path):
     (tmp_path / "Makefile").write_text("all:\n\t@echo broken >&2; exit 1\n")
     with pytest.raises(ExportError, match="broken"):
         run_make(tmp_path)
+
+
+@needs_sundials
+@pytest.mark.parametrize("suspension", ["walking-beam", "hydro-pneumatic"])
+def test_c_export_of_exact_joints_matches_python(tmp_path, road_file, suspension):
+    """The C driver integrates the eliminated ODE of an exact-joint system; Python integrates its DAE."""
+    from codegen import compile_system
+    from crane_model.simulate import simulate
+
+    path, t, z = road_file
+    system = build_quarter_truck(suspension, "exact")
+    r = export_c(system, None, tmp_path / "sim", speed=SPEED, build=True)
+    out = tmp_path / "forces.csv"
+    proc = _run(r.executable, str(path), "-o", str(out), "--rtol", "1e-10", "--atol", "1e-12")
+    assert proc.returncode == 0, proc.stderr
+    _, data = read_forces_csv(out)
+    ref = simulate(compile_system(system), lambda tt: np.interp(tt, t, z), speed=SPEED, duration=float(t[-1] - t[0]),
+                   dt=float(t[1] - t[0]), rtol=1e-10, atol=1e-12)
+    err = np.abs(data[:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
+    assert err.max() < 1e-6, f"{suspension}: max tire-force error {err.max():.3g} of static load"
