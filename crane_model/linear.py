@@ -25,6 +25,7 @@ import casadi as ca
 import numpy as np
 
 from .assembly import System
+from .core.constants import JOINT_RATE
 from .equilibrium import Equilibrium, solve_equilibrium
 
 
@@ -75,7 +76,7 @@ def modes(lin: LinearModel) -> list[Mode]:
     """
     lam, vec = np.linalg.eig(lin.A_vv)
     names = list(lin.system.parameter_names)
-    rate = float(lin.equilibrium.p[names.index("joint_rate")]) if "joint_rate" in names else None
+    rate = float(lin.equilibrium.p[names.index(JOINT_RATE.name)]) if JOINT_RATE.name in names else None
     out = []
     for k, l in enumerate(lam):
         if l.imag < -1e-9 * max(1.0, abs(l)):

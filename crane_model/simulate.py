@@ -17,6 +17,7 @@ not jumps of the right-hand side and CVODES runs on without restarts.
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -83,19 +84,26 @@ def road_inputs(system: System, road: Road | Callable[[np.ndarray], np.ndarray],
     ``road`` is a :class:`~crane_model.roads.base.Road` or any function
     ``elevation(t)`` giving the road under the front axle at times t (m).
     """
-    if not (np.isfinite(speed) and speed > 0):
-        raise InputError("speed", speed, "a finite speed > 0 m/s")
-    if not hasattr(road, "elevation"):
-        road = _ElevationFunction(road)
-    u = interval_mean_velocities(road, t, np.asarray(system.tire_x, dtype=float) / speed)
-    if not np.all(np.isfinite(u)):
-        raise InputError("road", "elevation", "finite elevations for every sample time")
-    return u
+    road, delays = _tire_delays(system, road, speed)
+    return _finite(interval_mean_velocities(road, t, delays))
 
 
 @dataclass(frozen=True)
 class _ElevationFunction:
     elevation: Callable[[np.ndarray], np.ndarray]
+
+
+def _tire_delays(system: System, road, speed: float) -> tuple[Road | _ElevationFunction, np.ndarray]:
+    """The road as an object with ``elevation(t)``, and each tire's delay behind the front axle (s)."""
+    if not (np.isfinite(speed) and speed > 0):
+        raise InputError("speed", speed, "a finite speed > 0 m/s")
+    return (road if hasattr(road, "elevation") else _ElevationFunction(road)), np.asarray(system.tire_x, dtype=float) / speed
+
+
+def _finite(values: np.ndarray) -> np.ndarray:
+    if not np.all(np.isfinite(values)):
+        raise InputError("road", "elevation", "finite elevations for every sample time")
+    return values
 
 
 @dataclass(frozen=True)
@@ -111,6 +119,11 @@ class RoadTable:
     T: np.ndarray
     Y: np.ndarray
 
+    @functools.cached_property
+    def key(self) -> tuple:
+        """Content key (the integrators built for this road are cached by it)."""
+        return (hash(self.T.tobytes()), hash(self.Y.tobytes()), self.Y.shape)
+
     def at(self, t: np.ndarray) -> np.ndarray:
         """Elevations (m) at times ``t`` (s), shape (nu, len(t))."""
         return np.array([np.interp(t, self.T, y) for y in self.Y]).reshape(len(self.Y), -1)
@@ -119,6 +132,10 @@ class RoadTable:
         """Road velocity (m/s) on the segment starting at each ``t`` (right limit), shape (nu, len(t))."""
         j = np.clip(np.searchsorted(self.T, t, side="right") - 1, 0, len(self.T) - 2)
         return (self.Y[:, j + 1] - self.Y[:, j]) / (self.T[j + 1] - self.T[j])[None, :]
+
+    def interval_means(self, t: np.ndarray) -> np.ndarray:
+        """Mean road velocity (m/s) on each interval of the grid ``t``, shape (nu, len(t) - 1)."""
+        return np.diff(self.at(t), axis=1) / np.diff(t)[None, :]
 
 
 def grid_road_table(t: np.ndarray, u: np.ndarray) -> RoadTable:
@@ -136,16 +153,13 @@ def road_table(system: System, road: Road | Callable[[np.ndarray], np.ndarray], 
     knots, so a piecewise-linear road is followed exactly between samples,
     not only at them. A plain function ``elevation(t)`` gets knots on the grid.
     """
-    u = road_inputs(system, road, t, speed)  # checks speed and finiteness
-    if not hasattr(road, "breakpoints"):
-        return grid_road_table(t, u)
-    delays = np.asarray(system.tire_x, dtype=float) / speed
-    tb = tire_breakpoints(road, float(t[0]), float(t[-1]), delays)
-    T = np.union1d(t, tb)
-    # drop knots closer than 1e-9 s to a grid time (round-off duplicates)
-    keep = np.r_[True, np.diff(T) > 1e-9 * max(1.0, abs(float(T[-1])))]
-    T = T[keep]
-    Y = tire_elevations(road, T, delays)
+    road, delays = _tire_delays(system, road, speed)
+    T = np.asarray(t, dtype=float)
+    if hasattr(road, "breakpoints"):
+        T = np.union1d(T, tire_breakpoints(road, float(T[0]), float(T[-1]), delays))
+        # drop knots closer than 1e-9 s to the one before (round-off duplicates of grid times)
+        T = T[np.r_[True, np.diff(T) > 1e-9 * max(1.0, abs(float(T[-1])))]]
+    Y = _finite(tire_elevations(road, T, delays))
     return RoadTable(T, Y - Y[:, :1])
 
 
@@ -184,11 +198,10 @@ def _chunk_integrator(model: CompiledModel, road: RoadTable, dt: float, m: int, 
     Inputs: x0 = z at the chunk start, p = [parameters; chunk start time (s, the time of road.T)];
     IDAS also z0 = the shifted joint forces mu at the chunk start (see :func:`integrate`).
     """
-    key = (hash(road.T.tobytes()), hash(road.Y.tobytes()), road.Y.shape, dt, m, rtol, atol, max_step, hash(B0.tobytes()),
-           None if L0 is None else hash(L0.tobytes()))
+    key = ("chunk", road.key, dt, m, rtol, atol, max_step, hash(B0.tobytes()), None if L0 is None else hash(L0.tobytes()))
     F = model._integrators.get(key)
     if F is None:
-        old = [k for k in model._integrators if k[0] != "out"]
+        old = [k for k in model._integrators if k[0] == "chunk"]
         if len(old) >= 4:  # roads of earlier runs (each integrator holds its road table)
             for k in old:
                 del model._integrators[k]
@@ -292,7 +305,7 @@ def integrate(
     else:
         L0 = None
     table = grid_road_table(t, u) if road is None else road
-    Y = table.Y if road is None else table.at(t)
+    Y = table.at(t)
     xs = np.empty((system.nx, n + 1))
     xs[:, 0] = x0
     solver = ("idas (BDF, Newton), exact joints as algebraic unknowns" if joints is not None else "cvodes (BDF, Newton)")
@@ -322,10 +335,7 @@ def integrate(
         if progress:
             progress(k / n)
     wall = time.perf_counter() - t0
-    if road is None:
-        u_out = np.hstack([u, u[:, -1:]]) if n else np.zeros((system.nu, 1))
-    else:
-        u_out = table.slope_after(t)
+    u_out = table.slope_after(t)
     ys = np.empty((len(system.outputs), n + 1))
     for k in range(0, n + 1, CHUNK):  # in chunks: bounded memory for long runs
         m = min(CHUNK, n + 1 - k)
@@ -354,7 +364,7 @@ def simulate(
     system = model.system
     eq = solve_equilibrium(system, p)
     t = time_grid(duration, dt)
-    u = road_inputs(system, road, t, speed)
     table = road_table(system, road, t, speed)
+    u = table.interval_means(t)
     x, y, stats, wall = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol, progress=progress, road=table)
     return SimulationResult(system, t, x, y, u, eq.p, eq, stats, wall, model.backend)

@@ -113,6 +113,6 @@ def test_a_run_started_mid_road_continues_the_long_run():
     u = road_inputs(s, sine(0.01, 4.0, start=0.05), t, speed=20.0)
     x, y, _, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12)
     k = 200
-    xw, yw, _, _ = integrate(model, t[k:], u[:, k:], x[:, k], eq.p, rtol=1e-10, atol=1e-12)
+    _, yw, _, _ = integrate(model, t[k:], u[:, k:], x[:, k], eq.p, rtol=1e-10, atol=1e-12)
     idx = list(s.tire_outputs)
     assert np.max(np.abs(yw[idx] - y[idx][:, k:])) < 1e-6 * eq.tire_forces.min()

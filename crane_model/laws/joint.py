@@ -17,7 +17,8 @@ from __future__ import annotations
 import casadi as ca
 
 from ..core.component import Constraint
-from ..laws.spring_damper import spring_energy
+from ..core.errors import InputError
+from .spring_damper import spring_energy
 
 #: Joint modes: the report's stiff spring (faithful, default) or an exact constraint.
 JOINT_MODES = ("stiff", "exact")
@@ -25,8 +26,6 @@ JOINT_MODES = ("stiff", "exact")
 
 def check_joints(joints: str, field: str = "joints") -> str:
     """Return ``joints`` if it is a joint mode, else raise an InputError naming ``field``."""
-    from ..core.errors import InputError
-
     if joints not in JOINT_MODES:
         raise InputError(field, joints, f"one of {', '.join(JOINT_MODES)}")
     return joints

@@ -47,33 +47,27 @@ PIN_PARAMETERS = {
 MountLaw = Callable[[ca.SX, ca.SX, dict[str, Parameter]], tuple[ca.SX, ca.SX]]
 
 
-def pin_mount(q: ca.SX, q_rate: ca.SX, P: dict[str, Parameter]) -> tuple[ca.SX, ca.SX]:
-    """The beam pin as a stiff spring (no damping)."""
-    force, energy, _ = joint_force("pin", q, P["kappa"].sym, "stiff")
-    return force, energy
-
-
 def build_walking_beam(
     name: str,
     params: Mapping[str, float] | None = None,
     *,
     tire_x: tuple[float, float] = (0.0, 1.52),
-    mount: MountLaw = pin_mount,
-    mount_parameters: Mapping[str, dict] = PIN_PARAMETERS,
+    mount: MountLaw | None = None,
+    mount_parameters: Mapping[str, dict] | None = None,
     kind: str = "walking_beam",
     description: str = "walking-beam tandem pinned to the body (report 3.5)",
     joints: str = "stiff",
 ) -> Component:
     """Walking-beam tandem; ``tire_x`` are front and rear tire distances behind the front axle (m).
 
-    With the pin mount, ``joints = "exact"`` makes the pin rigid instead of the
-    stiff spring kappa (``laws.joint``); other mounts ignore ``joints``.
+    ``mount`` None is the beam's pin: the stiff spring kappa (``joints =
+    "stiff"``) or rigid (``"exact"``, ``laws.joint``). Any other mount law
+    comes with its ``mount_parameters``; ``joints`` does not apply to it.
     """
     check_joints(joints, f"{name}.joints")
-    exact_pin = mount is pin_mount and joints == "exact"
-    if exact_pin:
-        mount_parameters = {}
-    P = make_parameters(name, {**BEAM_PARAMETERS, **mount_parameters}, params)
+    if mount is None:
+        mount_parameters = PIN_PARAMETERS if joints == "stiff" else {}
+    P = make_parameters(name, {**BEAM_PARAMETERS, **(mount_parameters or {})}, params)
     M_b, I_b, L, k_t, b_t = (P[n].sym for n in ("M_b", "I_b", "L", "k_t", "b_t"))
     g = GRAVITY.sym
 
@@ -89,8 +83,8 @@ def build_walking_beam(
     road2, u2, t2, e2 = tire_contact("tire_2", z2, v2, k_t, b_t, tire_x[1])
 
     q_m = z.sym - top_z
-    if exact_pin:
-        f_m, mount_energy, constraints = joint_force("pin", q_m, None, "exact")
+    if mount is None:
+        f_m, mount_energy, constraints = joint_force("pin", q_m, P["kappa"].sym if joints == "stiff" else None, joints)
     else:
         (f_m, mount_energy), constraints = mount(q_m, v.sym - top_v, P), ()
 

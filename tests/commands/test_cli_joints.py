@@ -12,9 +12,8 @@ def test_modes_with_exact_joints_lose_the_kilohertz_modes(capsys):
     stiff = json.loads(capsys.readouterr().out)
     assert main(["modes", "truck-semi", "--json", "--joints", "exact"]) == 0
     exact = json.loads(capsys.readouterr().out)
-    f = lambda d: [m["freq_hz"] for m in d["modes"]]  # noqa: E731
-    assert max(f(stiff)) > 500.0
-    assert max(f(exact)) < 50.0
+    assert max(m["freq_hz"] for m in stiff["modes"]) > 500.0
+    assert max(m["freq_hz"] for m in exact["modes"]) < 50.0
 
 
 def test_bad_joint_mode_is_one_line(capsys):
