@@ -66,10 +66,12 @@ def targets(results: dict) -> list[dict]:
 
     b = results.get("b")
     if b:
-        acc = b["paths"]["compiled"]["accuracy_met"] and b["paths"]["scipy"]["accuracy_met"]
+        pc, ps = b["paths"]["compiled"], b["paths"]["scipy"]
+        acc = pc["accuracy_met"] and ps["accuracy_met"] and (pc["rtol"], pc["atol"]) == (ps["rtol"], ps["atol"])
         v = b["speedup_vs_scipy"]
         add("(b) >= 20x faster than scipy at matched accuracy", v, 20.0, v >= 20.0 and acc,
-            f"{v:.1f}x ({b['speedup_basis']}; errors compiled {b['paths']['compiled']['max_rel_error']:.1e}, scipy {b['paths']['scipy']['max_rel_error']:.1e})")
+            f"{v:.1f}x ({b['speedup_basis']}; both at rtol {pc['rtol']:g}, atol {pc['atol']:g}, scipy with the same road shift; "
+            f"errors against the stiff reference: compiled {pc['max_rel_error']:.1e}, scipy {ps['max_rel_error']:.1e})")
         v = b["realtime_factor"]
         add("(b) >= 100x faster than real time (the preset's stiff joints)", v, 100.0, v >= 100.0,
             f"{v:.2f}x real time ({b['duration_s']:g} s simulated in {b['paths']['compiled']['wall_s']:.2f} s)")
@@ -77,8 +79,9 @@ def targets(results: dict) -> list[dict]:
             v = b["realtime_factor_exact"]
             px = b["paths"]["compiled_exact"]
             add("(b) >= 100x faster than real time (exact joints)", v, 100.0, v >= 100.0 and px["accuracy_met"],
-                f"{v:.2f}x real time ({b['duration_s']:g} s simulated in {px['wall_s']:.2f} s, error {px['max_rel_error']:.1e} of static "
-                f"against its own reference; the exact-joint model differs from the stiff one by {b['model_difference_exact_vs_stiff']:.1e})")
+                f"{v:.2f}x real time ({b['duration_s']:g} s simulated in {px['wall_s']:.2f} s at rtol {px['rtol']:g}, error {px['max_rel_error']:.1e} of static "
+                f"against the stiff reference, of which the model difference {b['model_difference_exact_vs_stiff']:.1e}; "
+                f"{px['numerical_error_own_reference']:.1e} against its own reference)")
     c = results.get("c")
     if c:
         add("(c) exactly one compilation for the sweep", c["sweep_compiles"], 1, c["sweep_compiles"] == 1,
@@ -123,9 +126,12 @@ def table(results: dict, settings: Settings) -> str:
                          f"{pth['rtol']:>8.0e}{pth['atol']:>8.0e}{_fmt(steps, '.3g'):>10}{_fmt(fe, '.3g'):>8}{_fmt(ls, '.3g'):>8}{_fmt(pth.get('peak_rss_mb'), '.0f'):>9}")
         extra = f", real-time factor {r['realtime_factor']:.2f}" if "realtime_factor" in r else ""
         if "realtime_factor_exact" in r:
+            px = r["paths"]["compiled_exact"]
             extra += (f"; exact joints: real-time factor {r['realtime_factor_exact']:.2f}, {r['speedup_exact_vs_scipy']:.1f}x vs scipy, "
-                      f"model difference to the stiff joints {r['model_difference_exact_vs_stiff']:.1e} of static")
-        lines.append("   (solver statistics per 1 ms output interval: steps, right-hand-side evaluations, linear-solver setups)")
+                      f"error against the stiff reference {px['max_rel_error']:.1e} (model difference {r['model_difference_exact_vs_stiff']:.1e}, "
+                      f"against its own reference {px['numerical_error_own_reference']:.1e})")
+        lines.append("   (max err: against the stiff-joint reference, of the static load; solver statistics per 1 ms output interval: "
+                     "steps, right-hand-side evaluations, linear-solver setups)")
         lines.append(f"   speed-up vs scipy {r['speedup_vs_scipy']:.1f}x, vs interpreter {r['speedup_vs_interpreter']:.2f}x ({r['speedup_basis']}){extra}; "
                      f"compile cold {r['compile_cold_s']:.2f} s, warm {r['compile_warm_s']:.3f} s")
     return "\n".join(lines)

@@ -7,9 +7,12 @@
 (d) linear analysis of the GMK6250: all eigenvalues and the frequency response
     of every tire force at 2,000 frequencies.
 
-Tolerances are per workload and path (:data:`TOLERANCES`), tuned so that each
-path's max tire-force error against the reference is <= 1e-3 of the static
-tire load; the benchmark measures and prints the error it actually got.
+Every path of a workload runs at the same tolerances (:data:`TOLERANCES`),
+chosen so that each path's max tire-force error against the (stiff-joint)
+reference is <= 1e-3 of the static tire load; the benchmark measures and
+prints the error it actually got. The exact-joint path is a different model:
+its error is measured against the same stiff reference, so the model
+difference counts.
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ from crane_model.roads.spec import make_road
 from crane_model.simulate import road_inputs, time_grid
 
 from .measure import CompileCounter, compile_times, temporary_cache, timed
-from .paths import REFERENCE_TOL, NumpySystem, max_rel_error, run_cvodes, run_scipy
+from .paths import REFERENCE_TOL, max_rel_error, run_cvodes, run_scipy
 
 #: Accuracy every path is tuned to: max |F - F_ref| / static tire load.
 ACCURACY = 1e-3
@@ -35,18 +38,17 @@ SEED = 1
 #: The road starts under the front axle at t = 0 (no idle lead-in, so short runs are all road).
 ROAD_START = 0.0
 
-#: (rtol, atol) per workload and path, tuned to ACCURACY (see docs/performance.md).
-#: Tuned on steady-state windows (every axle on the road). CVODES: rtol 1e-4 reaches 9e-4 on the
-#: quarter truck, 1e-5 leaves a 5-10x margin and costs about the same steps per interval (the
-#: kHz plunger/pin modes, not rtol, set the step). scipy BDF: at rtol 1e-4 it steps over the
-#: kHz ringing and misses by 1.4e-3 within 50 ms; 3e-5 and 1e-5 both resolve it (2.6e-5 and
-#: 9e-6) at the same cost, so it runs at the same 1e-5 / 1e-9 as CVODES. The exact-joint models
-#: (no kHz modes) are checked against their own references: GMK6250 at 1e-4 / 1e-7 reaches 1.9e-4
-#: (3 s); the quarter truck needs 1e-5 / 1e-8 (4.3e-4; at 1e-4 it misses with 2.1e-3).
+#: (rtol, atol) per workload and path: one pair for every path of a workload, so "matched
+#: accuracy" compares like with like. rtol 1e-5 / atol 1e-9: CVODES at rtol 1e-4 reached 9e-4
+#: on the quarter truck (no margin), and scipy BDF at rtol 1e-4 steps over the kHz ringing of
+#: the stiff joints (tests/benchmarks/test_paths_agree.py shows it missing the target). The
+#: exact-joint models run at the same pair; their error is against the STIFF reference, so it
+#: includes the model difference (7-9.5e-4 of static on the GMK6250; see docs/performance.md).
+MATCHED_TOL = (1e-5, 1e-9)
 TOLERANCES = {
-    "a": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9), "compiled_exact": (1e-5, 1e-8)},
-    "b": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9), "compiled_exact": (1e-4, 1e-7)},
-    "c": {"compiled": (1e-5, 1e-9), "interpreter": (1e-5, 1e-9), "scipy": (1e-5, 1e-9)},
+    "a": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL, "compiled_exact": MATCHED_TOL},
+    "b": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL, "compiled_exact": MATCHED_TOL},
+    "c": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL},
 }
 
 
@@ -112,8 +114,10 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
     """Workloads (a) and (b): every path on the same road, grid and equilibrium.
 
     ``exact`` = (system, p) of the same vehicle with exact joints: its compiled
-    path runs too ("compiled_exact"), measured against its own reference, and
-    the difference of the two models' references is reported.
+    path runs too ("compiled_exact") at the same tolerances, and its error is
+    measured against the stiff reference (model difference included); its
+    numerical error against its own reference and the difference of the two
+    models' references are reported beside it.
     """
     tol = TOLERANCES[key]
     res: dict = {"workload": key, "label": label, "system": system.summary(), "duration_s": duration}
@@ -145,11 +149,11 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
     n_s = int(round(scipy_duration / DT))
     k_s = 0 if n_s >= len(t) - 1 else (len(t) - 1 - n_s) // 2
     n_s = min(n_s, len(t) - 1 - k_s)
-    ns = NumpySystem.of(system)
-    ts = timed(lambda: run_scipy(system, t[k_s : k_s + n_s + 1], u[:, k_s : k_s + n_s], ref.x[:, k_s], eq.p, *tol["scipy"], numpy_system=ns), s.scipy_repeats)
+    run_scipy(system, t[k_s : k_s + 2], u[:, k_s : k_s + 1], ref.x[:, k_s], eq.p, *tol["scipy"])  # builds the NumPy functions once, untimed
+    ts = timed(lambda: run_scipy(system, t[k_s : k_s + n_s + 1], u[:, k_s : k_s + n_s], ref.x[:, k_s], eq.p, *tol["scipy"]), s.scipy_repeats)
     paths["scipy"] = _path_entry(ts.result, F_ref[:, k_s:], static, n_s * DT, tol["scipy"], ts)
     paths["scipy"]["window_s"] = [float(t[k_s]), float(t[k_s + n_s])]
-    log(f"({key}) scipy BDF {paths['scipy']['wall_s']:.2f} s for {n_s * DT:g} s simulated (window {t[k_s]:g}-{t[k_s + n_s]:g} s), error {paths['scipy']['max_rel_error']:.2e}")
+    log(f"({key}) scipy BDF (road-shifted, one solve) {paths['scipy']['wall_s']:.2f} s for {n_s * DT:g} s simulated (window {t[k_s]:g}-{t[k_s + n_s]:g} s), error {paths['scipy']['max_rel_error']:.2e}")
 
     if exact is not None:
         xs, xp = exact
@@ -159,12 +163,14 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
         cx = compile_system(xs)
         ref_x = run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *REFERENCE_TOL, "reference_exact")
         tx = timed(lambda: run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *tol["compiled_exact"], "compiled_exact"), s.repeats)
-        paths["compiled_exact"] = _path_entry(tx.result, ref_x.tire_forces, eq_x.tire_forces, duration, tol["compiled_exact"], tx)
-        paths["compiled_exact"].update({"system": xs.summary(), "error_basis": "against the exact-joint model's own reference",
+        paths["compiled_exact"] = _path_entry(tx.result, F_ref, static, duration, tol["compiled_exact"], tx)
+        paths["compiled_exact"].update({"system": xs.summary(), "error_basis": "against the stiff-joint reference (model difference included)",
+                                        "numerical_error_own_reference": max_rel_error(tx.result.tire_forces, ref_x.tire_forces, eq_x.tire_forces),
                                         "compile_cold_s": res_exact["compile_cold_s"], "compile_warm_s": res_exact["compile_warm_s"]})
         res["model_difference_exact_vs_stiff"] = max_rel_error(ref_x.tire_forces, F_ref, static)
         res["realtime_factor_exact"] = duration / paths["compiled_exact"]["wall_s"]
-        log(f"({key}) compiled, exact joints {paths['compiled_exact']['wall_s']:.2f} s, error {paths['compiled_exact']['max_rel_error']:.2e}; "
+        log(f"({key}) compiled, exact joints {paths['compiled_exact']['wall_s']:.2f} s, error vs the stiff reference {paths['compiled_exact']['max_rel_error']:.2e} "
+            f"(vs its own {paths['compiled_exact']['numerical_error_own_reference']:.2e}); "
             f"exact vs stiff model {res['model_difference_exact_vs_stiff']:.2e} of static")
     res["paths"] = paths
     c, i, sp = paths["compiled"], paths["interpreter"], paths["scipy"]
@@ -177,7 +183,8 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
         if w != [0.0, float(t[-1])] else "")
     res["speedup_vs_interpreter"] = i["wall_per_simulated_s"] / c["wall_per_simulated_s"]
     res["realtime_factor"] = duration / c["wall_s"]
-    res["max_rel_error"] = max(c["max_rel_error"], i["max_rel_error"], sp["max_rel_error"])
+    res["max_rel_error"] = max(c["max_rel_error"], i["max_rel_error"], sp["max_rel_error"],
+                               *([paths["compiled_exact"]["max_rel_error"]] if exact is not None else []))
     res["max_rel_error_compiled"] = c["max_rel_error"]
     return res
 

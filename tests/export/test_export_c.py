@@ -5,6 +5,7 @@ from __future__ import annotations
 import filecmp
 import os
 import subprocess
+import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -131,6 +132,29 @@ def test_c_export_is_reproducible_and_documented(tmp_path):
     assert "#define X_SPRUNG_Z" in header and "#define P_SPRUNG_M" in header
 
 
+def _raised_as(uid: int, fn) -> str:
+    """Call ``fn()`` in a forked child running as user ``uid``; what it raised, as "Type: message" ("" if nothing)."""
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # child: drop root, call, report, never return into pytest
+        os.close(r)
+        text = ""
+        try:
+            os.setgroups([])
+            os.setresgid(uid, uid, uid)
+            os.setresuid(uid, uid, uid)
+            fn()
+        except BaseException as e:  # noqa: BLE001 - reported to the parent
+            text = f"{type(e).__name__}: {e}"
+        os.write(w, text.encode())
+        os._exit(0)
+    os.close(w)
+    with os.fdopen(r, "rb") as fh:
+        text = fh.read().decode()
+    os.waitpid(pid, 0)
+    return text
+
+
 def test_c_bad_path_writes_nothing(tmp_path):
     system = build_quarter_truck("leaf-spring")
     with pytest.raises(InputError, match="parent directory exists"):
@@ -141,17 +165,35 @@ def test_c_bad_path_writes_nothing(tmp_path):
     with pytest.raises(InputError, match="does not exist yet"):
         export_c(system, None, tmp_path / "taken")
     assert os.listdir(tmp_path / "taken") == ["keep.txt"]
-    ro = tmp_path / "ro"
-    ro.mkdir()
-    ro.chmod(0o555)
-    try:
-        if os.access(ro, os.W_OK):  # root ignores permissions
-            pytest.skip("running as root: cannot make a directory unwritable")
-        with pytest.raises(InputError, match="writable"):
-            export_c(system, None, ro / "sim")
-    finally:
-        ro.chmod(0o755)
-    assert sorted(os.listdir(tmp_path)) == ["ro", "taken"]
+    assert sorted(os.listdir(tmp_path)) == ["taken"]
+
+
+def test_c_unwritable_directory_writes_nothing():
+    """A directory the user may not write to: InputError before anything is written.
+
+    Root may write anywhere (permission bits do not apply to it), and CI runs
+    as root: there the export runs in a forked child that has dropped to the
+    unprivileged user ``nobody`` (65534), for whom the mode 0555 applies.
+    """
+    system = build_quarter_truck("leaf-spring")
+    with tempfile.TemporaryDirectory() as d:
+        os.chmod(d, 0o755)  # reachable by the unprivileged user too
+        ro = Path(d) / "ro"
+        ro.mkdir()
+        ro.chmod(0o555)
+        try:
+            if os.geteuid() == 0:
+                raised = _raised_as(65534, lambda: export_c(system, None, ro / "sim"))
+            else:
+                try:
+                    export_c(system, None, ro / "sim")
+                    raised = ""
+                except InputError as e:
+                    raised = f"InputError: {e}"
+            assert raised.startswith("InputError: ") and "is not writable" in raised, raised
+            assert os.listdir(ro) == []
+        finally:
+            ro.chmod(0o755)
 
 
 @needs_sundials

@@ -61,13 +61,7 @@ def test_non_assembling_configuration(tmp_path, capsys, monkeypatch):
 
 
 def test_vehicle_preset_target(tmp_path, capsys):
-    """Presets resolve through crane_model.vehicles (or a clear message without it)."""
-    try:
-        import crane_model.vehicles  # noqa: F401
-    except ImportError:
-        assert export_cli.run_export_c(["GMK6250", "--out", str(tmp_path / "d")]) == 2
-        assert "quarter-truck:<suspension>" in capsys.readouterr().err
-        return
+    """Presets resolve through crane_model.vehicles; an unknown one is an error that writes nothing."""
     out = tmp_path / "ts"
     assert export_cli.run_export_c(["truck-semi", "--out", str(out)]) == 0
     header = (out / "model.h").read_text()

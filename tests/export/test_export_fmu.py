@@ -13,7 +13,15 @@ from codegen.export_fmu import export_fmu, fmu_input_table
 from crane_model.core.errors import InputError
 from crane_model.studies.quarter_truck import build_quarter_truck
 
-fmpy = pytest.importorskip("fmpy", reason="FMU tests need FMPy (pip install fmpy)")
+#: On CI (CI=true) nothing the [test] extra or .ci/run installs may be missing: a missing one fails, it does not skip.
+ON_CI = os.environ.get("CI") == "true"
+
+try:
+    import fmpy  # noqa: F401
+except ImportError as e:
+    if ON_CI:
+        raise ImportError("fmpy is missing on CI: it is in the [test] extra (pip install '.[test]'), so the FMU tests must run") from e
+    pytest.skip("FMU tests need FMPy (pip install fmpy, or pip install '.[test]')", allow_module_level=True)
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
@@ -161,7 +169,7 @@ def test_fmu_sources_build_stand_alone(tmp_path):
 
     cc = find_compiler()
     if cc is None:
-        pytest.skip("no C compiler")
+        (pytest.fail if ON_CI else pytest.skip)("no C compiler (.ci/run installs gcc)")
     path = tmp_path / "m.fmu"
     r = export_fmu(build_quarter_truck("spring-mount-walking-beam"), None, path)
     with zipfile.ZipFile(path) as zf:

@@ -1,0 +1,1 @@
+"""Curated mutation check: deliberate physics mistakes that the test suite must catch (issue 16)."""
