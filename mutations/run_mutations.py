@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -63,6 +64,7 @@ class Outcome:
     caught: list[str]  # test ids that failed or errored under the mutation
     ran: int
     wall_s: float
+    cpu_s: float  # user + system CPU time of the pytest run and its children (compilers): the load-independent cost
     pytest_rc: int
 
 
@@ -133,6 +135,11 @@ def check_imports_copy(copy: Path, env: dict[str, str]) -> None:
         raise RuntimeError(f"the copy in {copy} does not import its own code: {r.stdout.strip()} {r.stderr.strip()[-500:]}")
 
 
+def _children_cpu_s() -> float:
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
 def run_one(m: Mutation, copy: Path, env: dict[str, str], log) -> Outcome:
     """Mutate ``m.file`` in the copy, run ``m.tests`` there, restore the file."""
     target = copy / m.file
@@ -140,6 +147,7 @@ def run_one(m: Mutation, copy: Path, env: dict[str, str], log) -> Outcome:
     junit = copy / f".mutation-{m.name}.xml"
     target.write_text(text.replace(m.original, m.replacement, 1))
     t0 = time.perf_counter()
+    cpu0 = _children_cpu_s()
     try:
         cmd = [sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-q", "-rN", "--no-header", "--tb=no",
                f"--junitxml={junit}", *m.tests, *(a for d in m.deselect for a in ("--deselect", d))]
@@ -147,6 +155,7 @@ def run_one(m: Mutation, copy: Path, env: dict[str, str], log) -> Outcome:
     finally:
         target.write_text(text)
     wall = time.perf_counter() - t0
+    cpu = _children_cpu_s() - cpu0
     if r.returncode not in (0, 1) or not junit.exists():
         # 2: interrupted or collection errors, 3: internal error, 4: usage error
         log(r.stdout[-3000:] + r.stderr[-3000:])
@@ -154,7 +163,7 @@ def run_one(m: Mutation, copy: Path, env: dict[str, str], log) -> Outcome:
             raise RuntimeError(f"{m.name}: pytest exited {r.returncode} without a report")
     caught, n = failed_tests(junit)
     junit.unlink()
-    return Outcome(m, caught, n, wall, r.returncode)
+    return Outcome(m, caught, n, wall, cpu, r.returncode)
 
 
 def table(outcomes: list[Outcome]) -> str:
@@ -163,7 +172,7 @@ def table(outcomes: list[Outcome]) -> str:
     for o in outcomes:
         ok = len(o.caught) >= o.mutation.min_caught
         lines.append(f"[{'caught' if ok else 'NOT CAUGHT'}] {o.mutation.name}: {len(o.caught)} of {o.ran} tests failed "
-                     f"(at least {o.mutation.min_caught} required), {o.wall_s:.0f} s -- {o.mutation.description}")
+                     f"(at least {o.mutation.min_caught} required), {o.wall_s:.0f} s wall, {o.cpu_s:.0f} s CPU -- {o.mutation.description}")
         lines += [f"      {t}" for t in o.caught]
     return "\n".join(lines)
 
@@ -207,7 +216,7 @@ def main(argv: list[str] | None = None) -> int:
         for m in mutations:
             log(f"mutation {m.name}: {m.description} ({m.file}); running {len(m.tests)} test path(s)")
             o = run_one(m, copy, env, log)
-            log(f"  {len(o.caught)} of {o.ran} tests failed, {o.wall_s:.0f} s")
+            log(f"  {len(o.caught)} of {o.ran} tests failed, {o.wall_s:.0f} s wall, {o.cpu_s:.0f} s CPU")
             outcomes.append(o)
     finally:
         if args.keep:
@@ -215,7 +224,7 @@ def main(argv: list[str] | None = None) -> int:
         else:
             shutil.rmtree(work, ignore_errors=True)
     total = time.perf_counter() - t_start
-    print(f"Mutation check: {len(outcomes)} mutation(s), {total:.0f} s")
+    print(f"Mutation check: {len(outcomes)} mutation(s), {total:.0f} s wall, {sum(o.cpu_s for o in outcomes):.0f} s CPU")
     print(table(outcomes))
     bad = [o.mutation.name for o in outcomes if len(o.caught) < o.mutation.min_caught]
     if bad:
