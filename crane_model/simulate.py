@@ -287,10 +287,17 @@ def integrate(
     CVODES run then covers :data:`CHUNK` intervals, with outputs on the grid
     from its interpolation. ``progress(fraction)`` is called after every
     chunk. Returns (x samples, y samples, solver stats, wall seconds).
+
+    ``max_step`` (s) defaults to the output interval dt: after a quiet stretch
+    (the vehicle at rest, a flat road) CVODES's steps grow far beyond dt, and
+    a road feature shorter than one step (a single bump) would be stepped
+    over unseen, the implicit corrector evaluating only the step's far end.
+    On a rough road the steps are far below dt anyway (no cost).
     """
     system = model.system
     n = len(t) - 1
     dt = float(t[1] - t[0])
+    max_step = dt if max_step is None else max_step
     if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
         raise InputError("t", "grid", "an evenly spaced time grid")
     if formulation not in ("dae", "ode"):
