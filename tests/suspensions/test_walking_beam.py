@@ -41,3 +41,32 @@ def test_spring_mounted_beam_bounce_closed_form():
     heave = np.sqrt(w2) / (2 * np.pi)
     for h in heave:
         assert min(abs(fi - h) for fi in f) < 1e-9 * h
+
+
+def test_energy_conserved_with_beam_pitch_excited():
+    """Undamped tandem, beam pitched 2 mrad and the body pushed: total energy stays to 1e-6 of the swing.
+
+    The pitch mode carries most of the energy put in (2 k_t (L/2)^2 theta^2 / 2
+    = 5.7 J of 7.4 J), so a pitch inertia in the dynamics that differs from the
+    one in the energy shows as an oscillating energy error of order its
+    relative difference.
+    """
+    from codegen import compile_system
+    from crane_model.equilibrium import solve_equilibrium
+    from crane_model.simulate import integrate, time_grid
+
+    s = beam_tandem("qt_wb_energy", b_t=0.0)
+    eq = solve_equilibrium(s)
+    x0 = eq.x.copy()
+    x0[s.state_index("tandem.theta")] = 2e-3
+    x0[s.state_index("body.v")] = 0.02
+    t = time_grid(0.5, 1e-3)
+    x, y, _, _ = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-11, atol=1e-13)
+    E = s.energy_function()
+    e = np.array([float(E(x[:, k], np.zeros(s.nu), eq.p)) for k in range(len(t))])
+    swing = e[0] - float(E(eq.x, np.zeros(s.nu), eq.p))
+    kt, L = 2.45e6, 1.52
+    np.testing.assert_allclose(swing, 0.5 * 2 * kt * (L / 2) ** 2 * 2e-3**2 + 0.5 * 8880.0 * 0.02**2, rtol=1e-9)
+    assert y[list(s.tire_outputs)].min() > 0  # both tires stay on the road (no lift-off losses)
+    assert np.max(np.abs(e - e[0])) < 1e-6 * swing
+    assert np.ptp(x[s.state_index("tandem.theta")]) > 3.9e-3  # the beam pitches through +-2 mrad
