@@ -37,7 +37,7 @@ def segments(r) -> tuple[np.ndarray, np.ndarray, float]:
     keep = t >= SKIP_S
     f = F[:, keep] - F[:, keep].mean(axis=1, keepdims=True)
     fs = 1.0 / (t[1] - t[0])
-    n = int(round(SEGMENT_S * fs))
+    n = int(SEGMENT_S * fs + 0.5)
     step = n - n // 2
     starts = range(0, f.shape[1] - n + 1, step)
     w = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(n) / n)  # periodic Hann

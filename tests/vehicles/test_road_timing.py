@@ -114,7 +114,7 @@ def test_single_bump_matches_radau():
     s = leaf_tandem("qt_leaf_bump")
     eq = solve_equilibrium(s)
     t = time_grid(0.8, 1e-3)
-    road = lambda tt: bump(np.asarray(tt) - 0.45)  # noqa: E731  (front tire over the bump at 0.6 s)
+    road = lambda tt: bump(np.asarray(tt) - 0.45)  # front tire over the bump at 0.6 s
     r = simulate(compile_system(s), road, speed=V, duration=0.8, dt=1e-3)
     _, yr = integrate_scipy(s, t, road_inputs(s, road, t, V), eq.x, eq.p, method="Radau", rtol=1e-10, atol=1e-13)
     F_ref = yr[list(s.tire_outputs)]
