@@ -1,9 +1,11 @@
 """Measured road profile from a data file (report Chapter 4.4).
 
-File format: a text file with one elevation (m) per line, samples equally
-spaced by ``spacing`` m along the road (Caltrans data: 0.064 m). Blank lines
-and lines starting with ``#`` are skipped; anything else that is not one
-finite number is an error naming the file and line.
+File formats (:mod:`.profile_file`): one elevation (m) per line, samples
+equally spaced by ``spacing`` m along the road (Caltrans data: 0.064 m); a
+``distance, elevation`` CSV with a header line (spacing from the distance
+column); or an ERD file (RoadRuf / ProVAL; spacing and units from its
+header, channel by number or name). A malformed file is an error naming the
+file and line.
 
 The profile is interpolated in space by a cubic spline
 (``scipy.interpolate.CubicSpline``, not-a-knot) and differentiated
@@ -27,7 +29,6 @@ about ``V / (3 * spacing)`` Hz (Eq. 4.18: 78 Hz at 15 m/s for 6.4 cm).
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -36,48 +37,18 @@ from scipy.interpolate import CubicSpline
 from crane_model.core.errors import InputError
 
 from .base import SplineRoad, check_finite, check_nonnegative, check_positive
+from .profile_file import MIN_SAMPLES, read_profile_file
 
 #: Caltrans profile sample spacing used in the report, m (6.4 cm = 0.21 ft).
 DEFAULT_SPACING = 0.064
 
-#: Fewest samples a profile file must hold.
-MIN_SAMPLES = 4
 
+def load_profile(path: str | Path, channel: str | None = None) -> np.ndarray:
+    """Elevations (m) of a profile file in any format (:func:`read_profile_file`), as a 1-D array.
 
-def load_profile(path: str | Path) -> np.ndarray:
-    """Read a single-column profile file; return elevations (m) as a 1-D array.
-
-    Raises InputError naming the file and line for a non-numeric line, more
-    than one number on a line, NaN/inf, or fewer than 4 samples.
+    Raises InputError naming the file and line for a malformed file.
     """
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise InputError("road.file", str(p), "an existing profile file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError("road.file", str(p), f"a readable text file ({exc.__class__.__name__})") from None
-    values: list[float] = []
-    for lineno, line in enumerate(text.splitlines(), start=1):
-        s = line.strip()
-        if not s or s.startswith("#"):
-            continue
-        field = f"road.file {p}:{lineno}"
-        parts = s.replace(",", " ").split()
-        if len(parts) != 1:
-            raise InputError(field, s, "one elevation in m per line (single column)")
-        try:
-            v = float(parts[0])
-        except ValueError:
-            raise InputError(field, s, "a number (elevation in m)") from None
-        if not math.isfinite(v):
-            raise InputError(field, s, "a finite number (elevation in m), not NaN or inf")
-        values.append(v)
-    if len(values) < MIN_SAMPLES:
-        raise InputError(
-            f"road.file {p}", f"{len(values)} samples", f">= {MIN_SAMPLES} elevation samples"
-        )
-    return np.asarray(values, dtype=float)
+    return read_profile_file(path, channel).elevations
 
 
 class ProfileRoad(SplineRoad):
@@ -116,6 +87,8 @@ class ProfileRoad(SplineRoad):
         self.start_time = check_nonnegative("start_time", start_time, "s")
         self.padding = bool(padding)
         self.source = None if source is None else str(source)
+        #: how the file's samples were changed on reading (resampling), else None
+        self.file_note: str | None = None
         self.samples = y.copy()
         #: usable road length, m
         self.length = (y.size - 1) * self.spacing
@@ -133,16 +106,30 @@ class ProfileRoad(SplineRoad):
     def from_file(
         cls,
         path: str | Path,
-        spacing: float = DEFAULT_SPACING,
+        spacing: float | None = None,
         *,
         speed: float,
         start_time: float = 1.0,
         padding: bool = True,
+        channel: str | None = None,
     ) -> ProfileRoad:
-        """Load ``path`` (see :func:`load_profile`) with sample ``spacing`` (m)."""
-        return cls(
-            load_profile(path), spacing, speed, start_time=start_time, padding=padding, source=path
-        )
+        """Road from the profile file ``path`` (any format of :func:`read_profile_file`).
+
+        Args:
+            spacing: sample spacing, m, of a one-column file (None: 0.064 m);
+                must be None for the formats that carry their own spacing.
+            channel: ERD channel (number from 1 or SHORTNAM; None: the first).
+        """
+        data = read_profile_file(path, channel)
+        if data.spacing is not None and spacing is not None:
+            raise InputError("road.spacing_m", spacing, f"no spacing for {Path(path).name}: "
+                             f"the {data.kind} file gives its own ({data.spacing:g} m)")
+        step = data.spacing if data.spacing is not None else DEFAULT_SPACING if spacing is None else spacing
+        road = cls(data.elevations, step, speed, start_time=start_time, padding=padding, source=path)
+        if data.channel is not None:
+            road.name = f"profile {Path(path).name} channel {data.channel} ({road.samples.size} samples @ {road.spacing:g} m)"
+        road.file_note = data.note
+        return road
 
     def __repr__(self) -> str:
         return (

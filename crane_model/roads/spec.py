@@ -10,6 +10,8 @@ Strings (``--road``):
 ``sine:F,AMP[,STOP]``       sine, F Hz, AMP m, optional stop time STOP s
 ``profile.txt``             measured profile, spacing 0.064 m (Caltrans)
 ``profile.txt@0.1``         measured profile, spacing 0.1 m
+``profile.csv``             ``distance, elevation`` with a header line
+``profile.erd#2``           ERD file (RoadRuf / ProVAL), channel 2 (default 1)
 ==========================  ===============================================
 
 Tables (``[road]`` in a configuration file), chosen by ``type``::
@@ -17,7 +19,7 @@ Tables (``[road]`` in a configuration file), chosen by ``type``::
     {type = "random",  roughness = "average" | 1.6e-5, f_max = 150, seed = 1}
     {type = "iso8608", class = "C", method = "slope" | "spectral", f_max = 150, seed = 1}
     {type = "sine",    frequency_hz = 2.0, amplitude_m = 0.01, stop_s = 5.0}
-    {type = "profile", file = "road.txt", spacing_m = 0.064, padding = true}
+    {type = "profile", file = "road.txt", spacing_m = 0.064, padding = true, channel = 1}
 
 A ``seed`` argument (``--seed``) overrides a table's ``seed``.
 """
@@ -32,14 +34,14 @@ from crane_model.core.errors import InputError
 
 from .base import Road, check_finite, check_nonnegative, check_positive, check_seed
 from .iso8608 import ISO_METHODS, make_iso_road
-from .profile_road import DEFAULT_SPACING, ProfileRoad
+from .profile_road import ProfileRoad
 from .random_road import DEFAULT_F_MAX, ROUGHNESS_A, RandomRoad, roughness_to_A
 from .sine_road import SineRoad
 
 #: What a road string may be (used in error messages).
 ROAD_STRINGS = (
     "good | average | poor | a roughness A in m (e.g. 1.6e-5) | iso:A..H[:slope|:spectral] "
-    "| sine:F_HZ,AMP_M[,STOP_S] | an existing profile file [FILE@SPACING_M]"
+    "| sine:F_HZ,AMP_M[,STOP_S] | an existing profile file FILE[@SPACING_M] or FILE.erd[#CHANNEL]"
 )
 
 #: Keys each road table type accepts (besides ``type``).
@@ -47,7 +49,7 @@ TABLE_KEYS: dict[str, tuple[str, ...]] = {
     "random": ("roughness", "f_max", "seed"),
     "iso8608": ("class", "method", "f_max", "seed"),
     "sine": ("frequency_hz", "amplitude_m", "stop_s"),
-    "profile": ("file", "spacing_m", "padding"),
+    "profile": ("file", "spacing_m", "padding", "channel"),
 }
 
 _REQUIRED: dict[str, tuple[str, ...]] = {
@@ -139,24 +141,30 @@ def _from_string(spec: str, v: float, dur: float, seed: int | None, t0: float, b
         amp = check_finite("road.amplitude_m", fields[1], "a number > 0 m")
         stop = check_finite("road.stop_s", fields[2], "a time in s") if len(fields) == 3 else None
         return SineRoad(f, amp, v, start_time=t0, stop_s=stop)
-    path, spacing = s, DEFAULT_SPACING
-    if "@" in s:
-        head, _, tail = s.rpartition("@")
-        try:
-            spacing = float(tail)
-        except ValueError:
-            spacing = None  # type: ignore[assignment]
-        if spacing is not None:
-            path = head
-        else:
-            spacing = DEFAULT_SPACING
+    return _profile_from_string(spec, s, v, t0, base)
+
+
+def _profile_from_string(spec: str, s: str, v: float, t0: float, base: Path | None) -> ProfileRoad:
+    """``FILE``, ``FILE@SPACING_M`` or ``FILE#CHANNEL`` (ERD); a name that is a file as it stands wins."""
+    path, spacing, channel = s, None, None
+    if not _resolve(s, base).exists():
+        if "@" in s:
+            path, _, tail = s.rpartition("@")
+            try:
+                spacing = float(tail)
+            except ValueError:
+                raise InputError("road.spacing_m", tail, f"a number > 0 m after '@' in {s!r} (FILE@SPACING_M, e.g. road.txt@0.064)") from None
+        elif "#" in s:
+            path, _, channel = s.rpartition("#")
     p = _resolve(path, base)
+    if p.is_dir():
+        raise InputError("road.file", str(p), "a profile file, not a folder")
     if not p.is_file():
-        looks_like_path = p.suffix != "" or "/" in path or "\\" in path
+        looks_like_path = p.suffix != "" or "/" in path or "\\" in path or spacing is not None or channel is not None
         if looks_like_path:
             raise InputError("road.file", str(p), "an existing profile file (not found)")
         raise InputError("road", spec, ROAD_STRINGS)
-    return ProfileRoad.from_file(p, spacing, speed=v, start_time=t0)
+    return ProfileRoad.from_file(p, spacing, speed=v, start_time=t0, channel=channel)
 
 
 def _from_table(table: Mapping[str, Any], v: float, dur: float, seed: int | None, t0: float, base: Path | None) -> Road:
@@ -195,7 +203,13 @@ def _from_table(table: Mapping[str, Any], v: float, dur: float, seed: int | None
     file = table["file"]
     if not isinstance(file, (str, Path)):
         raise InputError("road.file", file, "a path to a profile file")
+    channel = table.get("channel")
+    if isinstance(channel, bool) or (channel is not None and not isinstance(channel, (str, int))):
+        raise InputError("road.channel", channel, "an ERD channel: a number from 1 or a SHORTNAM name")
+    p = _resolve(str(file), base)
+    if p.is_dir():
+        raise InputError("road.file", str(p), "a profile file, not a folder")
     return ProfileRoad.from_file(
-        _resolve(str(file), base), table.get("spacing_m", DEFAULT_SPACING),
-        speed=v, start_time=t0, padding=padding,
+        p, table.get("spacing_m"), speed=v, start_time=t0, padding=padding,
+        channel=None if channel is None else str(channel),
     )
