@@ -18,8 +18,10 @@ and runs without Python::
                         KLU) -> tire-force CSV
 
 The road file is the front-axle elevation against time (two columns, s and
-m), linear between samples; tire ``i`` sees it ``tire_x[i] / speed`` seconds
-later. The road velocity is then piecewise constant per tire, so the driver
+m) or any road file ``simulate`` reads (one column ``FILE@SPACING_M``,
+``distance, elevation`` CSV with a header, ERD ``FILE.erd#CHANNEL``; distance
+/ speed gives the time), linear between samples; tire ``i`` sees it
+``tire_x[i] / speed`` seconds later. The road velocity is then piecewise constant per tire, so the driver
 stops exactly at every time where some tire's velocity jumps and restarts
 CVODE there (only there). See docs/export.md.
 

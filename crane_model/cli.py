@@ -205,8 +205,16 @@ def _lazy(name: str):
     return call
 
 
+def _warning_line(message, category, filename, lineno, line=None) -> str:
+    """Warnings from crane-sim's own code as one line ``warning: ...`` (no source path)."""
+    return f"warning: {message}\n"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    import warnings
+
+    warnings.formatwarning = _warning_line
     try:
         if argv and argv[0] == "boom":
             return _boom(argv[1:])

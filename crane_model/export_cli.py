@@ -1,7 +1,7 @@
 """Command-line entry points of the exports (wired as ``crane-sim export-c`` / ``export-fmu``).
 
     crane-sim export-c TARGET --out DIR [--set NAME=VALUE ...] [--speed V] [--linsol auto|dense|klu] [--build] [--force]
-    crane-sim export-fmu TARGET --out FILE.fmu [--set NAME=VALUE ...] [--road inputs|internal --profile ROAD.csv] [--speed V] [--force]
+    crane-sim export-fmu TARGET --out FILE.fmu [--set NAME=VALUE ...] [--road inputs|internal --profile ROAD] [--speed V] [--force]
 
 TARGET is ``quarter-truck:<suspension>`` (e.g. ``quarter-truck:leaf-spring``)
 or a vehicle preset name / configuration file, resolved by
@@ -109,7 +109,9 @@ def run_export_fmu(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", required=True, metavar="FILE.fmu", help="FMU file to write")
     parser.add_argument("--road", choices=("inputs", "internal"), default="inputs",
                         help="inputs: road velocity per tire are FMU inputs; internal: --profile baked in as parameters")
-    parser.add_argument("--profile", metavar="ROAD.csv", help="front-axle road 't,z' (s, m) for --road internal")
+    parser.add_argument("--profile", metavar="ROAD", help="front-axle road for --road internal: any road file simulate reads "
+                        "(FILE[@SPACING_M], distance,elevation CSV with a header, FILE.erd[#CHANNEL]; distance / --speed gives "
+                        "the time) or a 't,z' file (s, m)")
 
     def action(args, tgt, speed):
         from codegen.export_fmu import export_fmu
@@ -117,14 +119,11 @@ def run_export_fmu(argv: Sequence[str] | None = None) -> int:
         profile = None
         if args.road == "internal":
             if not args.profile:
-                raise InputError("--profile", None, "a road file 't,z' (s, m) for --road internal")
-            try:
-                data = np.loadtxt(args.profile, delimiter=",", comments="#", ndmin=2)
-            except (OSError, ValueError) as e:
-                raise InputError("--profile", args.profile, f"a readable 't,z' CSV file ({e})") from None
-            if data.shape[1] != 2:
-                raise InputError("--profile", args.profile, "two columns t,z")
-            profile = (data[:, 0], data[:, 1])
+                raise InputError("--profile", None, "a road file for --road internal (docs/roads.md: one column FILE@SPACING_M, "
+                                 "distance,elevation CSV, FILE.erd#CHANNEL, or 't,z' in s, m)")
+            from .roads.spec import front_axle_samples
+
+            profile = front_axle_samples(args.profile, speed)
         r = export_fmu(tgt.system, tgt.p, args.out, road=args.road, profile=profile, speed=speed, codes=tgt.codes, overwrite=args.force)
         return f"wrote {r.path} (model {r.model}, GUID {r.guid})"
 

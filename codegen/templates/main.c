@@ -8,10 +8,17 @@
  *                  [--max-order Q] [--stab-lim]
  *                  [--stats] [--info]
  *
- * ROAD_FILE  front-axle road elevation against time: one "t z" pair per line
- *            (s, m; separated by comma, semicolon or blanks; '#' starts a
- *            comment; a non-numeric first line is a header). Times strictly
- *            increasing. Linear between samples, held constant outside.
+ * ROAD_FILE  the road under the front axle, one of ('#' comments skipped):
+ *            "t z" pairs against time (s, m; comma, semicolon or blanks; no
+ *            header or a header whose first name is t/time), times strictly
+ *            increasing; or the distance files of crane-sim simulate
+ *            (docs/roads.md): one elevation (m) per line, FILE@SPACING_M
+ *            (default 0.064 m); a "distance, elevation" CSV with a header
+ *            line (m unless the header says (ft), [in], _mm...); an ERD
+ *            text file, FILE.erd#CHANNEL (number or SHORTNAM, default the
+ *            first; units m, mm, ft, in from its header). Distance x becomes
+ *            time (x - x_first) / speed. Linear between samples, held
+ *            constant outside.
  *            Tire i sees the profile delayed by MODEL_TIRE_X[i] / speed.
  *            The vehicle starts at rest in static equilibrium at the first
  *            sample time; elevations are taken relative to the first sample.
@@ -50,11 +57,15 @@
  * between are CVODE's interpolant (no extra steps). An output at a jump time
  * uses the input after the jump; the last output uses the input before it.
  */
+#define _POSIX_C_SOURCE 200809L   /* strtok_r, strcasecmp under -std=c99 */
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -88,64 +99,315 @@ static void die(const char *fmt, const char *a) {
 
 typedef struct { double *t, *z; int n, cap; } road_t;
 
-static int parse_two(char *line, double *a, double *b) {
-    char *s = line, *end;
-    char *hash = strchr(s, '#');
-    if (hash) *hash = '\0';
-    for (char *c = s; *c; c++) if (*c == ',' || *c == ';' || *c == '\t') *c = ' ';
-    while (*s == ' ') s++;
-    if (*s == '\0' || *s == '\n' || *s == '\r') return 0;          /* blank */
-    errno = 0;
-    *a = strtod(s, &end);
-    if (end == s) return -1;
-    s = end;
-    *b = strtod(s, &end);
-    if (end == s || errno) return -1;
-    while (*end == ' ' || *end == '\n' || *end == '\r') end++;
-    return *end == '\0' ? 1 : -1;
+/* Road files: the formats of crane_model/roads/profile_file.py (one column
+ * FILE[@SPACING_M]; "distance, elevation" with a header line, units from the
+ * header; ERD text, FILE.erd[#CHANNEL]) plus this driver's own time-based
+ * "t z" file. Distance x becomes time (x - x_first) / speed. */
+
+#define ROAD_LINE 65536
+#define ERD_MAXCH 256
+#define DEFAULT_SPACING 0.064
+
+static void road_fail(const char *path, int lineno, const char *what, const char *line) {
+    fprintf(stderr, "%s_sim: error: road file %s", MODEL_NAME, path);
+    if (lineno > 0) fprintf(stderr, " line %d", lineno);
+    fprintf(stderr, ": %s", what);
+    if (line) {
+        size_t n = strcspn(line, "\r\n");
+        fprintf(stderr, ", got: %.*s", (int)(n > 200 ? 200 : n), line);
+    }
+    fputc('\n', stderr);
+    exit(2);
 }
 
-static road_t read_road(const char *path) {
+static void road_push(road_t *r, double a, double b, const char *path) {
+    if (r->n == r->cap) {
+        r->cap = r->cap ? 2 * r->cap : 1024;
+        r->t = (double *)realloc(r->t, sizeof(double) * (size_t)r->cap);
+        r->z = (double *)realloc(r->z, sizeof(double) * (size_t)r->cap);
+        if (!r->t || !r->z) die("out of memory reading %s", path);
+    }
+    r->t[r->n] = a;
+    r->z[r->n] = b;
+    r->n++;
+}
+
+/* Blank or comment line: nothing but blanks before an optional '#'. */
+static int is_blank(const char *s) {
+    while (*s == ' ' || *s == '\t') s++;
+    return *s == '\0' || *s == '\n' || *s == '\r' || *s == '#';
+}
+
+/* Numbers of a data line (separators , ; tab blank; '#' ends it): count, or -1 if a token is not a number. */
+static int split_numbers(const char *line, double *v, int max) {
+    char buf[ROAD_LINE], *s = buf, *end;
+    int n = 0;
+    strncpy(buf, line, sizeof buf - 1);
+    buf[sizeof buf - 1] = '\0';
+    if ((end = strchr(buf, '#'))) *end = '\0';
+    for (char *c = buf; *c; c++) if (*c == ',' || *c == ';' || *c == '\t' || *c == '\r' || *c == '\n') *c = ' ';
+    for (;;) {
+        double x;
+        while (*s == ' ') s++;
+        if (*s == '\0') return n;
+        errno = 0;
+        x = strtod(s, &end);
+        if (end == s || errno || (*end != ' ' && *end != '\0')) return -1;
+        if (n < max) v[n] = x;
+        n++;
+        s = end;
+    }
+}
+
+static double length_unit(const char *name) {          /* m per unit, or NAN */
+    char u[32];
+    size_t n = 0;
+    while (*name == ' ' || *name == '\t') name++;
+    for (; name[n] && !isspace((unsigned char)name[n]) && n < sizeof u - 1; n++) u[n] = (char)tolower((unsigned char)name[n]);
+    u[n] = '\0';
+    if (n && u[n - 1] == '.') u[--n] = '\0';
+    if (!strcmp(u, "m") || !strcmp(u, "meter") || !strcmp(u, "meters") || !strcmp(u, "metre") || !strcmp(u, "metres")) return 1.0;
+    if (!strcmp(u, "mm") || !strncmp(u, "millimet", 8)) return 1e-3;
+    if (!strcmp(u, "ft") || !strcmp(u, "feet") || !strcmp(u, "foot")) return 0.3048;
+    if (!strcmp(u, "in") || !strcmp(u, "inch") || !strcmp(u, "inches")) return 0.0254;
+    return NAN;
+}
+
+/* Unit of a header column name: "x (ft)", "x [in]" (any text: must be a length) or a suffix "_mm", " ft"; m if none. */
+static double header_unit(const char *name) {
+    char b[256];
+    size_t n;
+    strncpy(b, name, sizeof b - 1);
+    b[sizeof b - 1] = '\0';
+    n = strlen(b);
+    while (n && (b[n - 1] == ' ' || b[n - 1] == '\r' || b[n - 1] == '\n')) b[--n] = '\0';
+    if (n && (b[n - 1] == ')' || b[n - 1] == ']')) {
+        char open = b[n - 1] == ')' ? '(' : '[', *o = strrchr(b, open);
+        if (o) { b[n - 1] = '\0'; return length_unit(o + 1); }
+    }
+    for (size_t k = n; k > 0; k--) {
+        if (b[k - 1] == '_' || b[k - 1] == ' ') {
+            double f = length_unit(b + k);
+            return isnan(f) ? 1.0 : f;             /* a suffix that is no unit: part of the name */
+        }
+    }
+    return 1.0;
+}
+
+/* Header names: split at , ; tab when the line has any, else at blanks. */
+static int split_header(const char *line, char names[][256], int max) {
+    const char *seps = strpbrk(line, ",;\t") ? ",;\t\r\n" : " \r\n";
+    char buf[ROAD_LINE], *tok, *save = NULL;
+    int n = 0;
+    strncpy(buf, line, sizeof buf - 1);
+    buf[sizeof buf - 1] = '\0';
+    for (tok = strtok_r(buf, seps, &save); tok; tok = strtok_r(NULL, seps, &save)) {
+        while (*tok == ' ') tok++;
+        if (!*tok) continue;
+        if (n < max) { strncpy(names[n], tok, 255); names[n][255] = '\0'; }
+        n++;
+    }
+    return n;
+}
+
+/* Values of an ERD keyword line: blank-separated when that gives nchan values, else 8-character fields. */
+static int erd_values(const char *rest, int nchan, char vals[][64], int max) {
+    char buf[ROAD_LINE], *tok, *save = NULL;
+    int n = 0;
+    size_t len;
+    strncpy(buf, rest, sizeof buf - 1);
+    buf[sizeof buf - 1] = '\0';
+    buf[strcspn(buf, "\r\n")] = '\0';
+    len = strlen(buf);
+    for (tok = strtok_r(buf, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) n++;
+    if (n == nchan) {
+        strncpy(buf, rest, sizeof buf - 1);
+        buf[strcspn(buf, "\r\n")] = '\0';
+        n = 0;
+        for (tok = strtok_r(buf, " \t", &save); tok && n < max; tok = strtok_r(NULL, " \t", &save)) { strncpy(vals[n], tok, 63); vals[n][63] = '\0'; n++; }
+        return n;
+    }
+    strncpy(buf, rest, sizeof buf - 1);
+    buf[strcspn(buf, "\r\n")] = '\0';
+    n = 0;
+    for (size_t k = 0; k < len && n < max; k += 8) {
+        char f[9];
+        size_t a = 0, b;
+        strncpy(f, buf + k, 8);
+        f[8] = '\0';
+        while (f[a] == ' ') a++;
+        b = strlen(f);
+        while (b > a && f[b - 1] == ' ') f[--b] = '\0';
+        if (b > a) { strncpy(vals[n], f + a, 63); vals[n][63] = '\0'; n++; }
+    }
+    return n;
+}
+
+static void read_erd(FILE *f, const char *path, const char *channel, double speed, road_t *r) {
+    static char line[ROAD_LINE], shortnam[ROAD_LINE], unitsnam[ROAD_LINE], xunits[ROAD_LINE];
+    static char names[ERD_MAXCH][64], units[ERD_MAXCH][64];
+    double head[8], dx, zf, xf, v[ERD_MAXCH];
+    int lineno = 1, n, nchan, npts, ch = 0, have_s = 0, have_u = 0, have_x = 0, ended = 0, unitline = 0;
+    long count = 0;
+    while (fgets(line, sizeof line, f)) { lineno++; if (!is_blank(line)) break; }
+    {
+        char buf[ROAD_LINE];
+        strncpy(buf, line, sizeof buf - 1);
+        buf[sizeof buf - 1] = '\0';
+        n = split_numbers(buf, head, 8);
+    }
+    if (n < 6) road_fail(path, lineno, "ERD format line NCHAN, NPTS, NBYTES, KEY, ..., DX expected", line);
+    nchan = (int)head[0]; npts = (int)head[1]; dx = head[5];
+    if (nchan < 1 || nchan > ERD_MAXCH || npts < 1 || !(dx > 0) || !isfinite(dx)) road_fail(path, lineno, "ERD format line: NCHAN 1..256, NPTS >= 1 and DX > 0 expected", line);
+    if ((int)head[2] != -1) road_fail(path, lineno, "binary ERD data (NBYTES != -1, a .bin file) is not read: export the ERD file as text", line);
+    if ((int)head[3] != 1) road_fail(path, lineno, "ERD KEY must be 1 (equally spaced samples)", line);
+    while (fgets(line, sizeof line, f)) {
+        char kw[9];
+        int k;
+        lineno++;
+        if (is_blank(line)) continue;
+        for (k = 0; k < 8 && line[k] && line[k] != '\n' && line[k] != '\r'; k++) kw[k] = (char)toupper((unsigned char)line[k]);
+        kw[k] = '\0';
+        while (k > 0 && kw[k - 1] == ' ') kw[--k] = '\0';
+        if (!strcmp(kw, "END")) { ended = 1; break; }
+        if (strlen(line) <= 8) continue;
+        if (!strcmp(kw, "SHORTNAM") && !have_s) { strcpy(shortnam, line + 8); have_s = 1; }
+        else if (!strcmp(kw, "UNITSNAM") && !have_u) { strcpy(unitsnam, line + 8); have_u = 1; unitline = lineno; }
+        else if (!strncmp(kw, "XUNITS", 6) && !have_x) { strcpy(xunits, line + 8); have_x = 1; }
+    }
+    if (!ended) road_fail(path, 0, "ERD header not closed by END", NULL);
+    if (!have_u) road_fail(path, 0, "ERD header has no UNITSNAM line (the channels' units m, mm, ft or in)", NULL);
+    if (!have_x) road_fail(path, 0, "ERD header has no XUNITS line (the distance unit m, mm, ft or in)", NULL);
+    if (erd_values(unitsnam, nchan, units, ERD_MAXCH) != nchan) road_fail(path, unitline, "UNITSNAM needs one unit per channel", unitsnam);
+    if (have_s) n = erd_values(shortnam, nchan, names, ERD_MAXCH); else n = 0;
+    for (; n < nchan; n++) snprintf(names[n], sizeof names[n], "ch%d", n + 1);
+    if (channel && *channel) {
+        char *end;
+        long c = strtol(channel, &end, 10);
+        ch = -1;
+        if (*end == '\0' && c >= 1 && c <= nchan) ch = (int)c - 1;
+        for (n = 0; ch < 0 && n < nchan; n++) if (!strcasecmp(names[n], channel)) ch = n;
+        if (ch < 0) {
+            fprintf(stderr, "%s_sim: error: road file %s: no channel '%s': allowed 1..%d or one of", MODEL_NAME, path, channel, nchan);
+            for (n = 0; n < nchan; n++) fprintf(stderr, " %s", names[n]);
+            fputc('\n', stderr);
+            exit(2);
+        }
+    }
+    zf = length_unit(units[ch]);
+    if (isnan(zf)) road_fail(path, unitline, "UNITSNAM: a length unit m, mm, ft or in expected", units[ch]);
+    xf = length_unit(xunits);
+    if (isnan(xf)) road_fail(path, 0, "XUNITS: a length unit m, mm, ft or in expected", xunits);
+    while (fgets(line, sizeof line, f)) {
+        int k;
+        lineno++;
+        if (is_blank(line)) continue;
+        n = split_numbers(line, v, ERD_MAXCH);
+        if (n < 0) road_fail(path, lineno, "ERD data: numbers expected", line);
+        if (n > ERD_MAXCH) road_fail(path, lineno, "ERD data: more than 256 values on a line", NULL);
+        for (k = 0; k < n; k++, count++) {
+            if (!isfinite(v[k])) road_fail(path, lineno, "non-finite value", line);
+            if (count % nchan == ch && count / nchan < npts) road_push(r, (double)(count / nchan) * dx * xf / speed, v[k] * zf, path);
+        }
+    }
+    if (count != (long)nchan * npts) {
+        char msg[160];
+        snprintf(msg, sizeof msg, "%ld data values after END, the format line says NCHAN * NPTS = %ld", count, (long)nchan * npts);
+        road_fail(path, 0, msg, NULL);
+    }
+}
+
+static road_t read_road(const char *arg, double speed) {
     road_t r = {NULL, NULL, 0, 0};
-    char line[4096];
-    int lineno = 0, first = 1;
-    FILE *f = fopen(path, "r");
+    static char line[ROAD_LINE], path[4096], names[4][256];
+    const char *channel = NULL;
+    double spacing = NAN, v[4], xf = 1.0, zf = 1.0, x_first = 0.0, x_last = 0.0;
+    int lineno = 0, kind = 0, header = 0;        /* kind: 1 one column, 2 "t z", 3 distance, elevation */
+    struct stat st;
+    FILE *f;
+    strncpy(path, arg, sizeof path - 1);
+    path[sizeof path - 1] = '\0';
+    if (stat(path, &st) != 0) {                  /* FILE@SPACING or FILE#CHANNEL when FILE as given does not exist */
+        char *at = strrchr(path, '@'), *hash = strrchr(path, '#'), *end;
+        if (at) {
+            *at = '\0';
+            errno = 0;
+            spacing = strtod(at + 1, &end);
+            if (end == at + 1 || *end != '\0' || errno || !(spacing > 0) || !isfinite(spacing))
+                die("road file spacing after '@' must be a number > 0 m (FILE@SPACING_M), not '%s'", at + 1);
+        } else if (hash) {
+            *hash = '\0';
+            channel = hash + 1;
+        }
+    }
+    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) die("road file %s is a folder, not a file", path);
+    f = fopen(path, "r");
     if (!f) die("cannot open road file %s", path);
     while (fgets(line, sizeof line, f)) {
-        double a, b;
-        int k;
-        char copy[4096];
         lineno++;
-        strncpy(copy, line, sizeof copy - 1);
-        copy[sizeof copy - 1] = '\0';
-        k = parse_two(line, &a, &b);
-        if (k == 0) continue;
-        if (k < 0) {
-            if (first) { first = 0; continue; }                 /* header line */
-            fprintf(stderr, "%s_sim: error: road file %s line %d: expected two numbers \"t z\", got: %s", MODEL_NAME, path, lineno, copy);
-            exit(2);
-        }
-        first = 0;
-        if (!isfinite(a) || !isfinite(b)) {
-            fprintf(stderr, "%s_sim: error: road file %s line %d: non-finite value\n", MODEL_NAME, path, lineno);
-            exit(2);
-        }
-        if (r.n && !(a > r.t[r.n - 1])) {
-            fprintf(stderr, "%s_sim: error: road file %s line %d: times must increase strictly (%.17g after %.17g)\n", MODEL_NAME, path, lineno, a, r.t[r.n - 1]);
-            exit(2);
-        }
-        if (r.n == r.cap) {
-            r.cap = r.cap ? 2 * r.cap : 1024;
-            r.t = (double *)realloc(r.t, sizeof(double) * (size_t)r.cap);
-            r.z = (double *)realloc(r.z, sizeof(double) * (size_t)r.cap);
-            if (!r.t || !r.z) die("out of memory reading %s", path);
-        }
-        r.t[r.n] = a;
-        r.z[r.n] = b;
-        r.n++;
+        if (!is_blank(line)) break;
+        line[0] = '\0';
     }
+    if (!strncasecmp(line, "ERDFILE", 7)) {
+        if (!isnan(spacing)) die("road file %s: an ERD file gives its own sample interval: drop the @SPACING", path);
+        read_erd(f, path, channel, speed, &r);
+        fclose(f);
+        if (r.n < 4) die("road file %s: need at least 4 samples", path);
+        return r;
+    }
+    if (channel) die("road file %s: a #CHANNEL only for an ERD file (first line ERDFILEV2.00)", path);
+    do {
+        int n;
+        if (is_blank(line)) continue;
+        n = split_numbers(line, v, 4);
+        if (n < 0 && !header && !kind) {                /* the header line decides the format */
+            int nn = split_header(line, names, 4);
+            char first[256];
+            size_t k;
+            header = 1;
+            for (k = 0; names[0][k] && k < sizeof first - 1; k++) first[k] = (char)tolower((unsigned char)names[0][k]);
+            first[k] = '\0';
+            if (nn == 1) kind = 1;
+            else if (nn == 2 && (!strcmp(first, "t") || !strncmp(first, "t_", 2) || !strncmp(first, "t ", 2) || !strncmp(first, "t(", 2) || !strncmp(first, "time", 4))) kind = 2;
+            else if (nn == 2) {
+                kind = 3;
+                xf = header_unit(names[0]);
+                zf = header_unit(names[1]);
+                if (isnan(xf) || isnan(zf)) road_fail(path, lineno, "header: units must be m, mm, ft or in", line);
+            } else road_fail(path, lineno, "header of one column (elevation) or two (distance, elevation or t, z) expected", line);
+            continue;
+        }
+        if (!kind) kind = n == 1 ? 1 : 2;            /* no header: one elevation per line, or "t z" */
+        if (kind == 1) {
+            if (n != 1) road_fail(path, lineno, "one elevation in m per line expected", line);
+            if (!isfinite(v[0])) road_fail(path, lineno, "non-finite value", line);
+            road_push(&r, r.n * (isnan(spacing) ? DEFAULT_SPACING : spacing) / speed, v[0], path);
+            continue;
+        }
+        if (n != 2) road_fail(path, lineno, kind == 2 ? "expected two numbers \"t z\"" : "expected two numbers \"distance, elevation\"", line);
+        if (!isfinite(v[0]) || !isfinite(v[1])) road_fail(path, lineno, "non-finite value", line);
+        if (kind == 3) {
+            double x = v[0] * xf;
+            if (r.n == 0) x_first = x;
+            else if (!(x > x_last)) {
+                char msg[200];
+                snprintf(msg, sizeof msg, "distances must increase strictly (%.17g m after %.17g m)", x, x_last);
+                road_fail(path, lineno, msg, NULL);
+            }
+            x_last = x;
+            v[0] = (x - x_first) / speed;
+            v[1] *= zf;
+        } else if (r.n && !(v[0] > r.t[r.n - 1])) {
+            char msg[200];
+            snprintf(msg, sizeof msg, "times must increase strictly (%.17g after %.17g)", v[0], r.t[r.n - 1]);
+            road_fail(path, lineno, msg, NULL);
+        }
+        road_push(&r, v[0], v[1], path);
+    } while (fgets(line, sizeof line, f) && ++lineno);
     fclose(f);
-    if (r.n < 2) die("road file %s: need at least 2 samples \"t z\"", path);
+    if (!isnan(spacing) && kind != 1) die("road file %s: only a one-column file takes @SPACING (the others give their own)", path);
+    if (kind == 2 && r.n < 2) die("road file %s: need at least 2 samples \"t z\"", path);
+    if (kind != 2 && r.n < 4) die("road file %s: need at least 4 samples", path);
     return r;
 }
 
@@ -443,7 +705,7 @@ int main(int argc, char **argv) {
     }
 
     /* road, delays, jump schedule, output times */
-    road = read_road(road_path);
+    road = read_road(road_path, speed);
     t0 = road.t[0];
     if (isnan(t_end)) t_end = road.t[road.n - 1];
     if (!(t_end > t0)) die("%s", "--t-end must be after the first road sample time");

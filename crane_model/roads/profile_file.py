@@ -76,9 +76,11 @@ class ProfileData:
     Attributes:
         elevations: equally spaced elevations, m.
         spacing: their spacing, m, or None when the file does not say (one column).
-        kind: ``"one-column"``, ``"distance-elevation"`` or ``"erd"``.
+        kind: ``"one-column"``, ``"distance-elevation"``, ``"erd"`` or ``"time"``.
         channel: the ERD channel read (``"2 (Right)"``), else None.
         note: how the samples were changed on reading (resampling), else None.
+        times: sample times, s, of a time-based ``t, z`` file (kind ``"time"``;
+            elevations then at these times, not equally spaced), else None.
     """
 
     elevations: np.ndarray
@@ -86,6 +88,7 @@ class ProfileData:
     kind: str
     channel: str | None = None
     note: str | None = None
+    times: np.ndarray | None = None
 
 
 def length_unit(field: str, name: str) -> float:
@@ -96,13 +99,16 @@ def length_unit(field: str, name: str) -> float:
     return LENGTH_UNITS_M[key]
 
 
-def read_profile_file(path: str | Path, channel: str | None = None) -> ProfileData:
+def read_profile_file(path: str | Path, channel: str | None = None, *, allow_time: bool = False) -> ProfileData:
     """Read ``path`` in any of the three formats (module docstring); SI samples.
 
     Args:
         path: the profile file.
         channel: ERD channel, 1-based number or SHORTNAM (None: the first);
             an error for the other formats.
+        allow_time: also accept the exported C program's time-based file
+            (``t, z`` in s and m: a header whose first name is ``t``/``time``,
+            or two numbers per line without a header); kind ``"time"``.
 
     Raises:
         InputError: missing file, a folder, unreadable or malformed contents,
@@ -128,6 +134,8 @@ def read_profile_file(path: str | Path, channel: str | None = None) -> ProfileDa
     if rows and not _all_numbers(_fields(rows[0][1])):
         header = rows.pop(0)
     ncol = len(_header_fields(header[1])) if header is not None else len(_fields(rows[0][1])) if rows else 1
+    if ncol == 2 and allow_time and (header is None or _is_time(_header_fields(header[1])[0])):
+        return _read_time(p, header, rows)
     if ncol == 2 and header is not None:
         return _read_two_columns(p, header, rows)
     if ncol != 1:
@@ -190,27 +198,44 @@ def _unit_of(p: Path, n: int, name: str) -> float:
     return 1.0 if m is None else length_unit(f"road.file {p}:{n} header", m.group(1))
 
 
-def _read_two_columns(p: Path, header: tuple[int, str], rows: list[tuple[int, str]]) -> ProfileData:
-    hn, hs = header
-    names = _header_fields(hs)
-    if names[0].strip().lower().split("_")[0] in ("t", "time"):
-        raise InputError(f"road.file {p}:{hn}", hs, "a first column of distance (m) for simulate; time-based 't,z' "
-                         "files are read by the exported C program only")
-    fx, fz = _unit_of(p, hn, names[0]), _unit_of(p, hn, names[1])
-    x, z = [], []
+def _is_time(name: str) -> bool:
+    return re.split(r"[_\s(\[]", name.strip().lower())[0] in ("t", "time")
+
+
+def _pairs(p: Path, rows: list[tuple[int, str]], what: str, fx: float, fz: float, unit: str) -> tuple[np.ndarray, np.ndarray]:
+    """Two-number rows (``what`` = the first column's name), first column increasing strictly; scaled to SI."""
+    x: list[float] = []
+    z: list[float] = []
     for n, s in rows:
         parts = _fields(s)
         field = f"road.file {p}:{n}"
         if len(parts) != 2:
-            raise InputError(field, s, "two numbers per line: distance, elevation")
-        xi = _number(field, s, parts[0], "distance")
-        zi = _number(field, s, parts[1], "elevation")
-        if x and not xi * fx > x[-1]:
-            raise InputError(field, s, f"distances increasing strictly ({xi * fx:g} m after {x[-1]:g} m)")
-        x.append(xi * fx)
-        z.append(zi * fz)
+            raise InputError(field, s, f"two numbers per line: {what}, elevation")
+        xi = _number(field, s, parts[0], what) * fx
+        zi = _number(field, s, parts[1], "elevation") * fz
+        if x and not xi > x[-1]:
+            raise InputError(field, s, f"{what}s increasing strictly ({xi:g} {unit} after {x[-1]:g} {unit})")
+        x.append(xi)
+        z.append(zi)
     _check_count(p, len(z))
-    return _uniform(p, np.asarray(x), np.asarray(z))
+    return np.asarray(x), np.asarray(z)
+
+
+def _read_time(p: Path, header: tuple[int, str] | None, rows: list[tuple[int, str]]) -> ProfileData:
+    fz = 1.0 if header is None else _unit_of(p, header[0], _header_fields(header[1])[1])
+    t, z = _pairs(p, rows, "time", 1.0, fz, "s")
+    return ProfileData(z, None, "time", times=t)
+
+
+def _read_two_columns(p: Path, header: tuple[int, str], rows: list[tuple[int, str]]) -> ProfileData:
+    hn, hs = header
+    names = _header_fields(hs)
+    if _is_time(names[0]):
+        raise InputError(f"road.file {p}:{hn}", hs, "a first column of distance (m) for simulate; time-based 't,z' "
+                         "files are read by the exported C program only")
+    fx, fz = _unit_of(p, hn, names[0]), _unit_of(p, hn, names[1])
+    x, z = _pairs(p, rows, "distance", fx, fz, "m")
+    return _uniform(p, x, z)
 
 
 def _uniform(p: Path, x: np.ndarray, z: np.ndarray) -> ProfileData:

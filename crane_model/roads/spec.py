@@ -30,11 +30,14 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from crane_model.core.errors import InputError
 
 from .base import Road, check_finite, check_nonnegative, check_positive, check_seed
 from .iso8608 import ISO_METHODS, make_iso_road
-from .profile_road import ProfileRoad
+from .profile_file import read_profile_file
+from .profile_road import DEFAULT_SPACING, ProfileRoad
 from .random_road import DEFAULT_F_MAX, ROUGHNESS_A, RandomRoad, roughness_to_A
 from .sine_road import SineRoad
 
@@ -144,10 +147,17 @@ def _from_string(spec: str, v: float, dur: float, seed: int | None, t0: float, b
     return _profile_from_string(spec, s, v, t0, base)
 
 
-def _profile_from_string(spec: str, s: str, v: float, t0: float, base: Path | None) -> ProfileRoad:
-    """``FILE``, ``FILE@SPACING_M`` or ``FILE#CHANNEL`` (ERD); a name that is a file as it stands wins."""
+def split_profile_spec(s: str, base: str | Path | None = None) -> tuple[Path, float | None, str | None]:
+    """``FILE``, ``FILE@SPACING_M`` or ``FILE#CHANNEL`` -> (path, spacing m or None, channel or None).
+
+    A name that is a file as it stands wins (file names may hold '@' or '#').
+
+    Raises:
+        InputError: a spacing after '@' that is not a number; a folder.
+    """
+    b = Path(base) if base is not None else None
     path, spacing, channel = s, None, None
-    if not _resolve(s, base).exists():
+    if not _resolve(s, b).exists():
         if "@" in s:
             path, _, tail = s.rpartition("@")
             try:
@@ -156,11 +166,37 @@ def _profile_from_string(spec: str, s: str, v: float, t0: float, base: Path | No
                 raise InputError("road.spacing_m", tail, f"a number > 0 m after '@' in {s!r} (FILE@SPACING_M, e.g. road.txt@0.064)") from None
         elif "#" in s:
             path, _, channel = s.rpartition("#")
-    p = _resolve(path, base)
+    p = _resolve(path, b)
     if p.is_dir():
         raise InputError("road.file", str(p), "a profile file, not a folder")
+    return p, spacing, channel
+
+
+def front_axle_samples(s: str, speed: float, base: str | Path | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Front-axle road samples (t in s, z in m) of a road file, for the exports' tabulated road.
+
+    ``s`` is any profile file :func:`make_road` takes (``FILE[@SPACING_M]``,
+    ``FILE.erd[#CHANNEL]``) or a time-based ``t, z`` file. A distance x becomes
+    the time (x - x_first) / ``speed`` (m/s); elevations as in the file.
+    """
+    v = check_positive("speed", speed, "m/s")
+    path, spacing, channel = split_profile_spec(s, base)
+    data = read_profile_file(path, channel, allow_time=True)
+    if data.times is not None:
+        if spacing is not None:
+            raise InputError("road.spacing_m", spacing, f"no spacing for the time-based file {path.name}")
+        return data.times, data.elevations
+    if data.spacing is not None and spacing is not None:
+        raise InputError("road.spacing_m", spacing, f"no spacing for {path.name}: the {data.kind} file gives its own ({data.spacing:g} m)")
+    step = data.spacing if data.spacing is not None else DEFAULT_SPACING if spacing is None else spacing
+    step = check_positive("road.spacing_m", step, "m")
+    return np.arange(data.elevations.size) * step / v, data.elevations
+
+
+def _profile_from_string(spec: str, s: str, v: float, t0: float, base: Path | None) -> ProfileRoad:
+    p, spacing, channel = split_profile_spec(s, base)
     if not p.is_file():
-        looks_like_path = p.suffix != "" or "/" in path or "\\" in path or spacing is not None or channel is not None
+        looks_like_path = p.suffix != "" or "/" in s or "\\" in s or spacing is not None or channel is not None
         if looks_like_path:
             raise InputError("road.file", str(p), "an existing profile file (not found)")
         raise InputError("road", spec, ROAD_STRINGS)
