@@ -42,14 +42,42 @@ def grid_shape(n: int, max_cols: int = 2) -> tuple[int, int]:
 
 
 def subplots(n: int, *, max_cols: int = 2, width: float = 10.0, row_height: float = 2.6, sharex: bool = True):
-    """Figure with ``n`` axes in a grid; returns (fig, list of the n used axes). Extra cells are removed."""
+    """Figure with ``n`` axes in a grid; returns (fig, list of the n used axes). Extra cells are removed.
+
+    With ``sharex`` only the lowest used panel of each column shows x tick
+    numbers (with an odd count the last row is not full: the panel above the
+    removed cell is the lowest of its column and gets its ticks). Label the
+    x axis with :func:`set_xlabels`, which puts the label only under those.
+    """
     plt = pyplot()
     rows, cols = grid_shape(n, max_cols)
     fig, axes = plt.subplots(rows, cols, figsize=(width, row_height * rows + 0.9), sharex=sharex, squeeze=False)
     flat = list(axes.ravel())
     for ax in flat[n:]:
         ax.remove()
-    return fig, flat[:n]
+    used = flat[:n]
+    if sharex:
+        for ax in used:
+            ax.tick_params(axis="x", labelbottom=ax in column_bottoms(used))
+    return fig, used
+
+
+def column_bottoms(axs) -> list:
+    """The lowest of ``axs`` (grid subplots) in each column."""
+    low: dict[int, object] = {}
+    for ax in axs:
+        ss = ax.get_subplotspec()
+        col, row = ss.colspan.start, ss.rowspan.stop
+        if col not in low or row > low[col].get_subplotspec().rowspan.stop:
+            low[col] = ax
+    return list(low.values())
+
+
+def set_xlabels(axs, label: str) -> None:
+    """x label ``label`` under the panels that show x tick numbers (all of them when the x axes are not shared)."""
+    shared = len(axs) > 1 and len(axs[0].get_shared_x_axes().get_siblings(axs[0])) > 1
+    for ax in axs:
+        ax.set_xlabel(label if not shared or ax in column_bottoms(axs) else "")
 
 
 def finish(fig, title: str | None = None):

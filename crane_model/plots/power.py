@@ -172,7 +172,8 @@ def power_share_plot(run, *, title: str | None = None):
         ax1.annotate(_pc(v), (xx, 100 * v), ha="center", va="bottom", fontsize=7)
     ax1.set_ylabel("share of total road power (%)")
     ax1.set_xlabel("axle / suspension group / vehicle part")
-    ax1.legend(fontsize=8)
+    # legends above the axes, never over a bar (the tallest or the last axle's)
+    ax1.legend(fontsize=8, ncol=3, loc="lower right", bbox_to_anchor=(1.0, 1.0), borderaxespad=0.2)
     ax1.grid(alpha=0.3, axis="y")
     below = 100 * np.array(t.below_5hz)
     ax2.bar(x_ax, below, color="C0", label="0 to 5 Hz")
@@ -181,7 +182,7 @@ def power_share_plot(run, *, title: str | None = None):
     ax2.set_xlabel("axle")
     ax2.set_ylabel("share of the axle's power (%)")
     ax2.set_ylim(0, 100)
-    ax2.legend(fontsize=8, loc="upper right")
+    ax2.legend(fontsize=8, ncol=2, loc="lower right", bbox_to_anchor=(1.0, 1.0), borderaxespad=0.2)
     return finish(fig, title or f"{run.name}: share of dynamic road power")
 
 

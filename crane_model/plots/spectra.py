@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..results.rundir import as_run
-from .common import KN, colours, finish, subplots
+from .common import KN, colours, finish, set_xlabels, subplots
 
 
 def psd_plot(run, axles=None, *, mode_freqs_hz=None, fmax_hz: float = 25.0, log: bool = False, title: str | None = None):
@@ -31,11 +31,11 @@ def psd_plot(run, axles=None, *, mode_freqs_hz=None, fmax_hz: float = 25.0, log:
         ax.axvline(5.0, color="r", ls=":", lw=0.8, alpha=0.6)
         if log:
             ax.set_yscale("log")
-        ax.set_xlabel("frequency (Hz)")
         ax.set_ylabel("PSD (kN²/Hz)")
         ax.set_xlim(0, fmax_hz)
         ax.legend(loc="upper right", fontsize=7)
         ax.grid(alpha=0.3)
+    set_xlabels(axs, "frequency (Hz)")
     return finish(fig, title or f"{run.name}: PSD of the dynamic tire force (Welch)")
 
 
