@@ -159,7 +159,7 @@ def _add_output_commands(sub) -> None:
 
     sw = sub.add_parser("sweep", help="parameter study: one runtime parameter over values, same seeded road, one compilation")
     sw.add_argument("target", metavar="PRESET_OR_FILE", help="preset, configuration TOML, or quarter-truck:SUSPENSION")
-    sw.add_argument("--param", help="runtime parameter name (see --list-params)")
+    sw.add_argument("--param", help="runtime parameter name (see --list-params); boom.frequency_hz sweeps the boom frequency in Hz")
     grp = sw.add_mutually_exclusive_group()
     grp.add_argument("--values", help="v1,v2,... in SI units")
     grp.add_argument("--range", help="start:stop:n (n points, ends included)")

@@ -45,9 +45,14 @@ class BoomDataError(InputError):
         self.source = source
         field, value, allowed = self.problems[0]
         self.field, self.value, self.allowed = field, value, allowed
-        text = "; ".join(f"{f} = {v!r} is invalid: allowed {a}" for f, v, a in self.problems)
+        text = "; ".join(f"{f} = {_shown(v)} is invalid: allowed {a}" for f, v, a in self.problems)
         n = len(self.problems)
         Exception.__init__(self, f"{source}: {n} problem{'s' if n > 1 else ''}: {text}")
+
+
+def _shown(value: object) -> str:
+    """A problem's value as printed: ``(missing)`` for an absent key, else its repr."""
+    return "(missing)" if value is None else repr(value)
 
 
 def boom_preset_names() -> list[str]:
@@ -149,7 +154,7 @@ def boom_from_dict(doc: dict[str, Any], source: str = "boom data", elements: int
         chk.add("schema_version", doc.get("schema_version"), f"{SCHEMA_VERSION}")
     btype = doc.get("type")
     if btype not in _GEOMETRY:
-        chk.add("type", btype, "'lattice' or 'telescoping'")
+        chk.add("type", btype, "'lattice' or 'telescoping' (the boom file's type key)")
         raise BoomDataError(source, chk.problems)
     chk.unknown(doc, _COMMON | _EXTRA_TOP[btype], "")
     material = chk.table(doc, "material", "material", required=False)
@@ -175,9 +180,9 @@ def boom_from_dict(doc: dict[str, Any], source: str = "boom data", elements: int
     stiffness = chk.table(doc, "stiffness", "stiffness", required=False)
     chk.unknown(stiffness, {"target_hz", "which"}, "stiffness.")
     target = chk.number(stiffness, "target_hz", "stiffness.target_hz", unit="Hz") if stiffness else None
-    which = stiffness.get("which", "supported")
-    if which not in ("supported", "free"):
-        chk.add("stiffness.which", which, "'supported' or 'free'")
+    which = stiffness.get("which", "free")
+    if which not in ("free", "supported"):
+        chk.add("stiffness.which", which, "'free' (first free-free bending, the report's boom frequency) or 'supported'")
 
     build_kwargs: dict[str, Any] = {}
     if btype == "lattice":

@@ -1,9 +1,12 @@
 """The boom tool (the report's boom frequency program): summary, mode plots, CLI.
 
 ``crane-sim boom PRESET_OR_FILE [--json] [--plot FILE] [--cutoff HZ] [--elements N] [--rigid]``
-prints the boom's mass, free-free and supported bending frequencies, static
-support forces and the finite-element model itself (nodes, elements, pins)
-so that anyone can rebuild it.
+prints the boom's mass, the report's boom frequency (first free-free bending
+frequency with the load block), the free-free and supported bending
+frequencies, static support forces and the finite-element model itself
+(nodes, elements, pins) so that anyone can rebuild it. ``PRESET_OR_FILE`` is a
+boom preset, a boom TOML file or a vehicle TOML file (its boom as the vehicle
+carries it: ``boom_params`` applied, a fixed dolly lumped into its node).
 """
 
 from __future__ import annotations
@@ -16,9 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from crane_model.core.errors import CraneSimError
+from crane_model.core.errors import CraneSimError, InputError
 
-from .defaults import MODAL_CUTOFF_HZ
+from .defaults import BENDING_DAMPING_RATIO, MODAL_CUTOFF_HZ
 from .fe_model import BoomFE
 from .modal import (
     ModalBoom,
@@ -27,10 +30,14 @@ from .modal import (
     supported_frequencies_hz,
 )
 from .presets import load_boom
+from .scaling import boom_frequency_hz
 from .statics import support_forces
 
 MIN_LISTED_FREQUENCIES = 3
 """Frequency lists hold every frequency up to the cut-off, and at least this many."""
+
+
+BOOM_FREQUENCY_DEFINITION = "first free-free bending frequency with the load block (the report's boom frequency, Eq. 2.14)"
 
 
 def _listed(freqs: np.ndarray, cutoff_hz: float) -> list[float]:
@@ -42,7 +49,8 @@ def summary(boom: BoomFE, modal: ModalBoom) -> dict[str, Any]:
     """Everything the boom tool reports, as JSON-ready data (SI units).
 
     Keys: ``mass_kg`` (boom without load block and lumped masses), ``total_mass_kg``,
-    ``free_free_hz`` / ``supported_hz`` (bending frequencies up to the cut-off, at
+    ``boom_frequency_hz`` (the report's boom frequency: first free-free bending
+    frequency, load block and lumped masses included), ``free_free_hz`` / ``supported_hz`` (bending frequencies up to the cut-off, at
     least three; supported = ``w = 0`` at carrier pin and dolly), ``support_forces_N``
     (``carrier_pin``, ``dolly``: upward force of each support on the boom),
     ``modal`` (kept modes), and the model: ``nodes_m``, ``elements`` (``nodes`` [i, j],
@@ -55,6 +63,8 @@ def summary(boom: BoomFE, modal: ModalBoom) -> dict[str, Any]:
         "mass_kg": boom.mass_kg,
         "total_mass_kg": boom.total_mass_kg,
         "length_m": boom.length_m,
+        "boom_frequency_hz": boom_frequency_hz(boom),
+        "boom_frequency_definition": BOOM_FREQUENCY_DEFINITION,
         "free_free_hz": _listed(free_frequencies_hz(boom), cutoff),
         "supported_hz": _listed(supported_frequencies_hz(boom), cutoff),
         "support_forces_N": support_forces(boom),
@@ -142,11 +152,13 @@ def format_table(data: dict[str, Any]) -> str:
         f"carrier pin           node {data['carrier_node']} (x = {data['nodes_m'][data['carrier_node']]:.3f} m)",
         f"dolly                 node {data['dolly_node']} (x = {data['nodes_m'][data['dolly_node']]:.3f} m)",
         f"nodes / elements      {len(data['nodes_m'])} / {len(data['elements'])}, pins {len(data['pins'])}",
+        f"boom frequency        {data['boom_frequency_hz']:.2f} Hz  (report's definition: first free-free bending, load block included)",
         f"free-free bending     {hz(data['free_free_hz'])} Hz",
         f"supported bending     {hz(data['supported_hz'])} Hz  (w = 0 at carrier pin and dolly)",
         f"support force carrier {sf['carrier_pin']:12.1f} N  (upward on the boom)",
         f"support force dolly   {sf['dolly']:12.1f} N  (upward on the boom)",
         f"modal model           {modal['n_modes']} modes ({_modal_note(modal)})",
+        "whole vehicle         crane-sim modes VEHICLE (energy shares per part tell the boom modes)",
     ]
     if modal["supported_hz"]:
         lines.append(f"modal model supported {hz(modal['supported_hz'])} Hz  (what the kept modes reproduce)")
@@ -172,21 +184,62 @@ class _Parser(argparse.ArgumentParser):
 
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="crane-sim boom", description="Boom frequencies, support forces and finite-element model.")
-    p.add_argument("boom", metavar="PRESET_OR_FILE", help="boom preset name or boom TOML file")
+    p.add_argument("boom", metavar="PRESET_OR_FILE", help="boom preset name, boom TOML file or vehicle TOML file")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     p.add_argument("--plot", metavar="FILE", help="write the mode shapes to an image file (png, pdf, svg)")
-    p.add_argument("--cutoff", metavar="HZ", type=float, default=MODAL_CUTOFF_HZ, help="modal cut-off frequency, Hz (default 25)")
+    p.add_argument("--cutoff", metavar="HZ", type=float, default=None,
+                   help=f"modal cut-off frequency, Hz (default {MODAL_CUTOFF_HZ:g}, or the vehicle file's boom cutoff)")
     p.add_argument("--elements", metavar="N", type=int, default=None, help="number of elements (mesh refinement)")
     p.add_argument("--rigid", action="store_true", help="rigid boom: keep only the two rigid-body modes")
     return p
+
+
+def _is_vehicle_file(name: str) -> bool:
+    path = Path(name)
+    if not path.is_file():
+        return False
+    import tomllib
+
+    try:
+        with path.open("rb") as fh:
+            return tomllib.load(fh).get("kind") == "vehicle"
+    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):
+        return False  # the boom loader reports the file's problem
+
+
+def _load(args: argparse.Namespace) -> tuple[BoomFE, ModalBoom]:
+    """The boom and its modal model from a boom preset / boom file, or a vehicle file's boom."""
+    if not _is_vehicle_file(args.boom):
+        boom = load_boom(args.boom, elements=args.elements)
+        cutoff = MODAL_CUTOFF_HZ if args.cutoff is None else args.cutoff
+        return boom, modal_reduce(boom, cutoff_hz=cutoff, rigid=args.rigid)
+    import dataclasses
+
+    from crane_model.vehicles import load_config
+    from crane_model.vehicles.assemble_vehicle import boom_model
+
+    config = load_config(args.boom)
+    if config.boom not in (None, "none") and config.boom.endswith("trailer"):
+        raise InputError("boom", config.boom, "a vehicle with a lattice or telescoping boom (the semi-trailer body is rigid; "
+                         "its beam data are placeholders)")
+    if args.elements is not None:
+        if isinstance(args.elements, bool) or args.elements < 1:
+            raise _ArgumentError(f"--elements = {args.elements!r} is invalid: allowed an integer >= 1")
+        config = dataclasses.replace(config, boom_params={**config.boom_params, "elements": args.elements})
+    modal = boom_model(config)
+    if args.cutoff is None and not args.rigid:
+        return modal.boom, modal
+    params = dict(config.boom_params)
+    cutoff = float(params.get("cutoff", MODAL_CUTOFF_HZ)) if args.cutoff is None else args.cutoff
+    zeta = float(params.get("zeta", BENDING_DAMPING_RATIO))
+    return modal.boom, modal_reduce(modal.boom, cutoff_hz=cutoff, zeta=zeta, rigid=args.rigid or modal.rigid)
 
 
 def run(argv: list[str]) -> int:
     """Run ``crane-sim boom`` with ``argv`` (the arguments after ``boom``); returns the exit code."""
     try:
         args = _parser().parse_args(argv)
-        boom = load_boom(args.boom, elements=args.elements)
-        modal = modal_reduce(boom, cutoff_hz=args.cutoff, rigid=args.rigid)
+        boom, modal = _load(args)
         data = summary(boom, modal)
         if args.plot:
             data["plot"] = str(plot_modes(boom, modal, args.plot))

@@ -33,7 +33,7 @@ def _target(target: str, joints: str | None = None):
 
     config, vehicle = load_vehicle(target, joints)
     defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
-                "start_time": config.start_time_s}
+                "start_time": config.start_time_s, "boom": vehicle.modal}
     return (vehicle.name, vehicle.system, dict(vehicle.parameters), [a.group for a in vehicle.axles],
             [a.suspension for a in vehicle.axles], defaults)
 
@@ -47,6 +47,11 @@ def command(args: argparse.Namespace) -> int:
         for full, p in zip(system.parameter_names, system.parameters):
             if not p.derived:
                 print(f"{full:<40} {p.unit:<10} {base.get(full, p.default):.6g}")
+        if d.get("boom") is not None and not d["boom"].rigid:
+            from ..boom.scaling import FREQUENCY_PARAMETER, boom_frequency_hz
+
+            print(f"{FREQUENCY_PARAMETER:<40} {'Hz':<10} {boom_frequency_hz(d['boom'].boom):.6g}  "
+                  "(report's boom frequency, free-free; maps onto boom.stiffness_scale)")
         return 0
     if getattr(args, "config_param", None):
         return _config_sweep(args)
@@ -60,6 +65,7 @@ def command(args: argparse.Namespace) -> int:
         system, args.param, values, base=base, road=args.road or d["road"], speed=args.speed or d["speed"],
         duration=args.duration or d["duration"], seed=d["seed"] if args.seed is None else args.seed,
         start_time=d["start_time"], dt=args.dt, groups=groups, suspension_groups=sgroups, name=name, progress=bar,
+        boom=d.get("boom"),
     )
     out = Path(args.out) if args.out else Path("sweeps") / re.sub(r"[^A-Za-z0-9_.-]+", "_", f"{name}_{args.param}")
     head = f"{name}: {args.param} over {len(values)} values, road {res.road}, {res.speed_m_s:g} m/s, {res.duration_s:g} s, {res.wall_s:.1f} s wall"

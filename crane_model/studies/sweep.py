@@ -49,7 +49,13 @@ def parse_values(values: str | None = None, range_: str | None = None) -> list[f
 
 
 def check_parameter(system, name: str) -> int:
-    """Index of runtime parameter ``name``; InputError with close matches when unknown or not settable."""
+    """Index of runtime parameter ``name``; InputError with close matches when unknown or not settable.
+
+    ``boom.frequency_hz`` (the report's boom frequency) stands for ``boom.stiffness_scale`` (see :func:`boom_frequency_scales`).
+    """
+    from ..boom.scaling import FREQUENCY_PARAMETER, SCALE_PARAMETER
+
+    name = SCALE_PARAMETER if name == FREQUENCY_PARAMETER else name
     names = list(system.parameter_names)
     if name not in names:
         close = difflib.get_close_matches(name, names, n=4, cutoff=0.5)
@@ -132,10 +138,31 @@ def tied_names(param: str | Sequence[str]) -> list[str]:
     return names
 
 
+def boom_frequency_scales(boom, values_hz) -> tuple[list[float], str]:
+    """``boom.stiffness_scale`` per boom frequency (Hz) of a vehicle's unscaled boom, and the sweep's label.
+
+    The report's boom frequency (first free-free bending with the load block) maps exactly onto the runtime
+    factor on E I: scale = (f / f0)^2 (:func:`crane_model.boom.scaling.stiffness_scale_for_frequency`).
+    ``boom`` is the vehicle's :class:`~crane_model.boom.ModalBoom` (``Vehicle.modal``); a rigid boom has no frequency.
+    """
+    from ..boom.scaling import (
+        FREQUENCY_PARAMETER,
+        SCALE_PARAMETER,
+        boom_frequency_hz,
+        stiffness_scale_for_frequency,
+    )
+
+    if boom is None or boom.rigid:
+        raise InputError("--param", FREQUENCY_PARAMETER, "a vehicle with a flexible boom (this one has a rigid boom or none)")
+    scales = [stiffness_scale_for_frequency(boom.boom, float(f)) for f in values_hz]
+    f0 = boom_frequency_hz(boom.boom)
+    return scales, f"{FREQUENCY_PARAMETER} [{SCALE_PARAMETER} = (f / {f0:.4g} Hz)^2, free-free]"
+
+
 def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray | None = None, road="average",
           speed: float = 20.0, duration: float = 10.0, seed: int | None = 1, start_time: float = 1.0, dt: float = 1e-3,
           groups: list[str] | None = None, suspension_groups: list[str] | None = None, name: str | None = None,
-          progress=None) -> SweepResult:
+          progress=None, boom=None) -> SweepResult:
     """Run ``system`` once per value of runtime parameter ``param`` (SI) on one seeded road.
 
     Args:
@@ -144,9 +171,20 @@ def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray
             their units must agree). The result's ``param`` joins them with ``" = "``.
         base: the other parameters: a {name: value} dict of overrides or a full vector (default: system defaults).
         progress: callable taking the overall fraction 0-1 (e.g. :class:`crane_model.progress.ProgressBar`).
+        boom: the vehicle's modal boom (``Vehicle.modal``), needed for ``param = "boom.frequency_hz"``
+            (values in Hz, mapped onto ``boom.stiffness_scale`` by :func:`boom_frequency_scales`).
     """
+    import dataclasses
     import time
 
+    from ..boom.scaling import FREQUENCY_PARAMETER, SCALE_PARAMETER
+
+    if isinstance(param, str) and param == FREQUENCY_PARAMETER:
+        values_hz = [float(v) for v in values]
+        scales, label = boom_frequency_scales(boom, values_hz)
+        r = sweep(system, SCALE_PARAMETER, scales, base=base, road=road, speed=speed, duration=duration, seed=seed,
+                  start_time=start_time, dt=dt, groups=groups, suspension_groups=suspension_groups, name=name, progress=progress)
+        return dataclasses.replace(r, param=label, unit="Hz", values=np.array(values_hz))
     from ..run import compiled, run
 
     names = tied_names(param)
@@ -209,7 +247,7 @@ def sweep_vehicle(vehicle, config, param: str | Sequence[str], values, *, road=N
         road=config.road if road is None else road, speed=config.speed_m_s if speed is None else speed,
         duration=config.duration_s if duration is None else duration, seed=config.seed if seed is None else seed,
         start_time=config.start_time_s, dt=dt, groups=[a.group for a in vehicle.axles],
-        suspension_groups=[a.suspension for a in vehicle.axles], name=vehicle.name, progress=progress,
+        suspension_groups=[a.suspension for a in vehicle.axles], name=vehicle.name, progress=progress, boom=vehicle.modal,
     )
 
 

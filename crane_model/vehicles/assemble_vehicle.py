@@ -34,6 +34,7 @@ import numpy as np
 from ..assembly import assemble
 from ..bodies.pin import build_pin
 from ..bodies.rigid_body import build_rigid_body
+from ..boom import ModalBoom
 from ..boom.component import build_boom
 from ..core.constants import SHARED
 from ..core.errors import InputError
@@ -134,6 +135,31 @@ def _mount_on_body(body: str, groups: list[BuiltGroup], cg: float) -> tuple[dict
     return points, conns
 
 
+def _reduced_boom(config: VehicleConfig, boom_code: str, rigid: bool, dolly: PartEntry, d_body: Mapping[str, object]) -> ModalBoom:
+    """The boom as the vehicle carries it: FE model (a fixed dolly lumped into its node), reduced to modes."""
+    fe = trailer_fe(config.boom_params) if boom_code == "trailer" else crane_boom_fe(boom_code, config.boom_params)
+    if dolly.attachment == "fixed" and (float(d_body["mass"]) > 0 or float(d_body["inertia"]) > 0):
+        two_axles = len(d_body["axle_spacing"]) > 0
+        fe = fe.with_lumped_mass(fe.dolly_node, float(d_body["mass"]), float(d_body["inertia"]) if two_axles else 0.0)
+    return reduce(fe, config.boom_params, rigid or boom_code == "trailer")
+
+
+def boom_model(config: VehicleConfig) -> ModalBoom:
+    """The modal boom of ``config`` exactly as :func:`build_vehicle` builds it (no assembly, no equilibrium).
+
+    ``.boom`` is its finite-element model: the boom preset with the
+    configuration's ``boom_params`` (load block, dolly position, mesh,
+    stiffness target) and a fixed 1-/2-axle dolly lumped into the dolly node.
+    Raises :class:`InputError` for a configuration without a boom or dolly.
+    """
+    boom_code, rigid = split_boom_code(config.boom)
+    if boom_code is None or config.dolly in (None, "none"):
+        raise InputError("boom", config.boom, "a configuration with a boom on a dolly (this one has none)")
+    dolly = dolly_entry(config.dolly)
+    d_body, _ = _part_data(dolly, config.dolly_params, "dolly")
+    return _reduced_boom(config, boom_code, rigid, dolly, d_body)
+
+
 def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle, list[tuple[str, BuiltGroup]]]:
     carrier = carrier_entry(config.carrier)
     dolly = None if config.dolly in (None, "none") else dolly_entry(config.dolly)
@@ -179,13 +205,8 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
         d_axles = _axle_positions(d_body["axle_spacing"])
         fixed = dolly.attachment == "fixed"
         if boom_code is not None:
-            if boom_code == "trailer":
-                fe = trailer_fe(config.boom_params)
-            else:
-                fe = crane_boom_fe(boom_code, config.boom_params)
-            if fixed and (float(d_body["mass"]) > 0 or float(d_body["inertia"]) > 0):
-                fe = fe.with_lumped_mass(fe.dolly_node, float(d_body["mass"]), float(d_body["inertia"]) if len(d_axles) > 1 else 0.0)
-            modal = reduce(fe, config.boom_params, rigid or boom_code == "trailer")
+            modal = _reduced_boom(config, boom_code, rigid, dolly, d_body)
+            fe = modal.boom
             boom_points = {"carrier": fe.carrier_node, "dolly": fe.dolly_node}
             boom_x0 = float(c_body["pin"]) - fe.nodes_m[fe.carrier_node]
             x_node = boom_x0 + fe.nodes_m[fe.dolly_node]

@@ -11,7 +11,7 @@ Boom parameters (SI; all optional):
   places a finite-element node, so it is structural (a new model), not a
   runtime parameter.
 * ``load_block`` (kg), ``elements`` (mesh), ``stiffness_target`` (Hz: scale E
-  to this first supported bending frequency), ``cutoff`` (Hz, default 25),
+  to this first free-free bending frequency, the report's boom frequency), ``cutoff`` (Hz, default 25),
   ``zeta`` (bending damping ratio, default 0.02), ``rigid`` (bool).
 * trailer: ``mass`` (kg), ``length`` (m, hitch to rear end),
   ``suspension_position`` (m, hitch to the tandem centre).
@@ -76,7 +76,7 @@ def crane_boom_fe(code: str, params: Mapping[str, object]) -> BoomFE:
     if "elements" in params:
         doc.setdefault("mesh", {})["elements"] = params["elements"]
     if "stiffness_target" in params:
-        doc["stiffness"] = {"target_hz": float(params["stiffness_target"]), "which": "supported"}
+        doc["stiffness"] = {"target_hz": float(params["stiffness_target"]), "which": "free"}
     return boom_from_dict(doc, source=str(path))
 
 
