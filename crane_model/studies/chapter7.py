@@ -14,8 +14,9 @@ study:
   :func:`~crane_model.studies.sweep.sweep_vehicle` (one compilation); a
   structural value (load block, dolly position) with
   :func:`~crane_model.studies.sweep.sweep_config` (the vehicle rebuilt per point).
-  The boom frequency is swept as the runtime factor on E I: frequency
-  f = f0 sqrt(scale), f0 the boom's first supported bending frequency.
+  The boom frequency is swept as ``boom.frequency_hz``, the report's boom
+  frequency (first free-free bending with the load block), mapped exactly onto
+  the runtime factor on E I: scale = (f / f0)^2, f0 the unscaled boom's.
 * :func:`run_cases`: the configuration cases, compared with
   :func:`~crane_model.results.compare.compare_runs` (same axle layout).
 * :func:`run_rear_axle_comparison`: report 7.6, cases 1-6 at the rear carrier
@@ -64,7 +65,7 @@ class SweepSpec:
     Attributes:
         name: output folder name.
         target: configuration key (``kind="config"``), runtime parameter name(s) (``"runtime"``;
-            a callable of the vehicle gives the names), or unused (``"boom_frequency"``: ``boom.stiffness_scale``).
+            a callable of the vehicle gives the names), or unused (``"boom_frequency"``: ``boom.frequency_hz``).
         kind: ``"config"``, ``"runtime"`` or ``"boom_frequency"``.
         values: ``(vehicle, config, points) -> values`` (SI; Hz for ``boom_frequency``).
         figure: the report figure.
@@ -214,7 +215,7 @@ STUDIES: dict[str, Chapter7Study] = {
                        "static and dynamic loads; a flexible boom adds little; a walking-beam dolly raises the rear carrier "
                        "and dolly loads.",
             sweeps=(
-                SweepSpec("boom_frequency", "boom.stiffness_scale", "boom_frequency", _span(4.0, 14.0), "Figure 7.6",
+                SweepSpec("boom_frequency", "boom.frequency_hz", "boom_frequency", _span(4.0, 14.0), "Figure 7.6",
                           "front carrier axles unchanged, rear carrier loads rise as the boom softens; the dolly axles "
                           "resonate with the boom between 6 and 10 Hz."),
                 _load_block_sweep("Figure 7.7", "a heavier load block lowers the rear carrier static load a lot and raises "
@@ -237,7 +238,7 @@ STUDIES: dict[str, Chapter7Study] = {
                        "to the connection forces and dolly loads and lowers the carrier dynamic loads. A walking-beam dolly "
                        "raises the rear carrier and dolly loads.",
             sweeps=(
-                SweepSpec("boom_frequency", "boom.stiffness_scale", "boom_frequency", _span(1.0, 10.0), "Figure 7.14",
+                SweepSpec("boom_frequency", "boom.frequency_hz", "boom_frequency", _span(1.0, 10.0), "Figure 7.14",
                           "between 2 and 3.5 Hz the carrier dynamic loads drop (anti-resonance with the carrier's rigid "
                           "modes); the dolly axles rise marginally between 2 and 4 Hz."),
                 _load_block_sweep("Figure 7.15", "with no load block the carrier axles carry the highest dynamic load; a "
@@ -390,7 +391,7 @@ def run_power(s: Chapter7Study, out_dir, *, duration: float, lean: bool = False,
 
 def run_sweep(spec: SweepSpec, vehicle, config, *, points: int, duration: float):
     """One sweep of a study (see :class:`SweepSpec`); the boom-frequency sweep is reported against Hz."""
-    from ..boom.scaling import first_bending_hz
+    from ..boom.scaling import FREQUENCY_PARAMETER
     from .sweep import sweep_config, sweep_vehicle
 
     values = np.asarray(spec.values(vehicle, config, points), dtype=float)
@@ -400,10 +401,7 @@ def run_sweep(spec: SweepSpec, vehicle, config, *, points: int, duration: float)
         target = spec.target(vehicle) if callable(spec.target) else spec.target
         return sweep_vehicle(vehicle, config, target, values, duration=duration)
     if spec.kind == "boom_frequency":
-        f0 = first_bending_hz(vehicle.modal.boom)
-        r = sweep_vehicle(vehicle, config, "boom.stiffness_scale", (values / f0) ** 2, duration=duration)
-        return dataclasses.replace(r, values=values, unit="Hz",
-                                   param=f"boom frequency [boom.stiffness_scale = (f / {f0:.3g})^2]")
+        return sweep_vehicle(vehicle, config, FREQUENCY_PARAMETER, values, duration=duration)
     raise InputError("kind", spec.kind, "'config', 'runtime' or 'boom_frequency'")
 
 
