@@ -26,6 +26,7 @@ def _quarter_truck(args: argparse.Namespace) -> int:
         line_length_m=args.line_length,
         pressure_pa=args.pressure,
         speed_m_s=args.speed,
+        air_charge=args.air_charge,
     )
     res = analyse(case)
     out = res.to_json()
@@ -84,6 +85,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--line-length", type=float, default=1.22, help="hydraulic line length, m (hydro-pneumatic)")
     q.add_argument("--pressure", type=float, default=1.0342e7, help="operating pressure the rams are sized for, Pa (hydro-pneumatic)")
     q.add_argument("--speed", type=float, default=20.0, help="forward speed, m/s")
+    q.add_argument("--air-charge", default="level", choices=["level", "fixed"],
+                   help="air-ride bag charge: level (leveling valve, default) or fixed (690 kPa at the static volume: the report's peaks)")
     q.add_argument("--simulate", type=float, metavar="SECONDS", help="also run the compiled model in time for SECONDS")
     q.add_argument("--road", default="average", help="road for --simulate: good|average|poor|iso:C|sine:F,AMP|FILE (default average)")
     q.add_argument("--seed", type=int, default=1, help="seed of the random road (default 1)")

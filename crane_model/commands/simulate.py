@@ -13,6 +13,7 @@ from ..progress import ProgressBar
 from ..results.run_files import write_run_dir
 from ..roads.base import tire_elevations
 from ..run import RunResult, run
+from ..vehicles.gas_springs import gas_spring_states
 
 
 def parse_set(items: list[str] | None) -> dict[str, float]:
@@ -67,6 +68,7 @@ def vehicle_summary(vehicle, res: RunResult) -> dict:
     out["carrier"], out["dolly"], out["boom"] = vehicle.carrier, vehicle.dolly, vehicle.boom
     out["total_weight_N"] = float(vehicle.total_weight_N(res.simulation.p))
     out["sum_static_N"] = float(sum(a["static_N"] for a in out["axles"]))
+    out["gas_springs"] = gas_spring_states(vehicle.system, res.simulation.equilibrium.x, res.simulation.equilibrium.p)
     for a, axle in zip(out["axles"], vehicle.axles):
         a["index"], a["x_m"] = axle.index, axle.x_m
     return out

@@ -46,6 +46,8 @@ BEAMS = {"steering": (1380.0, 742.0), "drive": (2222.0, 1266.0)}
 SPRUNG = {"heavy": 5890.0, "medium": 4440.0, "light": 2950.0}
 
 SPACING_M = 1.52
+#: Air-ride bag charges (crane_model.suspensions.air_ride): leveled (default) or fixed at 690 kPa.
+AIR_CHARGES = ("level", "fixed")
 SPEED_M_S = 20.0
 
 
@@ -62,6 +64,11 @@ class QuarterTruckCase:
         pressure_pa: static gauge operating pressure the rams are sized for
             (hydro-pneumatic only), Pa.
         speed_m_s: forward speed for the rear axle's delay (m/s).
+        air_charge: air-ride bag charge (air ride only): ``"level"`` (default: the
+            leveling valve keeps the bag at its static volume, pressure from the
+            load) or ``"fixed"`` (bag charged at Appendix E.5's 690 kPa at its
+            static volume, volume then from the load: the reading that matches
+            the report's 1.1 / 10.2 Hz, docs/suspensions_gas.md).
     """
 
     suspension: str
@@ -72,6 +79,7 @@ class QuarterTruckCase:
     line_length_m: float = 1.22
     pressure_pa: float = 1.0342e7
     speed_m_s: float = SPEED_M_S
+    air_charge: str = "level"
 
     def __post_init__(self) -> None:
         if self.suspension not in SUSPENSIONS:
@@ -85,20 +93,26 @@ class QuarterTruckCase:
         param("line_length_m", "m", 1, "", nonnegative=True).check(self.line_length_m, "line_length")
         param("pressure_pa", "Pa", 1, "", positive=True).check(self.pressure_pa, "pressure")
         param("speed_m_s", "m/s", 1, "", positive=True).check(self.speed_m_s, "speed")
+        if self.air_charge not in AIR_CHARGES:
+            raise InputError("air_charge", self.air_charge, f"one of {', '.join(AIR_CHARGES)}")
 
 
 @functools.cache
-def build_quarter_truck(suspension: str, joints: str = "stiff") -> System:
+def build_quarter_truck(suspension: str, joints: str = "stiff", air_charge: str = "level") -> System:
     """The assembled quarter truck for one suspension type (default parameters).
 
     ``joints``: ``"stiff"`` (the report's kappa springs in pins and plungers) or
-    ``"exact"`` (rigid joints, ``crane_model.laws.joint``).
+    ``"exact"`` (rigid joints, ``crane_model.laws.joint``). ``air_charge``: the
+    air-ride bags' charge, ``"level"`` or ``"fixed"`` (:class:`QuarterTruckCase`).
     """
     if suspension not in SUSPENSIONS:
         raise InputError("suspension", suspension, f"one of {', '.join(SUSPENSIONS)}")
     check_joints(joints)
+    if air_charge not in AIR_CHARGES:
+        raise InputError("air_charge", air_charge, f"one of {', '.join(AIR_CHARGES)}")
+    fixed = suspension == "air-ride" and air_charge == "fixed"
     body = build_rigid_body("sprung", 2 * SPRUNG["medium"], None, {"front": 0.0, "rear": SPACING_M}, description="quarter-truck block")
-    name = "qt_" + suspension.replace("-", "_") + ("_exact" if joints == "exact" else "")
+    name = "qt_" + suspension.replace("-", "_") + ("_exact" if joints == "exact" else "") + ("_fixed" if fixed else "")
     if suspension == "leaf-spring":
         parts = [build_leaf_spring("axle_1", tire_x=0.0), build_leaf_spring("axle_2", tire_x=SPACING_M)]
         conns = [("axle_1.top", "sprung.front"), ("axle_2.top", "sprung.rear")]
@@ -114,12 +128,18 @@ def build_quarter_truck(suspension: str, joints: str = "stiff") -> System:
     else:
         from ..suspensions.air_ride import build_air_ride
 
-        parts = [build_air_ride("axle_1", tire_x=0.0), build_air_ride("axle_2", tire_x=SPACING_M)]
+        charge = "fixed" if fixed else "level"
+        parts = [build_air_ride("axle_1", tire_x=0.0, gas_charge=charge), build_air_ride("axle_2", tire_x=SPACING_M, gas_charge=charge)]
         conns = [
             ("axle_1.pin", "sprung.front"), ("axle_1.bag", "sprung.front"),
             ("axle_2.pin", "sprung.rear"), ("axle_2.bag", "sprung.rear"),
         ]
     return assemble(name, [body, *parts], conns)
+
+
+def case_system(case: QuarterTruckCase) -> System:
+    """The assembled quarter truck of ``case`` (suspension and air-bag charge)."""
+    return build_quarter_truck(case.suspension, air_charge=case.air_charge)
 
 
 def case_overrides(system: System, case: QuarterTruckCase) -> dict[str, float]:
@@ -192,7 +212,7 @@ def response_peaks(freq: np.ndarray, mag: np.ndarray, split_hz: float = 5.0) -> 
 
 def analyse(case: QuarterTruckCase, freq_hz: np.ndarray | None = None) -> QuarterTruckResult:
     """Equilibrium, eigenmodes and frequency response of one quarter-truck case."""
-    system = build_quarter_truck(case.suspension)
+    system = case_system(case)
     p = system.parameter_vector(case_overrides(system, case))
     lin = linearize(system, p=p)
     f = np.linspace(0.1, 25.0, 2488) if freq_hz is None else np.asarray(freq_hz, dtype=float)

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 from ..run import RunResult, run
-from .quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+from .quarter_truck import QuarterTruckCase, case_overrides, case_system
 
 
 def run_case(case: QuarterTruckCase, *, duration: float, road: str | dict = "average", seed: int = 1, dt: float = 1e-3) -> RunResult:
     """Run one quarter-truck case for ``duration`` s (the first second at rest)."""
-    system = build_quarter_truck(case.suspension)
+    system = case_system(case)
     p = system.parameter_vector(case_overrides(system, case))
     return run(
         system, p, road, speed=case.speed_m_s, duration=duration, seed=seed, dt=dt,
