@@ -89,6 +89,106 @@ def modes(lin: LinearModel) -> list[Mode]:
     return sorted(out, key=lambda m: m.freq_hz)
 
 
+@dataclass(frozen=True)
+class EnergyPartition:
+    """Quadratic forms of the linearised energy, one per vehicle part (blocks over the vehicle states).
+
+    The total energy of the system is the sum over components (each counted
+    for its sides) of its own energy expression, with its ports replaced by
+    the body points they connect to. Its second derivative at the static
+    equilibrium is the linearisation's energy: ``E = 1/2 dx^T H dx`` (gravity
+    is linear in the positions and drops out). Part ``c`` contributes
+
+    * ``kinetic[c]``: the block of its Hessian over velocity-kind states (its
+      mass matrix: bodies, axles, walking beams, boom modal rates, oil columns);
+    * ``potential[c]``: the block over position-kind states (its springs: the
+      suspension's springs and gas, the boom's bending, a pin's stiff spring).
+
+    Tire springs are split off their group as part ``"<group>.tires"``:
+    ``k_t grad(q) grad(q)^T`` for tire deflection ``q``. Hessian blocks that mix
+    positions and velocities are zero for these models (checked).
+    """
+
+    parts: tuple[str, ...]
+    kinetic: np.ndarray  # (n_parts, nv, nv)
+    potential: np.ndarray  # (n_parts, nv, nv)
+
+
+def _resolved_component_energies(system: System) -> list[tuple[str, ca.SX]]:
+    """Each component's energy (times its sides) in terms of the system's states, inputs and parameters."""
+    comps = {c.name: c for c in system.components}
+    motion_from, motion_to = [], []
+    for conn in system.connections:
+        pc, _, pname = conn.port.partition(".")
+        bc, _, bname = conn.point.partition(".")
+        port, point = comps[pc].port(pname), comps[bc].point(bname)
+        motion_from += [port.position, port.velocity]
+        motion_to += [point.position, point.velocity]
+
+    def resolve(e: ca.SX) -> ca.SX:
+        e = ca.substitute(e, ca.vertcat(*motion_from), ca.vertcat(*motion_to)) if motion_from else e
+        if system.joints is not None:
+            e = ca.substitute(e, system.joints.forces, system.joints.solution)
+        return e
+
+    out = []
+    for c in system.components:
+        out.append((c.name, resolve(c.sides * c.energy)))
+        for t in c.tires:
+            out.append((f"{c.name}.tires", (c.sides, resolve(t.deflection), resolve(t.force))))
+    return out
+
+
+def energy_partition(lin: LinearModel) -> EnergyPartition:
+    """The :class:`EnergyPartition` of a linearised system (tires linear at the equilibrium)."""
+    system, eq = lin.system, lin.equilibrium
+    x, u, p = system.x, system.u, system.p
+    v = lin.vehicle
+    all_kinds = np.array([s.kind for s in system.states])
+    is_vel = all_kinds[v] == "velocity"
+    hessians: dict[str, np.ndarray] = {}
+    args = (eq.x, np.zeros(system.nu), eq.p)
+    for name, e in _resolved_component_energies(system):
+        if isinstance(e, tuple):  # a tire (per side): spring energy 1/2 k_t q^2, k_t = dF/dq along its road state
+            sides, q, force = e
+            grad_q, grad_f = (np.asarray(m).ravel() for m in ca.Function("tire", [x, u, p], [ca.jacobian(q, x), ca.jacobian(force, x)])(*args))
+            road = int(np.flatnonzero(all_kinds == "road")[np.argmax(np.abs(grad_q[all_kinds == "road"]))])
+            H = (sides * grad_f[road] / grad_q[road] * np.outer(grad_q, grad_q))[np.ix_(v, v)]
+            group = name.removesuffix(".tires")
+            hessians[name] = hessians.get(name, 0.0) + H
+            hessians[group] = hessians[group] - H  # the group's energy holds its tires' springs
+            continue
+        H = np.asarray(ca.Function("h", [x, u, p], [ca.hessian(e, x)[0]])(*args))
+        hessians[name] = H[np.ix_(v, v)]
+    parts = tuple(hessians)
+    Hs = np.array([hessians[n] for n in parts])
+    cross = np.abs(Hs[:, is_vel][:, :, ~is_vel]).max(initial=0.0)
+    scale = max(np.abs(Hs).max(initial=0.0), 1.0)
+    if cross > 1e-9 * scale:
+        raise ValueError(f"energy couples positions and velocities ({cross:.3g}): no kinetic / potential split")
+    kin = Hs * (is_vel[None, :, None] & is_vel[None, None, :])
+    pot = Hs * (~is_vel[None, :, None] & ~is_vel[None, None, :])
+    return EnergyPartition(parts, kin, pot)
+
+
+def mode_energy_shares(partition: EnergyPartition, shape: np.ndarray) -> dict[str, dict[str, float]]:
+    """Share of a mode's energy per part: ``{"kinetic": {part: share}, "potential": {part: share}}``.
+
+    Shares are ``Re(phi^H H_c phi)`` of the mode shape ``phi`` (vehicle states)
+    over the sum of every part's kinetic and potential terms, so all of them
+    add up to 1 (a damped mode's averages over one cycle; the ratio does not
+    depend on the shape's scale or phase).
+    """
+    phi = np.asarray(shape)
+    kin = np.real(np.einsum("i,cij,j->c", phi.conj(), partition.kinetic, phi))
+    pot = np.real(np.einsum("i,cij,j->c", phi.conj(), partition.potential, phi))
+    total = kin.sum() + pot.sum()
+    return {
+        "kinetic": {n: float(k / total) for n, k in zip(partition.parts, kin)},
+        "potential": {n: float(q / total) for n, q in zip(partition.parts, pot)},
+    }
+
+
 def transfer(lin: LinearModel, freqs_hz: np.ndarray) -> np.ndarray:
     """G(j w): every output per road-velocity input, shape (n_freq, ny, nu)."""
     v, r = lin.vehicle, lin.road
@@ -154,4 +254,7 @@ def road_response(
 
 
 
-__all__ = ["LinearModel", "Mode", "linearize", "modes", "pade", "road_response", "transfer"]
+__all__ = [
+    "EnergyPartition", "LinearModel", "Mode", "energy_partition", "linearize", "mode_energy_shares", "modes", "pade",
+    "road_response", "transfer",
+]

@@ -1,5 +1,12 @@
 """``crane-sim modes``: eigenmodes of the linearised whole vehicle (report 7.2.1, Fig. 7.2).
 
+Every mode carries its energy shares per part (carrier, dolly, boom, pins,
+each suspension group, each group's tires): kinetic and strain / potential
+energy from the blocks of the linearised energy per part
+(:func:`crane_model.linear.energy_partition`); they add up to 1 per mode.
+The mode's ``part`` is the one with the largest kinetic share (the mass that
+moves), so a boom mode and a walking-beam pitch mode are told apart.
+
 Mode shapes are shown in physical coordinates: the carrier and the dolly as
 rigid lines through their connection points (heave and pitch), the boom as
 its deflected shape from the modal coordinates (phi eta at every node), all
@@ -17,7 +24,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..linear import Mode, linearize, modes
+from ..linear import EnergyPartition, Mode, energy_partition, linearize, mode_energy_shares, modes
 from ..results.files import atomic_savefig, atomic_write_text
 
 SPRUNG_LIMIT_HZ = 5.0
@@ -78,9 +85,34 @@ def vehicle_modes(vehicle) -> tuple[list[Mode], list[list[ShapeLine]], object]:
     return ms, shapes, lin
 
 
-def frequency_file(ms: list[Mode], shapes: list[list[ShapeLine]]) -> str:
-    """Tab-separated frequency file: one row per mode, shape values at every body point."""
+def energy_shares(lin, ms: list[Mode], partition: EnergyPartition | None = None) -> list[dict]:
+    """Per mode: ``{"part", "kinetic": {part: share}, "potential": {part: share}}`` (all shares of a mode add up to 1).
+
+    ``part`` is the part with the largest kinetic share.
+    """
+    partition = partition or energy_partition(lin)
+    out = []
+    for m in ms:
+        sh = mode_energy_shares(partition, m.shape)
+        out.append({"part": max(sh["kinetic"], key=sh["kinetic"].get), **sh})
+    return out
+
+
+def _top(shares: dict[str, float], n: int = 2, floor: float = 0.05) -> str:
+    best = sorted(shares.items(), key=lambda kv: -kv[1])[:n]
+    return ", ".join(f"{k} {100 * v:.0f} %" for k, v in best if v >= floor) or "-"
+
+
+def frequency_file(ms: list[Mode], shapes: list[list[ShapeLine]], energy: list[dict] | None = None) -> str:
+    """Tab-separated frequency file: one row per mode, energy shares per part, shape values at every body point.
+
+    Columns: mode, freq_hz, damping_ratio, part (largest kinetic share), ``kinetic:<part>`` and
+    ``potential:<part>`` per part (shares of the mode's energy, summing to 1), then the shapes of the sprung modes.
+    """
     header = ["mode", "freq_hz", "damping_ratio"]
+    parts = list(energy[0]["kinetic"]) if energy else []
+    if energy:
+        header += ["part"] + [f"kinetic:{p}" for p in parts] + [f"potential:{p}" for p in parts]
     cols: list[str] = []
     for lines in shapes:
         for l in lines:
@@ -88,7 +120,11 @@ def frequency_file(ms: list[Mode], shapes: list[list[ShapeLine]]) -> str:
     rows = ["\t".join(header + cols)]
     for i, (m, lines) in enumerate(zip(ms, shapes)):
         vals = {f"{l.body}@{x:.2f}m": w for l in lines for x, w in zip(l.x_m, l.w)}
-        rows.append("\t".join([str(i + 1), f"{m.freq_hz:.6g}", f"{m.damping_ratio:.6g}"] + [f"{vals[c]:.6g}" if c in vals else "" for c in cols]))
+        row = [str(i + 1), f"{m.freq_hz:.6g}", f"{m.damping_ratio:.6g}"]
+        if energy:
+            e = energy[i]
+            row += [e["part"]] + [f"{e['kinetic'][p]:.6g}" for p in parts] + [f"{e['potential'][p]:.6g}" for p in parts]
+        rows.append("\t".join(row + [f"{vals[c]:.6g}" if c in vals else "" for c in cols]))
     return "\n".join(rows) + "\n"
 
 
@@ -119,15 +155,18 @@ def command(args: argparse.Namespace) -> int:
     from .simulate import load_vehicle
 
     _, vehicle = load_vehicle(args.target, args.joints)
-    ms, shapes, _ = vehicle_modes(vehicle)
+    ms, shapes, lin = vehicle_modes(vehicle)
+    energy = energy_shares(lin, ms)
     if args.freq_file:
-        atomic_write_text(args.freq_file, frequency_file(ms, shapes))
+        atomic_write_text(args.freq_file, frequency_file(ms, shapes, energy))
     if args.plot:
         plot_shapes(vehicle, ms, shapes, args.plot)
     if args.json:
         out = {
             "name": vehicle.name,
-            "modes": [{"freq_hz": m.freq_hz, "damping_ratio": m.damping_ratio, "sprung": bool(s)} for m, s in zip(ms, shapes)],
+            "energy_parts": _part_labels(vehicle, energy),
+            "modes": [{"freq_hz": m.freq_hz, "damping_ratio": m.damping_ratio, "sprung": bool(s), **e}
+                      for m, s, e in zip(ms, shapes, energy)],
             "sprung_shapes": [
                 {"freq_hz": m.freq_hz, "lines": [{"body": l.body, "x_m": l.x_m.tolist(), "w": l.w.tolist()} for l in s]}
                 for m, s in zip(ms, shapes) if s
@@ -136,7 +175,26 @@ def command(args: argparse.Namespace) -> int:
         print(json.dumps(out, indent=2))
         return 0
     print(f"{vehicle.name}: {len(ms)} modes of the linearised vehicle ({vehicle.system.nx} states)")
-    for m, s in zip(ms, shapes):
-        tag = "  sprung" if s else ""
-        print(f"  {m.freq_hz:9.3f} Hz   damping ratio {m.damping_ratio:7.4f}{tag}")
+    print("  energy shares per part: kinetic (T) and strain / potential (V); part = largest kinetic share")
+    for m, s, e in zip(ms, shapes, energy):
+        tag = " sprung" if s else ""
+        print(f"  {m.freq_hz:9.3f} Hz   damping ratio {m.damping_ratio:7.4f}{tag:7}  {e['part']:<16} "
+              f"T: {_top(e['kinetic'])}; V: {_top(e['potential'])}")
     return 0
+
+
+def _part_labels(vehicle, energy: list[dict]) -> dict[str, str]:
+    """What each energy part is: the component's description, the axles of a suspension group."""
+    if not energy:
+        return {}
+    comps = {c.name: c for c in vehicle.system.components}
+    axles: dict[str, list[str]] = {}
+    for a in vehicle.axles:
+        axles.setdefault(a.name.split(".")[0], []).append(f"axle {a.index}")
+    out = {}
+    for part in energy[0]["kinetic"]:
+        base = part.removesuffix(".tires")
+        where = f" ({', '.join(axles[base])})" if base in axles else ""
+        desc = comps[base].description if base in comps else base
+        out[part] = f"tires of {base}{where}" if part.endswith(".tires") else f"{desc}{where}"
+    return out
