@@ -24,7 +24,14 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..linear import EnergyPartition, Mode, energy_partition, linearize, mode_energy_shares, modes
+from ..linear import (
+    EnergyPartition,
+    Mode,
+    energy_partition,
+    linearize,
+    mode_energy_shares,
+    modes,
+)
 from ..results.files import atomic_savefig, atomic_write_text
 
 SPRUNG_LIMIT_HZ = 5.0

@@ -44,7 +44,7 @@ def carrier_rams(springs):
 
 @pytest.mark.parametrize("name", HYDRO)
 def test_carrier_rams_sized_for_10342_kpa_static(name):
-    v, eq, springs = vehicle(name)
+    v, _, springs = vehicle(name)
     rams = carrier_rams(springs)
     assert len(rams) == len({a.suspension for a in v.axles if a.group == "carrier"})
     for s in rams:
@@ -73,7 +73,7 @@ def test_static_equilibrium_sums_to_weight_and_rams_carry_the_carrier(name):
 def test_table_area_is_the_alternative_reading(name):
     """Without ``pressure`` the rams keep the table's A_p; same ram loads (leveled), so p = 10342 kPa x A_sized / A_table."""
     _, _, sized = vehicle(name)
-    _, eq, table = vehicle(name, table_area=True)
+    _, _, table = vehicle(name, table_area=True)
     for a, b in zip(carrier_rams(sized), carrier_rams(table)):
         assert b["piston_area_m2"] == A_TABLE
         assert b["static_pressure_Pa"] == pytest.approx(a["static_pressure_Pa"] * a["piston_area_m2"] / A_TABLE, rel=1e-7)
