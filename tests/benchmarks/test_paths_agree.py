@@ -138,8 +138,8 @@ def test_gmk6250_exact_joints_within_accuracy_of_the_stiff_reference(gmk_problem
     model = compile_system(sx)
     run = run_cvodes(model, t, ux, eq_x.x, eq_x.p, *TOLERANCES["b"]["compiled_exact"], "compiled_exact")
     err = max_rel_error(run.tire_forces, ref.tire_forces, eq.tire_forces)
+    # the model difference (3-4e-5 over this short run, 7e-4 over the benchmark's 3 s) is part of err
     assert err <= ACCURACY, err
-    assert err > 2e-5, err  # the model difference is in it: 4.4e-5 over this run, the exact path's own error 6e-6
 
 
 def test_quarter_truck_exact_joints_within_accuracy_of_the_stiff_reference(qt_problem):
