@@ -1,15 +1,16 @@
 """Apply each curated physics mutation to a temporary copy of the repository and run its tests there.
 
-    python -m mutations.run_mutations [--only NAME,...] [--list] [--keep]
+    python -m mutations.run_mutations [--only NAME,...] [--jobs N] [--list] [--keep]
 
 The mutations live in ``mutations/mutations.toml``: for each, the file, the
 exact original text (it must occur exactly once: when the code moves, the
 check fails loudly instead of silently mutating nothing), the replacement, a
 description, the test files to run and ``min_caught``, the number of tests
 that must fail under the mutation. The working tree is never touched: the
-repository is copied once to a temporary directory, each mutation is written
-into the copy, pytest runs with the copy as working directory (so the copy's
-``crane_model`` is imported; checked), and the file is restored afterwards.
+repository is copied to a temporary directory (one copy per parallel job,
+``--jobs``), each mutation is written into a copy, pytest runs with the copy
+as working directory (so the copy's ``crane_model`` is imported; checked),
+and the file is restored afterwards.
 
 The compiled-model cache is shared by all runs ($CRANE_SIM_CACHE, or one
 temporary directory for the whole check): a mutated model hashes differently,
@@ -23,14 +24,16 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
+import queue
 import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 import tomllib
 import xml.etree.ElementTree as ET
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -135,9 +138,19 @@ def check_imports_copy(copy: Path, env: dict[str, str]) -> None:
         raise RuntimeError(f"the copy in {copy} does not import its own code: {r.stdout.strip()} {r.stderr.strip()[-500:]}")
 
 
-def _children_cpu_s() -> float:
-    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return ru.ru_utime + ru.ru_stime
+def _run_measured(cmd: list[str], cwd: Path, env: dict[str, str], timeout: float) -> tuple[int, str, float]:
+    """Run ``cmd``; (exit code, stdout + stderr, user + system CPU seconds of it and its children)."""
+    with tempfile.TemporaryFile("w+") as out:
+        p = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=out, stderr=subprocess.STDOUT, text=True)
+        timer = threading.Timer(timeout, p.kill)
+        timer.start()
+        try:
+            _, status, ru = os.wait4(p.pid, 0)
+        finally:
+            timer.cancel()
+        p.returncode = os.waitstatus_to_exitcode(status)
+        out.seek(0)
+        return p.returncode, out.read(), ru.ru_utime + ru.ru_stime
 
 
 def run_one(m: Mutation, copy: Path, env: dict[str, str], log) -> Outcome:
@@ -147,23 +160,21 @@ def run_one(m: Mutation, copy: Path, env: dict[str, str], log) -> Outcome:
     junit = copy / f".mutation-{m.name}.xml"
     target.write_text(text.replace(m.original, m.replacement, 1))
     t0 = time.perf_counter()
-    cpu0 = _children_cpu_s()
     try:
         cmd = [sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-q", "-rN", "--no-header", "--tb=no",
                f"--junitxml={junit}", *m.tests, *(a for d in m.deselect for a in ("--deselect", d))]
-        r = subprocess.run(cmd, cwd=copy, env=env, capture_output=True, text=True, timeout=TIMEOUT_S, check=False)
+        rc, output, cpu = _run_measured(cmd, copy, env, TIMEOUT_S)
     finally:
         target.write_text(text)
     wall = time.perf_counter() - t0
-    cpu = _children_cpu_s() - cpu0
-    if r.returncode not in (0, 1) or not junit.exists():
-        # 2: interrupted or collection errors, 3: internal error, 4: usage error
-        log(r.stdout[-3000:] + r.stderr[-3000:])
+    if rc not in (0, 1) or not junit.exists():
+        # 2: interrupted or collection errors, 3: internal error, 4: usage error, < 0: killed (timeout)
+        log(output[-3000:])
         if not junit.exists():
-            raise RuntimeError(f"{m.name}: pytest exited {r.returncode} without a report")
+            raise RuntimeError(f"{m.name}: pytest exited {rc} without a report")
     caught, n = failed_tests(junit)
     junit.unlink()
-    return Outcome(m, caught, n, wall, cpu, r.returncode)
+    return Outcome(m, caught, n, wall, cpu, rc)
 
 
 def table(outcomes: list[Outcome]) -> str:
@@ -181,14 +192,16 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--only", default="", help="comma-separated mutation names (default: all)")
     ap.add_argument("--list", action="store_true", help="check the list against the code and print it; run nothing")
-    ap.add_argument("--keep", action="store_true", help="keep the temporary copy (its path is printed)")
+    ap.add_argument("--keep", action="store_true", help="keep the temporary copies (their path is printed)")
+    ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                    help="mutations run in parallel, each in its own copy (default: 2, or 1 on one core)")
     args = ap.parse_args(argv)
 
     def log(msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)
 
     try:
-        mutations = load()
+        mutations = load(LIST, ROOT)
     except (ListError, tomllib.TOMLDecodeError) as e:
         print(f"error: mutation list {LIST}: {e}", file=sys.stderr)
         return 2
@@ -207,24 +220,35 @@ def main(argv: list[str] | None = None) -> int:
     t_start = time.perf_counter()
     work = Path(tempfile.mkdtemp(prefix="crane-sim-mutations-"))
     try:
-        copy = work / "repo"
-        shutil.copytree(ROOT, copy, ignore=IGNORE, symlinks=True)
+        jobs = max(1, min(args.jobs, len(mutations)))
         cache = os.environ.get("CRANE_SIM_CACHE") or str(work / "cache")
-        env = _env(copy, cache)
-        check_imports_copy(copy, env)
-        outcomes = []
-        for m in mutations:
-            log(f"mutation {m.name}: {m.description} ({m.file}); running {len(m.tests)} test path(s)")
-            o = run_one(m, copy, env, log)
-            log(f"  {len(o.caught)} of {o.ran} tests failed, {o.wall_s:.0f} s wall, {o.cpu_s:.0f} s CPU")
-            outcomes.append(o)
+        free: queue.Queue[tuple[Path, dict[str, str]]] = queue.Queue()
+        for j in range(jobs):  # one copy per parallel job: each mutates its own files
+            copy = work / f"repo{j}"
+            shutil.copytree(ROOT, copy, ignore=IGNORE, symlinks=True)
+            env = _env(copy, cache)
+            check_imports_copy(copy, env)
+            free.put((copy, env))
+
+        def job(m: Mutation) -> Outcome:
+            copy, env = free.get()
+            try:
+                log(f"mutation {m.name}: {m.description} ({m.file}); running {len(m.tests)} test path(s)")
+                o = run_one(m, copy, env, log)
+                log(f"  {m.name}: {len(o.caught)} of {o.ran} tests failed, {o.wall_s:.0f} s wall, {o.cpu_s:.0f} s CPU")
+                return o
+            finally:
+                free.put((copy, env))
+
+        with ThreadPoolExecutor(max_workers=jobs) as pool:
+            outcomes = list(pool.map(job, mutations))
     finally:
         if args.keep:
-            log(f"kept the copy: {work}")
+            log(f"kept the copies: {work}")
         else:
             shutil.rmtree(work, ignore_errors=True)
     total = time.perf_counter() - t_start
-    print(f"Mutation check: {len(outcomes)} mutation(s), {total:.0f} s wall, {sum(o.cpu_s for o in outcomes):.0f} s CPU")
+    print(f"Mutation check: {len(outcomes)} mutation(s), {total:.0f} s wall ({jobs} in parallel), {sum(o.cpu_s for o in outcomes):.0f} s CPU")
     print(table(outcomes))
     bad = [o.mutation.name for o in outcomes if len(o.caught) < o.mutation.min_caught]
     if bad:

@@ -66,3 +66,27 @@ def test_counts_the_tests_that_fail_in_the_copy_and_restores_it(tmp_path):
     assert out.ran == 3 and out.pytest_rc == 1
     assert (root / "pkg" / "answer.py").read_text() == "def answer():\n    return 42\n"
 
+
+
+def test_main_runs_mutations_in_parallel_copies_and_fails_when_too_few_catch(tmp_path, monkeypatch, capsys):
+    import mutations.run_mutations as rm
+
+    root = _toy_repo(tmp_path / "repo")
+    (root / "mutations.toml").write_text(LIST_HEAD + '''
+[[mutation]]
+name = "odd"
+description = "an odd answer of the right type"
+file = "pkg/answer.py"
+original = "return 42"
+replacement = "return 41"
+min_caught = 3
+''')
+    monkeypatch.setattr(rm, "ROOT", root)
+    monkeypatch.setattr(rm, "LIST", root / "mutations.toml")
+    monkeypatch.setattr(rm, "check_imports_copy", lambda copy, env: None)  # the toy has no crane_model
+    assert rm.main(["--jobs", "2"]) == 1
+    out = capsys.readouterr().out
+    assert "[caught] off-by-one: 2 of 3 tests failed (at least 2 required)" in out
+    assert "[NOT CAUGHT] odd: 2 of 3 tests failed (at least 3 required)" in out
+    assert "FAILED: caught by too few tests: odd" in out
+    assert (root / "pkg" / "answer.py").read_text() == "def answer():\n    return 42\n"  # the tree itself untouched
