@@ -1,12 +1,20 @@
-"""``crane-sim presets``: list the shipped configurations, or write one out to edit."""
+"""``crane-sim presets``: list the shipped configurations, or write one out to edit.
+
+``--write PRESET FILE`` writes atomically; missing parent folders are created,
+``-`` writes to standard output, and an existing FILE needs ``--force``.
+A device or FIFO (``/dev/stdout``) is written in place, never replaced
+(crane_model/results/files.py).
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 from ..core.errors import InputError
+from ..results.files import STDOUT
 
 
 def command(args: argparse.Namespace) -> int:
@@ -14,10 +22,19 @@ def command(args: argparse.Namespace) -> int:
 
     if args.write:
         name, path = args.write
-        if Path(path).exists() and not args.force:
+        config = load_config(name)
+        if path == STDOUT:
+            write_config(config, path)
+            return 0
+        p = Path(path)
+        if (p.exists() or p.is_symlink()) and not args.force:
             raise InputError("presets --write", path, "a path that does not exist yet (or add --force)")
-        write_config(load_config(name), path)
-        print(f"wrote {name} to {path}")
+        stream = p.exists() and not p.is_file() and not p.is_dir()  # /dev/stdout, a FIFO: the note must not go there
+        write_config(config, path)
+        if stream:
+            print(f"wrote {name} to {path}", file=sys.stderr)
+        else:
+            print(f"wrote {name} to {path}")
         return 0
     rows = preset_summary()
     if args.json:

@@ -1,42 +1,153 @@
-"""Atomic result writers: a file is either complete or absent, never half written."""
+"""Atomic result writers: a file is either complete or absent, never half written.
+
+Every result file crane-sim writes goes through :func:`atomic_write`: the
+content goes into a temporary file beside the target, which is then renamed
+onto it. What that means at the edges:
+
+* Permissions follow the user's umask, as a plain ``open()`` would give: a new
+  file gets ``0o666 & ~umask``, a new directory ``0o777 & ~umask``; a file that
+  is replaced keeps its mode.
+* Only a regular file is ever replaced by the rename. A symlink to a regular
+  file stays a symlink (its target is replaced). A path that is, or links to,
+  a character device, FIFO or socket (``/dev/stdout``, ``/dev/null``, a named
+  pipe) is written in place: there is nothing to rename onto, and a stream
+  cannot be half written. A directory is refused.
+* ``-`` means standard output (text writers only).
+* Missing parent directories are created; a parent that cannot be created or
+  written is one :class:`~crane_model.core.errors.InputError`, not a traceback.
+"""
 
 from __future__ import annotations
 
 import json
 import os
+import shutil
+import stat
+import sys
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
+from ..core.errors import InputError
 
-def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
-    """Write ``text`` to ``path`` via a temporary file in the same folder and a rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+#: ``path`` argument meaning standard output
+STDOUT = "-"
+
+
+def current_umask() -> int:
+    """The process's file-mode creation mask (e.g. ``0o022``)."""
+    try:  # Linux: read without setting it (os.umask is the only portable way, and it writes)
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def default_mode(*, directory: bool = False) -> int:
+    """Permission bits a new file (or directory) gets under the current umask."""
+    return (0o777 if directory else 0o666) & ~current_umask()
+
+
+def make_dirs(path: Path, field: str) -> None:
+    """``mkdir -p path``; a path that cannot be a directory is an InputError on ``field``."""
     try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
+        path.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise InputError(field, str(path), "a directory path (a file of that name exists)") from None
+    except OSError as e:
+        raise InputError(field, str(path), f"a path where a directory can be created ({e.strerror})") from None
+
+
+def check_output_dir(path: str | os.PathLike, field: str = "--out") -> Path:
+    """Check, before any work, that ``path`` is a directory or can be created as one.
+
+    Nothing is created. Raises InputError when ``path`` (or one of its
+    ancestors) is a file, or when the nearest existing ancestor is not writable.
+    """
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise InputError(field, str(p), "a directory path (a file of that name exists)")
+    anc = p.absolute()
+    while not anc.exists() and anc != anc.parent:
+        anc = anc.parent
+    if not anc.is_dir():
+        raise InputError(field, str(p), f"a directory path ({anc} is a file)")
+    if not os.access(anc, os.W_OK | os.X_OK):
+        raise InputError(field, str(p), f"a path in a writable directory ({anc} is not writable)")
+    return p
+
+
+def _existing(path: Path, field: str) -> os.stat_result | None:
+    """stat of what ``path`` points to (None: nothing there); refuses a directory."""
+    try:
+        st = os.stat(path)
+    except (FileNotFoundError, NotADirectoryError):  # nothing there (yet): a missing parent is make_dirs' to report
+        return None
+    except OSError as e:
+        raise InputError(field, str(path), f"a writable file path ({e.strerror})") from None
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError(field, str(path), "a file path (a directory of that name exists)")
+    return st
+
+
+def atomic_write(path: str | os.PathLike, write: Callable[[Path], None], *, field: str = "output file") -> Path:
+    """Write a file through ``write(tmp_path)`` and a rename onto ``path`` (see the module doc).
+
+    ``write`` receives the path to write to: a temporary file beside the target,
+    or the target itself when it is a device or FIFO. Returns ``path``.
+    """
+    path = Path(path)
+    st = _existing(path, field)
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        write(path)  # /dev/stdout, a FIFO, ...: in place
+        return path
+    target = Path(os.path.realpath(path)) if path.is_symlink() else path  # keep a symlink a symlink
+    make_dirs(target.parent, field)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=target.parent, prefix=f".{target.name}.", suffix=".tmp")
+    except OSError as e:
+        raise InputError(field, str(path), f"a path in a writable directory ({e.strerror})") from None
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        os.chmod(tmp, stat.S_IMODE(st.st_mode) if st is not None else default_mode())
+        os.replace(tmp, target)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def atomic_write_text(path: str | os.PathLike, text: str, *, field: str = "output file") -> Path:
+    """Write ``text`` to ``path`` atomically; ``-`` writes it to standard output."""
+    if os.fspath(path) == STDOUT:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return Path(STDOUT)
+
+    def write(p: Path) -> None:
+        with open(p, "w") as fh:
+            fh.write(text)
+
+    return atomic_write(path, write, field=field)
 
 
 def atomic_write_json(path: str | os.PathLike, data: object) -> Path:
     return atomic_write_text(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
 
 
+def atomic_copy(src: str | os.PathLike, dst: str | os.PathLike, *, field: str = "output file") -> Path:
+    """Copy the file ``src`` onto ``dst`` atomically."""
+    return atomic_write(dst, lambda p: shutil.copyfile(src, p), field=field)
+
+
 def atomic_savefig(fig, path: str | os.PathLike, **kwargs) -> Path:
     """Save a matplotlib figure atomically; the format follows the file suffix."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix or ".png")
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=kwargs.pop("dpi", 120), format=(path.suffix[1:] or "png"), **kwargs)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    dpi = kwargs.pop("dpi", 120)
+    return atomic_write(path, lambda p: fig.savefig(p, dpi=dpi, format=(path.suffix[1:] or "png"), **kwargs))

@@ -10,7 +10,9 @@ A run directory holds:
 * ``config.toml``: the configuration that produced it (when known).
 
 The directory is built under a temporary name beside the target and renamed
-into place at the end, so a failed run leaves nothing behind.
+into place at the end, so a failed run leaves nothing behind. It gets the
+permissions of the user's umask (``0o777 & ~umask``). A run directory that
+cannot be renamed (a mount point) is refilled file by file instead.
 """
 
 from __future__ import annotations
@@ -24,8 +26,70 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
+from .files import atomic_copy, check_output_dir, default_mode, make_dirs
 
 RUN_MARKER = "summary.json"
+
+
+def check_run_dir(out_dir: str | os.PathLike) -> Path:
+    """Check ``--out`` before a run: a new path, or an earlier run directory (which is replaced)."""
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise InputError("--out", str(out), "a directory path (a file of that name exists)")
+    if out.is_dir() and not (out / RUN_MARKER).exists() and any(out.iterdir()):
+        raise InputError("--out", str(out), "a new directory or an earlier run directory (this one holds other files)")
+    check_output_dir(out, "--out")
+    return out
+
+
+def _move_into_place(tmp: Path, out: Path, parent: Path) -> None:
+    """Rename the finished run ``tmp`` to ``out``, replacing an earlier run there.
+
+    The earlier run is first renamed aside (into a hidden ``.NAME.old-*`` folder,
+    removed afterwards) and put back if the new one cannot take its place. When
+    ``out`` itself cannot be renamed (a mount point, EBUSY; an immutable or
+    sticky folder, EPERM/EACCES; another file system, EXDEV), the new run is
+    written into it file by file instead, each file atomically.
+    """
+    if not out.exists():
+        os.replace(tmp, out)
+        return
+    old = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.old-"))
+    try:
+        try:
+            os.replace(out, old / "run")
+        except OSError:
+            _replace_in_place(tmp, out)
+            shutil.rmtree(tmp)
+            return
+        try:
+            os.replace(tmp, out)
+        except BaseException:
+            os.replace(old / "run", out)
+            raise
+    finally:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _replace_in_place(tmp: Path, out: Path) -> None:
+    """Make the run directory ``out`` hold exactly the files of ``tmp``, one atomic file at a time.
+
+    The old ``summary.json`` goes first and the new one comes last, so the folder
+    never looks like a complete run while it holds a mix of the two.
+    """
+    try:
+        (out / RUN_MARKER).unlink(missing_ok=True)
+    except OSError as e:
+        raise InputError("--out", str(out), f"a writable run directory ({e.strerror})") from None
+    new = sorted(tmp.iterdir(), key=lambda p: (p.name == RUN_MARKER, p.name))
+    names = {p.name for p in new}
+    for entry in out.iterdir():  # what the earlier run (and plot, report) left there
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry)
+        elif entry.name not in names:
+            entry.unlink()
+    for p in new:
+        atomic_copy(p, out / p.name, field="--out")
 
 
 def _csv(path: Path, header: list[str], columns: list[np.ndarray]) -> None:
@@ -46,12 +110,10 @@ def write_run_dir(
     config_text: str | None = None,
 ) -> Path:
     """Write a run directory atomically; replaces an existing run directory of the same name."""
-    out = Path(out_dir)
-    if out.exists() and not (out / RUN_MARKER).exists() and any(out.iterdir()):
-        raise InputError("--out", str(out), "a new directory or an earlier run directory (this one holds other files)")
+    out = check_run_dir(out_dir)
     parent = out.parent if str(out.parent) else Path(".")
+    make_dirs(parent, "--out")
     try:
-        parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.tmp-"))
     except OSError as e:
         raise InputError("--out", str(out), f"a writable directory ({e.strerror})") from None
@@ -72,13 +134,8 @@ def write_run_dir(
         if config_text is not None:
             (tmp / "config.toml").write_text(config_text)
         (tmp / RUN_MARKER).write_text(json.dumps(summary, indent=2) + "\n")
-        if out.exists():
-            old = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.old-"))
-            os.replace(out, old / "run")
-            os.replace(tmp, out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, out)
+        os.chmod(tmp, default_mode(directory=True))  # mkdtemp makes it 0700
+        _move_into_place(tmp, out, parent)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

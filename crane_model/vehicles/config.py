@@ -392,10 +392,7 @@ def config_text(config: VehicleConfig) -> str:
 
 
 def write_config(config: VehicleConfig, path: str | Path) -> Path:
-    """Write ``config`` as an editable TOML file at ``path`` (atomically); returns the path."""
-    path = Path(path)
-    text = config_to_toml(config)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
-    return path
+    """Write ``config`` as an editable TOML file at ``path`` (atomically; ``-``: standard output); returns the path."""
+    from ..results.files import atomic_write_text
+
+    return atomic_write_text(path, config_to_toml(config), field="config file")
