@@ -1,6 +1,7 @@
 """Compile generated C into a shared library, cached by content hash.
 
-The cache directory is ``$CRANE_SIM_CACHE`` or ``~/.cache/crane-sim``. The key
+The cache directory is ``$CRANE_SIM_CACHE`` or ``~/.cache/crane-sim`` (see
+:func:`cache_dir` for what happens when neither can be used). The key
 is the SHA-256 of the source, the compiler command and its version, so any
 change of either recompiles and nothing else does. Two processes compiling
 the same model at once both succeed: each compiles into its own temporary
@@ -10,14 +11,19 @@ simply replaces an identical file.
 
 from __future__ import annotations
 
+import atexit
 import functools
 import hashlib
 import os
 import shutil
 import subprocess
 import tempfile
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
+
+from crane_model.core.errors import InputError
+from crane_model.progress import activity
 
 from .generate import GeneratedSource
 
@@ -40,8 +46,46 @@ class Library:
 
 
 def cache_dir() -> Path:
-    d = Path(os.environ.get("CRANE_SIM_CACHE", Path.home() / ".cache" / "crane-sim"))
-    d.mkdir(parents=True, exist_ok=True)
+    """The folder of compiled models: ``$CRANE_SIM_CACHE``, else ``~/.cache/crane-sim`` (created if missing).
+
+    A ``$CRANE_SIM_CACHE`` that is not a writable directory is bad input
+    (:class:`~crane_model.core.errors.InputError`): the user chose that place,
+    and quietly compiling elsewhere would lose the cache they asked for. When
+    the default place cannot be used (no home, a read-only home), models are
+    compiled into a temporary folder of this process instead, with one warning:
+    nobody asked for that place, and the run works, only without a cache
+    across runs.
+    """
+    env = os.environ.get("CRANE_SIM_CACHE")
+    if env:
+        problem = _unusable(Path(env))
+        if problem:
+            raise InputError("CRANE_SIM_CACHE", env, f"a writable directory for the compiled models ({problem})")
+        return Path(env)
+    d = Path.home() / ".cache" / "crane-sim"
+    problem = _unusable(d)
+    return d if problem is None else _temporary_cache(str(d), problem)
+
+
+def _unusable(d: Path) -> str | None:
+    """Why ``d`` cannot be the cache folder (None: it can); creates it if missing."""
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        return "a file of that name exists"
+    except OSError as e:
+        return e.strerror or str(e)
+    if not os.access(d, os.W_OK | os.X_OK):
+        return "not writable"
+    return None
+
+
+@functools.cache
+def _temporary_cache(default: str, problem: str) -> Path:
+    d = Path(tempfile.mkdtemp(prefix="crane-sim-cache-"))
+    atexit.register(shutil.rmtree, d, True)
+    warnings.warn(f"cache {default} unusable ({problem}): compiling into {d} for this run only (set CRANE_SIM_CACHE to keep "
+                  "compiled models)", RuntimeWarning, stacklevel=3)
     return d
 
 
@@ -74,7 +118,7 @@ def build(src: GeneratedSource) -> Library:
     if lib.exists():
         return Library(lib, True, 0.0)
     t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory(dir=d, prefix=".build-") as tmp:
+    with activity(f"compiling {src.model} ({len(src.source) / 1e6:.1f} MB of C)"), tempfile.TemporaryDirectory(dir=d, prefix=".build-") as tmp:
         c_file = Path(tmp) / f"{src.model}.c"
         c_file.write_text(src.source)
         out = Path(tmp) / "lib.so"

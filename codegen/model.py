@@ -10,6 +10,7 @@ from pathlib import Path
 import casadi as ca
 
 from crane_model.assembly import System
+from crane_model.progress import activity
 
 from .build import CompilerUnavailable, build
 from .generate import generate, kernel_functions
@@ -53,7 +54,8 @@ def compile_system(system: System, *, backend: str = "compiled") -> CompiledMode
         raise ValueError(f"backend must be 'compiled' or 'interpreter', not {backend!r}")
     if backend == "compiled":
         t0 = time.perf_counter()
-        src = generate(system)
+        with activity(f"generating the C code of {system.name}"):
+            src = generate(system)
         t_gen = time.perf_counter() - t0
         try:
             lib = build(src)

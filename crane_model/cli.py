@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import warnings
 from collections.abc import Sequence
 
 from .core.errors import CraneSimError
@@ -73,7 +75,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     ap = _Parser(prog="crane-sim", description="Heavy-vehicle road-load simulator (cranes with boom dollies, truck + semi-trailer).")
     ap.add_argument("--version", action="version", version=f"crane-sim {__import__('crane_model').__version__}")
-    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
 
     q = sub.add_parser("quarter-truck", help="quarter truck of report Ch. 6: eigenmodes, frequency response, optional time run")
     q.add_argument("--suspension", required=True, choices=SUSPENSIONS)
@@ -110,19 +112,38 @@ def build_parser() -> argparse.ArgumentParser:
 
     md = sub.add_parser("modes", help="eigenmodes of the linearised vehicle; sprung mode shapes below 5 Hz")
     md.add_argument("target", metavar="PRESET_OR_FILE")
-    md.add_argument("--json", action="store_true")
+    md.add_argument("--json", action="store_true", help="print the modes (frequency, damping, sprung shape) as one JSON object")
     md.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     md.add_argument("--plot", metavar="FILE", help="mode-shape plot (PNG or SVG)")
     md.add_argument("--freq-file", metavar="FILE", help="tab-separated frequency file with the mode shapes")
     md.set_defaults(func=_lazy("modes"))
 
     pr = sub.add_parser("presets", help="list the shipped configurations, or write one out as a file to edit")
-    pr.add_argument("--json", action="store_true")
-    pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"), help="write PRESET's configuration to FILE")
+    pr.add_argument("--json", action="store_true", help="print the list as JSON (name, carrier, dolly, boom, description per preset)")
+    pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"),
+                    help="write PRESET's configuration to FILE (parent folders are created; - writes to stdout)")
     pr.add_argument("--force", action="store_true", help="overwrite FILE")
     pr.set_defaults(func=_lazy("presets"))
     _add_output_commands(sub)
+    _order_and_describe(sub)
     return ap
+
+
+#: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
+COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "animate", "quarter-truck", "boom",
+                 "export-c", "export-fmu")
+
+
+def _order_and_describe(sub: argparse._SubParsersAction) -> None:
+    """List the subcommands in :data:`COMMAND_ORDER`; each one's --help opens with its one-line description."""
+    # argparse lists subcommands in the order they were added; reorder its two records of them
+    rank = {name: i for i, name in enumerate(COMMAND_ORDER)}
+    sub._choices_actions.sort(key=lambda a: rank.get(a.dest, len(rank)))
+    sub.choices = dict(sorted(sub.choices.items(), key=lambda kv: rank.get(kv[0], len(rank))))
+    for action in sub._choices_actions:
+        parser = sub.choices[action.dest]
+        if parser.description is None and action.help:
+            parser.description = action.help[0].upper() + action.help[1:] + "."
 
 
 def _add_output_commands(sub) -> None:
@@ -205,21 +226,65 @@ def _lazy(name: str):
     return call
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    try:
-        if argv and argv[0] == "boom":
-            return _boom(argv[1:])
-        if argv and argv[0] in ("export-c", "export-fmu"):
-            from . import export_cli
+def _dispatch(argv: list[str]) -> int:
+    if argv and argv[0] == "boom":
+        return _boom(argv[1:])
+    if argv and argv[0] in ("export-c", "export-fmu"):
+        from . import export_cli
 
-            run = export_cli.run_export_c if argv[0] == "export-c" else export_cli.run_export_fmu
-            return run(argv[1:])
-        args = build_parser().parse_args(argv)
-        return args.func(args)
-    except CraneSimError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+        run = export_cli.run_export_c if argv[0] == "export-c" else export_cli.run_export_fmu
+        return run(argv[1:])
+    args = build_parser().parse_args(argv)
+    return args.func(args)
+
+
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    """Warnings on the command line: ``warning: <message>``, one line (no source line)."""
+    return f"warning: {message}\n"
+
+
+def _silence_stdout() -> None:
+    """After a broken pipe: point stdout at /dev/null so the interpreter's final flush stays quiet."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; returns the exit code.
+
+    0 done; 2 bad input (one line ``error: ...`` on stderr); 1 a file-system
+    error outside crane-sim's own checks (one line too); 130 Ctrl-C (one line
+    saying what was interrupted, e.g. the simulated time reached); 141 (as if
+    killed by SIGPIPE) when the reader of stdout went away (``| head``): quietly.
+    """
+    from .progress import Interrupted, end_line
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    formatwarning, warnings.formatwarning = warnings.formatwarning, _one_line_warning
+    try:
+        try:
+            try:
+                return _dispatch(argv)
+            finally:
+                warnings.formatwarning = formatwarning
+                sys.stdout.flush()  # a closed pipe shows here (also after --help), not in the interpreter's exit
+        except CraneSimError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+    except KeyboardInterrupt as e:
+        end_line()
+        print(str(e) if isinstance(e, Interrupted) and str(e) else "interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        _silence_stdout()
+        return 141
+    except OSError as e:
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"error: {where}{e.strerror or e}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -1,9 +1,57 @@
-"""A text progress bar on stderr that appears only when a run takes more than a moment."""
+"""What a long command is doing: a progress bar on stderr, and what Ctrl-C interrupted.
+
+The bar appears only when a run takes more than a moment. On a terminal it
+redraws one line (``\\r``); when stderr is not a terminal (a log file, a pipe,
+CI) it writes a few plain lines instead: when it first shows, then at 25, 50,
+75 and 100 %.
+
+:class:`Interrupted` is the KeyboardInterrupt crane-sim raises when it knows
+what Ctrl-C interrupted ("interrupted at t = 3.412 s", "interrupted while
+compiling ..."); the command line prints its message as one line and exits 130.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
+from collections.abc import Iterator
+
+#: fractions at which a bar on a non-terminal stream writes a plain line
+PLAIN_STEPS = (0.25, 0.5, 0.75, 1.0)
+
+_open_lines: set = set()  # streams where a bar line is drawn but not ended
+
+
+def end_line() -> None:
+    """End a bar line left open (a message printed after Ctrl-C then starts on its own line)."""
+    for stream in list(_open_lines):
+        with contextlib.suppress(OSError, ValueError):
+            stream.write("\n")
+            stream.flush()
+    _open_lines.clear()
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C, with what was interrupted in the message (a KeyboardInterrupt still)."""
+
+
+@contextlib.contextmanager
+def activity(what: str) -> Iterator[None]:
+    """Name the work inside the block: Ctrl-C in it becomes ``Interrupted("interrupted while <what>")``."""
+    try:
+        yield
+    except Interrupted:
+        raise
+    except KeyboardInterrupt:
+        raise Interrupted(f"interrupted while {what}") from None
+
+
+def _is_terminal(stream) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):
+        return False
 
 
 class ProgressBar:
@@ -12,8 +60,11 @@ class ProgressBar:
     def __init__(self, label: str, *, delay_s: float = 0.7, width: int = 30, stream=None):
         self.label, self.delay_s, self.width = label, delay_s, width
         self.stream = stream or sys.stderr
+        self.terminal = _is_terminal(self.stream)
         self.t0 = time.perf_counter()
         self.shown = False
+        self._next_step = 0
+        self._plain_started = False
 
     def __call__(self, fraction: float) -> None:
         elapsed = time.perf_counter() - self.t0
@@ -22,9 +73,27 @@ class ProgressBar:
         if fraction >= 1.0 and not self.shown:
             return
         self.shown = True
-        n = int(round(self.width * min(max(fraction, 0.0), 1.0)))
+        fraction = min(max(fraction, 0.0), 1.0)
         eta = elapsed / fraction - elapsed if fraction > 0 else float("nan")
+        if not self.terminal:
+            self._plain(fraction, elapsed, eta)
+            return
+        n = int(round(self.width * fraction))
         self.stream.write(f"\r{self.label} [{'#' * n}{'.' * (self.width - n)}] {100 * fraction:5.1f} %  {elapsed:5.1f} s  (left {eta:4.1f} s)")
         if fraction >= 1.0:
             self.stream.write("\n")
+            _open_lines.discard(self.stream)
+        else:
+            _open_lines.add(self.stream)
+        self.stream.flush()
+
+    def _plain(self, fraction: float, elapsed: float, eta: float) -> None:
+        """A plain line when first shown and per step passed (no carriage returns: log files and pipes)."""
+        passed = [s for s in PLAIN_STEPS[self._next_step:] if fraction >= s - 1e-12]
+        if not passed and self._plain_started:
+            return
+        self._plain_started = True
+        self._next_step += len(passed)
+        left = "" if fraction >= 1.0 else f" (left {eta:.1f} s)"
+        self.stream.write(f"{self.label}: {100 * fraction:.0f} % after {elapsed:.1f} s{left}\n")
         self.stream.flush()

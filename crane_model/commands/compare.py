@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 
 def command(args: argparse.Namespace) -> int:
     from ..results.compare import compare_runs
+    from ..results.files import check_output_dir
 
-    out = Path(args.out) if args.out else Path("comparison")
+    out = check_output_dir(args.out if args.out else "comparison")
     res = compare_runs(args.run_dirs, args.labels, axles=args.axles, what=args.what, out_dir=out, svg=args.svg,
                        strict=args.strict)
     print(f"compared {len(res['runs'])} runs with the same axle layout ({res['runs'][0].n_axles} axles)")

@@ -50,10 +50,11 @@ def run_modes(run, out_dir: Path | None = None) -> list[float]:
 
 def command(args: argparse.Namespace) -> int:
     from ..plots import write_figures
+    from ..results.files import check_output_dir
     from ..results.rundir import load_run
 
     run = load_run(args.run_dir)
-    out = Path(args.out) if args.out else run.path / "figures"
+    out = check_output_dir(args.out if args.out else run.path / "figures")
     run.select(args.axles)
     freqs = parse_floats(args.mode_freqs, "--mode-freqs")
     if args.modes:

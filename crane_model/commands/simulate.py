@@ -10,7 +10,7 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..progress import ProgressBar
-from ..results.run_files import write_run_dir
+from ..results.run_files import check_run_dir, write_run_dir
 from ..roads.base import tire_elevations
 from ..run import RunResult, run
 
@@ -92,6 +92,8 @@ def write_outputs(vehicle, config, res: RunResult, out_dir: str, summary: dict) 
 
 
 def command(args: argparse.Namespace) -> int:
+    if args.out:
+        check_run_dir(args.out)  # before the run, not after it
     config, vehicle = load_vehicle(args.target, args.joints)
     res = simulate_vehicle(
         vehicle, config, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed,

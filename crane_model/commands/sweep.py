@@ -55,13 +55,13 @@ def command(args: argparse.Namespace) -> int:
     check_parameter(system, args.param)
     values = parse_values(args.values, args.range)
     base = {**base, **parse_set(args.set)}
+    out = _out_dir(args, f"{name}_{args.param}")
     bar = None if args.json else ProgressBar(f"sweep {args.param} ({len(values)} points)", delay_s=0.0)
     res = sweep(
         system, args.param, values, base=base, road=args.road or d["road"], speed=args.speed or d["speed"],
         duration=args.duration or d["duration"], seed=d["seed"] if args.seed is None else args.seed,
         start_time=d["start_time"], dt=args.dt, groups=groups, suspension_groups=sgroups, name=name, progress=bar,
     )
-    out = Path(args.out) if args.out else Path("sweeps") / re.sub(r"[^A-Za-z0-9_.-]+", "_", f"{name}_{args.param}")
     head = f"{name}: {args.param} over {len(values)} values, road {res.road}, {res.speed_m_s:g} m/s, {res.duration_s:g} s, {res.wall_s:.1f} s wall"
     return _report(res, out, args, head)
 
@@ -74,12 +74,19 @@ def _config_sweep(args: argparse.Namespace) -> int:
         raise InputError("--config-param", args.config_param, "a preset or configuration file target, without --param")
     config, _ = load_vehicle(args.target, args.joints)
     values = parse_values(args.values, args.range)
+    out = _out_dir(args, f"{config.name}_{args.config_param}")
     bar = None if args.json else ProgressBar(f"sweep {args.config_param} ({len(values)} points)", delay_s=0.0)
     res = sweep_config(config, args.config_param, values, road=args.road, speed=args.speed, duration=args.duration,
                        seed=args.seed, dt=args.dt, progress=bar)
-    out = Path(args.out) if args.out else Path("sweeps") / re.sub(r"[^A-Za-z0-9_.-]+", "_", f"{config.name}_{args.config_param}")
     head = f"{config.name}: {args.config_param} over {len(values)} values (vehicle rebuilt per point), road {res.road}, {res.wall_s:.1f} s wall"
     return _report(res, out, args, head)
+
+
+def _out_dir(args: argparse.Namespace, default_name: str) -> Path:
+    """--out (default sweeps/<name>), checked before the sweep runs."""
+    from ..results.files import check_output_dir
+
+    return check_output_dir(args.out if args.out else Path("sweeps") / re.sub(r"[^A-Za-z0-9_.-]+", "_", default_name))
 
 
 def _report(res, out: Path, args: argparse.Namespace, head: str) -> int:
