@@ -17,7 +17,13 @@ not jumps of the right-hand side and CVODES runs on without restarts.
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import io
+import re
+import signal
+import sys
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -30,6 +36,7 @@ from codegen.model import CompiledModel
 from .assembly import System
 from .core.errors import InputError, SolverError
 from .equilibrium import Equilibrium, solve_equilibrium
+from .progress import Interrupted, activity
 from .roads.base import (
     Road,
     interval_mean_velocities,
@@ -314,33 +321,99 @@ def integrate(
     t0 = time.perf_counter()
     k = 0
     z = x0.copy()
-    while k < n:
-        m = min(CHUNK, n - k)
-        F = _chunk_integrator(model, table, dt, m, rtol, atol, max_step, B0, L0)
-        args = {"x0": z, "p": np.append(p, t[k])}
-        if joints is not None:  # consistent joint forces at the chunk start
-            u_k = table.slope_after(np.array([t[k]]))[:, 0]
-            args["z0"] = np.asarray(lam_of(xs[:, k], u_k, p)).ravel() - L0 @ u_k
-        try:
-            r = F(**args)
-        except RuntimeError as e:
-            raise SolverError(f"{solver.split()[0].upper()} failed on {system.name} after t = {t[k]:.3f} s: {str(e).splitlines()[-1][:300]}") from None
-        zs = np.asarray(r["xf"])
-        xs[:, k + 1 : k + m + 1] = zs + B0 @ Y[:, k + 1 : k + m + 1]
-        z = zs[:, -1]
-        for key, v in F.stats().items():
-            if key in stats and key not in ("intervals", "solver"):
-                stats[key] += int(v)
-        k += m
-        if progress:
-            progress(k / n)
+    try:
+        while k < n:
+            m = min(CHUNK, n - k)
+            F = _chunk_integrator(model, table, dt, m, rtol, atol, max_step, B0, L0)
+            args = {"x0": z, "p": np.append(p, t[k])}
+            if joints is not None:  # consistent joint forces at the chunk start
+                u_k = table.slope_after(np.array([t[k]]))[:, 0]
+                args["z0"] = np.asarray(lam_of(xs[:, k], u_k, p)).ravel() - L0 @ u_k
+            try:
+                r = _solve_chunk(F, args, float(t[k]), float(t[k + m]))
+            except RuntimeError as e:
+                raise SolverError(f"{solver.split()[0].upper()} failed on {system.name} after t = {t[k]:.3f} s: {str(e).splitlines()[-1][:300]}") from None
+            zs = np.asarray(r["xf"])
+            xs[:, k + 1 : k + m + 1] = zs + B0 @ Y[:, k + 1 : k + m + 1]
+            z = zs[:, -1]
+            for key, v in F.stats().items():
+                if key in stats and key not in ("intervals", "solver"):
+                    stats[key] += int(v)
+            k += m
+            if progress:
+                progress(k / n)
+    except Interrupted:
+        raise
+    except KeyboardInterrupt:  # Ctrl-C between solver calls (building an integrator, the progress bar)
+        raise Interrupted(f"interrupted at t = {t[k]:.3f} s") from None
     wall = time.perf_counter() - t0
     u_out = table.slope_after(t)
     ys = np.empty((len(system.outputs), n + 1))
-    for k in range(0, n + 1, CHUNK):  # in chunks: bounded memory for long runs
-        m = min(CHUNK, n + 1 - k)
-        ys[:, k : k + m] = np.asarray(_output_map(model, m)(xs[:, k : k + m], u_out[:, k : k + m], p))
+    with activity(f"computing the outputs of {system.name} (integration done, t = {t[-1]:g} s)"):
+        for k in range(0, n + 1, CHUNK):  # in chunks: bounded memory for long runs
+            m = min(CHUNK, n + 1 - k)
+            ys[:, k : k + m] = np.asarray(_output_map(model, m)(xs[:, k : k + m], u_out[:, k : k + m], p))
     return xs, ys, stats, wall
+
+
+#: SUNDIALS' own message of a failed step, e.g. "At t = 0.880531, the right-hand side routine failed ..."
+_SUNDIALS_TIME = re.compile(r"At t = ([-+0-9.eE]+)")
+
+
+def _solve_chunk(F: ca.Function, args: dict, t_start: float, t_end: float) -> dict:
+    """One CasADi integrator call; Ctrl-C in it becomes ``Interrupted("interrupted at t = ... s")``.
+
+    CasADi checks for Ctrl-C while SUNDIALS evaluates the model: Python's
+    handler raises KeyboardInterrupt inside the right-hand side (residual,
+    Jacobian), CasADi turns it into a failed evaluation, SUNDIALS gives up
+    (CV_RHSFUNC_FAIL, IDA_RES_FAIL), and the call raises a RuntimeError. Two
+    lines land on sys.stderr on the way: "rhs failed: KeyboardInterrupt" and
+    SUNDIALS' "At t = <chunk time>, the right-hand side routine failed ...".
+    So a SIGINT handler (chained to the one in place) notes that Ctrl-C came,
+    sys.stderr is held for the call (and passed on unless interrupted), and the
+    time reached is the chunk start plus SUNDIALS' time (the chunk start
+    alone when SUNDIALS did not say). When SUNDIALS took the failed evaluation
+    as recoverable (a Jacobian: it retries) and finished the chunk, the
+    interruption is raised at the chunk's end ``t_end``.
+    """
+    hit = threading.Event()
+    previous = None
+    if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGINT) not in (signal.SIG_IGN, None):
+        previous = signal.getsignal(signal.SIGINT)
+
+        def on_sigint(signum, frame):
+            try:
+                if callable(previous):
+                    previous(signum, frame)  # Python's default raises KeyboardInterrupt
+                else:
+                    raise KeyboardInterrupt  # SIG_DFL
+            except KeyboardInterrupt:
+                hit.set()
+                raise
+
+        signal.signal(signal.SIGINT, on_sigint)
+    held = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(held):
+            r = F(**args)
+        if hit.is_set():
+            raise Interrupted(f"interrupted at t = {t_end:.3f} s")
+        return r
+    except Interrupted:
+        held.truncate(0)
+        raise
+    except (RuntimeError, KeyboardInterrupt):
+        text = held.getvalue()
+        if hit.is_set() or "KeyboardInterrupt" in text:
+            held.truncate(0)
+            m = _SUNDIALS_TIME.search(text)
+            reached = t_start + (float(m.group(1)) if m else 0.0)
+            raise Interrupted(f"interrupted at t = {reached:.3f} s") from None
+        raise
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
+        sys.stderr.write(held.getvalue())
 
 
 def simulate(

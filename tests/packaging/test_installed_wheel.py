@@ -43,7 +43,7 @@ class Installed:
 
     def run(self, *args: str, cwd: Path | None = None, timeout: float = 600) -> subprocess.CompletedProcess:
         """Run the venv's console script; fail with its output when it exits non-zero."""
-        proc = subprocess.run([str(self.script), *args], cwd=cwd or self.work, capture_output=True, text=True, timeout=timeout)
+        proc = subprocess.run([str(self.script), *args], cwd=cwd or self.work, check=False, capture_output=True, text=True, timeout=timeout)
         assert proc.returncode == 0, f"crane-sim {' '.join(args)} exited {proc.returncode}:\n{proc.stdout[-2000:]}\n{proc.stderr[-4000:]}"
         assert "Traceback" not in proc.stderr, proc.stderr
         return proc
@@ -64,13 +64,13 @@ def installed(tmp_path_factory) -> Installed:
     # the running interpreter's setuptools; without `wheel` (setuptools < 70.1) pip's isolated build instead
     isolation = ["--no-build-isolation"] if _bdist_wheel_available() else []
     proc = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", *isolation, "-w", str(dist), str(src)],
-                          capture_output=True, text=True, timeout=600)
+                          check=False, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     (wheel,) = dist.glob("crane_sim-*.whl")
     venv = base / "venv"
     subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True, timeout=300)
     proc = subprocess.run([str(venv / "bin" / "python"), "-m", "pip", "install", "--no-deps", "--force-reinstall", "-q", str(wheel)],
-                          capture_output=True, text=True, timeout=600)
+                          check=False, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
     work = tmp_path_factory.mktemp("empty_cwd")
     assert not any(work.iterdir()) and REPO not in work.parents
