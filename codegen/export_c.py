@@ -46,6 +46,7 @@ from crane_model import __version__
 from crane_model.assembly import System
 from crane_model.core.constants import LIFT_OFF
 from crane_model.core.errors import CraneSimError, InputError
+from crane_model.results.files import default_mode
 
 from .generate import c_identifier
 
@@ -459,7 +460,7 @@ def export_c(
         if build:
             run_make(tmp)
             exe = final / f"{em.model}_sim"
-        os.chmod(tmp, 0o755)
+        os.chmod(tmp, default_mode(directory=True))  # mkdtemp makes it 0700; the umask decides
         replace_dir(tmp, final)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)

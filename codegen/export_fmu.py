@@ -45,6 +45,7 @@ import numpy as np
 from crane_model import __version__
 from crane_model.assembly import System
 from crane_model.core.errors import InputError
+from crane_model.results.files import default_mode
 
 from .build import find_compiler
 from .export_c import (
@@ -274,7 +275,7 @@ def export_fmu(
                     info.external_attr = (0o100000 | mode) << 16
                     info.create_system = 3
                     z.writestr(info, data)
-            os.chmod(tmp_zip, 0o644)
+            os.chmod(tmp_zip, default_mode())  # mkstemp makes it 0600; the umask decides
             os.replace(tmp_zip, final)
         except BaseException:
             if os.path.exists(tmp_zip):
