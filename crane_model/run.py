@@ -20,7 +20,7 @@ from codegen.model import CompiledModel, compile_system
 from .assembly import System
 from .core.errors import InputError
 from .results.power import ForcePSD, force_psd, power_shares
-from .results.statistics import AxleStatistics, axle_statistics, format_table
+from .results.statistics import AxleStatistics, axle_statistics, format_table, window_note, window_starts
 from .roads.base import Road
 from .roads.spec import make_road
 from .simulate import SimulationResult, simulate
@@ -48,15 +48,23 @@ class RunResult:
     power_share: dict
     wall_s: float
     start_time_s: float = 1.0
+    settle_s: float = 0.0
+
+    @property
+    def window_start_s(self) -> tuple[float, ...]:
+        """Each tire's statistics window start (s): when it meets the road, plus the settling time."""
+        return tuple(s.window_start_s for s in self.statistics)
 
     def table(self) -> str:
-        return format_table(list(self.statistics), list(self.groups))
+        """Per-axle table, with a line stating the statistics window."""
+        return format_table(list(self.statistics), list(self.groups), window_note(self.start_time_s, self.speed_m_s, self.settle_s))
 
     def summary(self) -> dict:
         """JSON-ready summary (issue-4 layout)."""
         return {
             "axles": [
-                {"index": i + 1, "name": s.name, "group": g, "suspension": sg, "static_N": s.static_N, "mean_N": s.mean_N, "std_N": s.std_N, "dlc": s.dlc}
+                {"index": i + 1, "name": s.name, "group": g, "suspension": sg, "static_N": s.static_N, "mean_N": s.mean_N,
+                 "std_N": s.std_N, "dlc": s.dlc, "window_start_s": s.window_start_s, "liftoff_fraction": s.liftoff_fraction}
                 for i, (s, g, sg) in enumerate(zip(self.statistics, self.groups, self.suspension_groups))
             ],
             "total_weight_N": float(sum(s.static_N for s in self.statistics)),
@@ -65,6 +73,11 @@ class RunResult:
             "speed_m_s": self.speed_m_s,
             "duration_s": float(self.simulation.t[-1]),
             "start_time_s": self.start_time_s,
+            "statistics_window": {
+                "rule": "each tire from window_start_s = start_time_s + (its distance behind the front axle) / speed_m_s + settle_s "
+                        "to the end of the run",
+                "settle_s": self.settle_s,
+            },
             "states": self.system.nx,
             "backend": self.simulation.backend,
             "wall_s": self.wall_s,
@@ -80,6 +93,7 @@ def run(
     duration: float,
     seed: int | None = 1,
     start_time: float = 1.0,
+    settle: float = 0.0,
     dt: float = 1e-3,
     groups: list[str] | None = None,
     suspension_groups: list[str] | None = None,
@@ -88,9 +102,19 @@ def run(
     atol: float = 1e-10,
     progress: Callable[[float], None] | None = None,
 ) -> RunResult:
-    """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads."""
+    """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads.
+
+    Each tire's statistics, PSD and power share cover the samples from when it meets
+    the road, ``start_time + system.tire_x[i] / speed``, plus ``settle`` s (>= 0).
+    """
     if not (np.isfinite(duration) and duration > start_time):
         raise InputError("duration", duration, f"a finite duration > start time {start_time} s")
+    if not (np.isfinite(speed) and speed > 0):
+        raise InputError("speed", speed, "a finite speed > 0 m/s")
+    starts = window_starts(system.tire_x, speed, start_time, settle)
+    if not duration > float(starts.max()) + dt:
+        raise InputError("duration", duration, f"> {starts.max():g} s, when the last tire has met the road"
+                         + (f" and settled {settle:g} s" if settle else ""))
     t0 = time.perf_counter()
     rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
     model = compiled(system, backend)
@@ -98,7 +122,7 @@ def run(
     names = system.tire_names
     groups = groups or ["vehicle"] * len(names)
     sgroups = suspension_groups or names
-    stats = axle_statistics(names, sim.t, sim.tire_forces, sim.equilibrium.tire_forces, skip_s=start_time)
-    psd = force_psd(sim.t, sim.tire_forces, skip_s=start_time)
+    stats = axle_statistics(names, sim.t, sim.tire_forces, sim.equilibrium.tire_forces, start_s=starts)
+    psd = force_psd(sim.t, sim.tire_forces, start_s=starts)
     shares = power_shares(psd, list(groups), list(sgroups))
-    return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, time.perf_counter() - t0, start_time)
+    return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, time.perf_counter() - t0, start_time, settle)

@@ -45,7 +45,8 @@ def load_vehicle(target: str, joints: str | None = None):
     return config, build_vehicle(config)
 
 
-def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=1e-3, progress=True) -> RunResult:
+def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=1e-3, settle=0.0,
+                     progress=True) -> RunResult:
     """Run a vehicle with the config's road/speed/duration unless given."""
     road = config.road if road is None else road
     speed = config.speed_m_s if speed is None else speed
@@ -56,7 +57,7 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
     p = vehicle.system.parameter_vector({**vehicle.parameters, **(overrides or {})})
     bar = ProgressBar(f"{vehicle.name} {duration:g} s") if progress else None
     return run(
-        vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, dt=dt,
+        vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, settle=settle, dt=dt,
         groups=[a.group for a in vehicle.axles], suspension_groups=[a.suspension for a in vehicle.axles], progress=bar,
     )
 
@@ -95,7 +96,7 @@ def command(args: argparse.Namespace) -> int:
     config, vehicle = load_vehicle(args.target, args.joints)
     res = simulate_vehicle(
         vehicle, config, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed,
-        overrides=parse_set(args.set), dt=args.dt, progress=not args.json,
+        overrides=parse_set(args.set), dt=args.dt, settle=args.settle, progress=not args.json,
     )
     summary = vehicle_summary(vehicle, res)
     out_dir = args.out or str(Path("runs") / vehicle.name)

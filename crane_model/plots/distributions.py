@@ -1,7 +1,8 @@
 """Load distributions of one run (report Appendix D): histogram, Gaussian, histogram + Gaussian, normalised Gaussian.
 
-All of them use the samples after the equilibrium start (the first
-``start_time_s``, 1 s by default, is dropped: it skews the distribution).
+Each axle's distribution uses the samples of its statistics window, from when
+its tire meets the road (``RunData.axle_keep``): the samples at rest before it
+would put a spike at the static load into the histogram.
 
 * Histogram: occurrences per interval of width Delta = (F_max - F_min) / n_int (D.1).
 * Rescaled histogram: occurrences divided by A_total = Delta * sum(occurrences)
@@ -44,8 +45,8 @@ class Histogram:
 
 
 def histogram_data(run: RunData, i: int, bins: int = 50) -> Histogram:
-    """Appendix D histogram of axle row ``i`` (after the equilibrium start), with the D.2 rescaling."""
-    f = run.forces[i, run.keep] / KN
+    """Appendix D histogram of axle row ``i`` (over its statistics window), with the D.2 rescaling."""
+    f = run.forces[i, run.axle_keep(i)] / KN
     lo, hi = float(f.min()), float(f.max())
     if hi <= lo:
         lo, hi = lo - 0.5, hi + 0.5
@@ -74,7 +75,7 @@ def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None)
         ax.set_xlabel("tire force (kN)")
         ax.set_ylabel("occurrences (samples)")
         ax.legend(loc="upper right", fontsize=8)
-    return finish(fig, title or f"{run.name}: histogram of tire force (after {run.start_time_s:g} s)")
+    return finish(fig, title or f"{run.name}: histogram of tire force (each tire from its arrival on the road)")
 
 
 def gaussian_plot(run, axles=None, *, title: str | None = None):
@@ -109,7 +110,7 @@ def histogram_gaussian_plot(run, axles=None, *, bins: int = 100, title: str | No
         ax.set_xlabel("tire force (kN)")
         ax.set_ylabel("probability density (1/kN)")
         ax.legend(loc="upper right", fontsize=8)
-    return finish(fig, title or f"{run.name}: Gaussian vs rescaled histogram (after {run.start_time_s:g} s)")
+    return finish(fig, title or f"{run.name}: Gaussian vs rescaled histogram (each tire from its arrival on the road)")
 
 
 def normalised_gaussian_data(run: RunData, i: int, n: int = 400, width: float = 4.0) -> tuple[np.ndarray, np.ndarray]:

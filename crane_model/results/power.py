@@ -1,7 +1,8 @@
 """Share of dynamic road power per axle, per group and per frequency band (report Tables 7.1-7.5).
 
 The power of an axle is the area under the power spectral density of its
-dynamic tire force (force minus its mean, Welch estimate), i.e. its variance.
+dynamic tire force (force minus its mean, Welch estimate), i.e. its variance,
+over the axle's statistics window (from when its tire meets the road).
 Shares are fractions (0-1) of the total over all axles; ``below_5hz`` is, per
 axle, the fraction of that axle's power in 0-5 Hz (sprung-mass bounce) as
 opposed to above 5 Hz (wheel hop).
@@ -9,10 +10,13 @@ opposed to above 5 Hz (wheel hop).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.signal import welch
+
+from .statistics import per_row_starts, window_mask
 
 
 @dataclass(frozen=True)
@@ -23,14 +27,19 @@ class ForcePSD:
     psd: np.ndarray
 
 
-def force_psd(t: np.ndarray, forces: np.ndarray, *, skip_s: float = 1.0, segment_s: float = 8.0) -> ForcePSD:
-    """PSD of (force - mean) per row of ``forces`` sampled at times ``t`` (s), after ``skip_s``."""
-    keep = t >= skip_s
-    f = forces[:, keep]
+def force_psd(t: np.ndarray, forces: np.ndarray, *, start_s: float | Sequence[float], segment_s: float = 8.0) -> ForcePSD:
+    """PSD of (force - mean) per row of ``forces`` sampled at times ``t`` (s), each row over its own window.
+
+    ``start_s``: each row's window start (s; :func:`~crane_model.results.statistics.window_starts`),
+    or one for every row. All rows use one segment length (``segment_s``, shortened to the
+    shortest window), so they share one frequency grid.
+    """
+    starts = per_row_starts(start_s, forces.shape[0])
+    rows = [row[window_mask(t, t0)] for row, t0 in zip(forces, starts)]
     fs = 1.0 / float(t[1] - t[0])
-    nper = int(min(f.shape[1], max(16, round(segment_s * fs))))
-    freq, psd = welch(f - f.mean(axis=1, keepdims=True), fs=fs, nperseg=nper, axis=1, detrend=False)
-    return ForcePSD(freq, psd)
+    nper = int(min(min(r.size for r in rows), max(16, round(segment_s * fs))))
+    spectra = [welch(r - r.mean(), fs=fs, nperseg=nper, detrend=False) for r in rows]
+    return ForcePSD(spectra[0][0], np.array([p for _, p in spectra]))
 
 
 def power_shares(

@@ -6,9 +6,13 @@ works on a :class:`RunData`, so they do the same thing for a run just
 computed (``from_result``) and for one written earlier by
 ``crane-sim simulate`` (``load_run``; layout in :mod:`.run_files`).
 
-Statistics and power shares are recomputed from the force histories after
-the equilibrium start (``start_time_s``, default 1 s): they equal the ones in
-``summary.json`` to the precision of the CSV file.
+Statistics and power shares are recomputed from the force histories, each
+axle over its own window: from ``window_start_s`` of its entry in
+``summary.json`` ``axles[]`` (when its tire meets the road, see
+:func:`crane_model.results.statistics.window_starts`); a run directory
+without it (written before the windows) uses ``start_time_s`` for every axle,
+as its summary did. They equal the ones in ``summary.json`` to the precision
+of the CSV file.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ import numpy as np
 from ..core.errors import InputError
 from .power import ForcePSD, force_psd, power_shares
 from .run_files import RUN_MARKER, write_run_dir
-from .statistics import AxleStatistics, axle_statistics
+from .statistics import AxleStatistics, axle_statistics, window_mask
 
 
 @dataclass(frozen=True)
@@ -60,8 +64,9 @@ class RunData:
         connection_forces: N, shape (n_connections, n_t).
         summary: the summary dict (``summary.json`` layout).
         config_text: the configuration TOML, if known.
-        start_time_s: equilibrium time at the start, dropped from statistics.
+        start_time_s: time the front axle starts onto the road (s); the vehicle rests before it.
         path: the run directory, if read from one.
+        window_start_s: each axle's statistics window start (s), or None: ``start_time_s`` for all.
     """
 
     name: str
@@ -75,6 +80,7 @@ class RunData:
     config_text: str | None = None
     start_time_s: float = 1.0
     path: Path | None = None
+    window_start_s: tuple[float, ...] | None = None
 
     # ---- derived quantities ------------------------------------------------
     @property
@@ -96,17 +102,26 @@ class RunData:
 
     @property
     def keep(self) -> np.ndarray:
-        """Mask of samples after the equilibrium start."""
+        """Mask of samples after the equilibrium start (the front axle on the road; for connection forces)."""
         return self.t >= self.start_time_s
+
+    @property
+    def window_starts(self) -> tuple[float, ...]:
+        """Each axle's statistics window start (s)."""
+        return self.window_start_s if self.window_start_s is not None else (self.start_time_s,) * self.n_axles
+
+    def axle_keep(self, i: int) -> np.ndarray:
+        """Mask of the samples in axle row ``i``'s statistics window."""
+        return window_mask(self.t, self.window_starts[i])
 
     @cached_property
     def statistics(self) -> tuple[AxleStatistics, ...]:
         static = np.array([a.static_N for a in self.axles])
-        return tuple(axle_statistics([a.name for a in self.axles], self.t, self.forces, static, skip_s=self.start_time_s))
+        return tuple(axle_statistics([a.name for a in self.axles], self.t, self.forces, static, start_s=self.window_starts))
 
     @cached_property
     def psd(self) -> ForcePSD:
-        return force_psd(self.t, self.forces, skip_s=self.start_time_s)
+        return force_psd(self.t, self.forces, start_s=self.window_starts)
 
     @cached_property
     def power_share(self) -> dict:
@@ -238,10 +253,14 @@ def load_run(run_dir: str | os.PathLike, *, name: str | None = None) -> RunData:
             cnames = tuple(h.removesuffix("_N") for h in ch[1:])
             cforces = cd[:, 1:].T.copy()
     config_text = (d / "config.toml").read_text() if (d / "config.toml").is_file() else None
+    windows = [a.get("window_start_s") for a in meta]
+    if any(w is not None for w in windows) and not all(isinstance(w, (int, float)) and np.isfinite(w) for w in windows):
+        raise InputError("run directory", str(d), f"{allowed}; summary.json axles[].window_start_s must be a time in s for every axle")
     return RunData(
         name=name or str(summary.get("name") or d.resolve().name), t=t, axles=axles, forces=forces, road=road,
         connection_names=cnames, connection_forces=cforces, summary=summary, config_text=config_text,
         start_time_s=_start_time(config_text, summary), path=d,
+        window_start_s=tuple(float(w) for w in windows) if windows and windows[0] is not None else None,
     )
 
 
@@ -260,7 +279,7 @@ def from_result(res, *, name: str | None = None, vehicle=None, connections: list
 
     sim = res.simulation
     summary = dict(summary or res.summary())
-    start = float(getattr(res.road, "start_time", 1.0))
+    start = float(res.start_time_s)
     summary.setdefault("start_time_s", start)
     xs = [a.x_m for a in vehicle.axles] if vehicle is not None else list(res.system.tire_x)
     axles = tuple(
@@ -277,7 +296,7 @@ def from_result(res, *, name: str | None = None, vehicle=None, connections: list
     return RunData(
         name=label, t=np.asarray(sim.t), axles=axles, forces=np.asarray(sim.tire_forces), road=road,
         connection_names=tuple(connections), connection_forces=cf, summary=summary, config_text=config_text,
-        start_time_s=start,
+        start_time_s=start, window_start_s=tuple(res.window_start_s),
     )
 
 
@@ -286,10 +305,13 @@ def save_run(run: RunData, out_dir: str | os.PathLike) -> Path:
     summary = dict(run.summary)
     summary.setdefault("name", run.name)
     summary.setdefault("start_time_s", run.start_time_s)
+    if "axles" in summary and run.window_start_s is not None:
+        summary["axles"] = [{"window_start_s": w, **a} for a, w in zip(summary["axles"], run.window_start_s)]
     if "axles" not in summary:
         summary["axles"] = [
             {"index": a.index, "name": a.name, "group": a.group, "suspension": a.suspension, "static_N": a.static_N,
-             "mean_N": s.mean_N, "std_N": s.std_N, "dlc": s.dlc, "x_m": a.x_m}
+             "mean_N": s.mean_N, "std_N": s.std_N, "dlc": s.dlc, "x_m": a.x_m, "window_start_s": s.window_start_s,
+             "liftoff_fraction": s.liftoff_fraction}
             for a, s in zip(run.axles, run.statistics)
         ]
     road = run.road if run.road is not None else np.zeros_like(run.forces)

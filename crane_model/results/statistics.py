@@ -1,21 +1,33 @@
-"""Axle-load statistics: static load, mean, standard deviation, dynamic load coefficient.
+"""Axle-load statistics: static load, mean, standard deviation, dynamic load coefficient, lift-off share.
 
-DLC = std / mean of the tire force (report Table 5.1, Appendix D), computed
-after dropping the initial seconds in which the vehicle stands in equilibrium.
+DLC = std / mean of the tire force (report Table 5.1, Appendix D). Each tire's
+statistics window starts when that tire meets the road (:func:`window_starts`):
+the vehicle rests in equilibrium until ``start_time``, the front axle then
+starts onto the road, and a tire ``d`` m behind it follows ``d / V`` s later.
+Samples before the window are the tire at rest at its static load; counting
+them would lower a rear axle's std and DLC and put a spike at the static load
+into its histogram.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..core.errors import InputError
 
+#: Samples within this time (s, relative to max(1, t)) before a window start count as inside it (grid round-off).
+_ROUND_OFF = 1e-9
+
 
 @dataclass(frozen=True)
 class AxleStatistics:
-    """Statistics of one tire-force history (N)."""
+    """Statistics of one tire-force history (N) over its window (from ``window_start_s``, s).
+
+    ``liftoff_fraction`` is the share of the window's samples at zero force (the tire off the road).
+    """
 
     name: str
     static_N: float
@@ -23,6 +35,8 @@ class AxleStatistics:
     std_N: float
     min_N: float
     max_N: float
+    window_start_s: float = 0.0
+    liftoff_fraction: float = 0.0
 
     @property
     def dlc(self) -> float:
@@ -31,31 +45,77 @@ class AxleStatistics:
     def to_json(self) -> dict:
         return {
             "name": self.name, "static_N": self.static_N, "mean_N": self.mean_N, "std_N": self.std_N,
-            "dlc": self.dlc, "min_N": self.min_N, "max_N": self.max_N,
+            "dlc": self.dlc, "min_N": self.min_N, "max_N": self.max_N, "window_start_s": self.window_start_s,
+            "liftoff_fraction": self.liftoff_fraction,
         }
 
 
+def window_starts(tire_x_m: Sequence[float], speed_m_s: float, start_time_s: float, settle_s: float = 0.0) -> np.ndarray:
+    """Start (s) of each tire's statistics window: t_i = start_time + d_i / V + settle.
+
+    Args:
+        tire_x_m: each tire's distance behind the front axle, m (``System.tire_x``).
+        speed_m_s: forward speed, m/s.
+        start_time_s: time the front axle starts onto the road, s.
+        settle_s: extra time after each tire's arrival left out as well, s (>= 0).
+    """
+    if not (np.isfinite(settle_s) and settle_s >= 0):
+        raise InputError("--settle", settle_s, "a settling time >= 0 s")
+    return start_time_s + np.asarray(tire_x_m, dtype=float) / speed_m_s + settle_s
+
+
+def window_mask(t: np.ndarray, start_s: float) -> np.ndarray:
+    """Samples of ``t`` (s) inside a window starting at ``start_s`` (s); a grid time equal to it up to round-off is in."""
+    return np.asarray(t) >= start_s - _ROUND_OFF * max(1.0, abs(start_s))
+
+
+def per_row_starts(start_s: float | Sequence[float], n_rows: int) -> np.ndarray:
+    """``start_s`` as one window start per row: a scalar is used for every row."""
+    starts = np.broadcast_to(np.asarray(start_s, dtype=float), (n_rows,)) if np.ndim(start_s) == 0 else np.asarray(start_s, dtype=float)
+    if starts.shape != (n_rows,):
+        raise InputError("window starts", f"{starts.size} values", f"one window start per tire ({n_rows})")
+    return starts
+
+
 def axle_statistics(
-    names: list[str], t: np.ndarray, forces: np.ndarray, static: np.ndarray, *, skip_s: float = 1.0
+    names: list[str], t: np.ndarray, forces: np.ndarray, static: np.ndarray, *, start_s: float | Sequence[float]
 ) -> list[AxleStatistics]:
-    """Statistics of each row of ``forces`` over samples with t >= skip_s."""
-    keep = t >= skip_s
-    if keep.sum() < 2:
-        raise InputError("duration", float(t[-1]), f"longer than the {skip_s} s dropped at the start")
-    f = forces[:, keep]
-    return [
-        AxleStatistics(n, float(s), float(row.mean()), float(row.std()), float(row.min()), float(row.max()))
-        for n, s, row in zip(names, static, f)
-    ]
+    """Statistics of each row of ``forces`` over its own window, samples with t >= its start (s).
+
+    ``start_s``: one window start per row (:func:`window_starts`) or one for every row.
+    """
+    starts = per_row_starts(start_s, len(names))
+    out = []
+    for n, s, row, t0 in zip(names, static, forces, starts):
+        f = row[window_mask(t, t0)]
+        if f.size < 2:
+            raise InputError("duration", float(t[-1]), f"longer than {t0:g} s, when tire {n} has met the road")
+        out.append(AxleStatistics(n, float(s), float(f.mean()), float(f.std()), float(f.min()), float(f.max()),
+                                  float(t0), float(np.count_nonzero(f <= 0.0) / f.size)))
+    return out
 
 
-def format_table(stats: list[AxleStatistics], groups: list[str] | None = None) -> str:
-    """Per-axle table in kN (static, mean, std, DLC)."""
+def window_note(start_time_s: float, speed_m_s: float, settle_s: float = 0.0) -> str:
+    """One line stating the statistics window of :func:`window_starts` with the run's numbers."""
+    settle = f" + {settle_s:g} s settling" if settle_s else ""
+    return (f"statistics of each tire from 'from s' = {start_time_s:g} s + its distance behind the front axle / {speed_m_s:g} m/s"
+            f"{settle} (when it meets the road); lift-off = share of those samples at zero force")
+
+
+def format_table(stats: list[AxleStatistics], groups: list[str] | None = None, note: str | None = None) -> str:
+    """Per-axle table in kN (static, mean, std, DLC), each axle's window start (s) and lift-off share (%).
+
+    ``note`` (e.g. :func:`window_note`) is printed as a line below it.
+    """
     groups = groups or [""] * len(stats)
     wa = max([4, *(len(s.name) for s in stats)])
     wg = max([5, *(len(g) for g in groups)])
-    head = f"{'axle':<{wa}} {'group':<{wg}} {'static kN':>10} {'mean kN':>10} {'std kN':>9} {'DLC':>7}"
+    head = (f"{'axle':<{wa}} {'group':<{wg}} {'static kN':>10} {'mean kN':>10} {'std kN':>9} {'DLC':>7} "
+            f"{'from s':>7} {'lift-off':>8}")
     rows = [head, "-" * len(head)]
     for s, g in zip(stats, groups):
-        rows.append(f"{s.name:<{wa}} {g:<{wg}} {s.static_N / 1e3:10.2f} {s.mean_N / 1e3:10.2f} {s.std_N / 1e3:9.3f} {s.dlc:7.4f}")
+        rows.append(f"{s.name:<{wa}} {g:<{wg}} {s.static_N / 1e3:10.2f} {s.mean_N / 1e3:10.2f} {s.std_N / 1e3:9.3f} {s.dlc:7.4f} "
+                    f"{s.window_start_s:7.3f} {100 * s.liftoff_fraction:7.2f}%")
+    if note:
+        rows.append(note)
     return "\n".join(rows)

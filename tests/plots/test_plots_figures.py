@@ -23,12 +23,21 @@ from crane_model.plots.power import format_power_tables, power_tables, power_tab
 
 
 def _raw(qt_result):
-    """Independent reference values straight from the simulation (after the 1 s at rest)."""
+    """Independent reference values straight from the simulation, each tire from when it meets the road (1 s + x / V)."""
     sim = qt_result.simulation
-    keep = sim.t >= 1.0
-    f = sim.tire_forces[:, keep]
+    keeps = [sim.t >= 1.0 + x / qt_result.speed_m_s - 1e-9 for x in qt_result.system.tire_x]
+    assert keeps[0].sum() > keeps[1].sum()  # the rear tire meets the road later
+    f = [row[k] for row, k in zip(sim.tire_forces, keeps)]
     static = sim.equilibrium.tire_forces
-    return sim.t, keep, f, np.asarray(static)
+    return sim.t, keeps, f, np.asarray(static)
+
+
+def _std(f):
+    return np.array([row.std() for row in f])
+
+
+def _mean(f):
+    return np.array([row.mean() for row in f])
 
 
 def _labelled(ax, x_unit, y_unit):
@@ -73,7 +82,7 @@ def test_histogram_counts_samples_after_the_equilibrium_second(qt_run, qt_result
     heights = np.array([p.get_height() for p in ax.patches])
     counts, _ = np.histogram(f[0] / 1e3, bins=40)
     np.testing.assert_array_equal(heights, counts)
-    assert heights.sum() == keep.sum()
+    assert heights.sum() == keep[0].sum()
 
 
 def test_histogram_gaussian_is_rescaled_to_unit_area_and_matches_d3(qt_run, qt_result):
@@ -127,7 +136,9 @@ def test_psd_per_axle_equals_welch_and_marks_the_modes(qt_run, qt_result):
     fig = psd_plot(qt_run, mode_freqs_hz=[1.6, 10.7, 99.0])
     assert len(fig.axes) == 2
     fs = 1.0 / (t[1] - t[0])
-    freq, pxx = welch(f - f.mean(axis=1, keepdims=True), fs=fs, nperseg=f.shape[1], axis=1, detrend=False)
+    n_seg = min(row.size for row in f)
+    freq = welch(f[0], fs=fs, nperseg=n_seg, detrend=False)[0]
+    pxx = np.array([welch(row - row.mean(), fs=fs, nperseg=n_seg, detrend=False)[1] for row in f])
     for i, ax in enumerate(fig.axes):
         _labelled(ax, "(Hz)", "kN²/Hz")
         data = ax.get_lines()[0]
@@ -147,7 +158,7 @@ def test_load_plot_static_bars_with_one_and_two_sigma(qt_run, qt_result):
     heights = [p.get_height() for p in ax.patches]
     np.testing.assert_allclose(heights, static / 1e3)
     spans = sorted({round(float(seg[1, 1] - seg[0, 1]), 6) for c in ax.collections for seg in c.get_segments()})
-    expect = sorted({round(float(v), 6) for v in np.concatenate([2 * f.std(axis=1) / 1e3, 4 * f.std(axis=1) / 1e3])})
+    expect = sorted({round(float(v), 6) for v in np.concatenate([2 * _std(f) / 1e3, 4 * _std(f) / 1e3])})
     np.testing.assert_allclose(spans, expect, rtol=1e-6)
     assert [t.get_text() for t in ax.get_xticklabels()] == ["axle 1 (quarter truck)", "axle 2 (quarter truck)"]
     assert {"static load", "± 1 std", "± 2 std"} <= set(_legend_texts(ax))
@@ -159,7 +170,7 @@ def test_dlc_plot_bars_are_std_over_mean(qt_run, qt_result):
     fig = dlc_plot(qt_run, axles="1,2")
     [ax] = fig.axes
     _labelled(ax, "axle", "dynamic load coefficient")
-    np.testing.assert_allclose([p.get_height() for p in ax.patches], f.std(axis=1) / f.mean(axis=1), rtol=1e-9)
+    np.testing.assert_allclose([p.get_height() for p in ax.patches], _std(f) / _mean(f), rtol=1e-9)
 
 
 def test_power_share_figure_and_tables(qt_run, qt_result):

@@ -20,6 +20,11 @@ def _variant(run, name, scale):
     return dataclasses.replace(run, name=name, forces=mean + scale * (run.forces - mean))
 
 
+def _window(run, i):
+    """Samples of axle i from when its tire meets the road: t >= start + x_i / V (to round-off)."""
+    return run.t >= run.start_time_s + run.axles[i].x_m / run.speed_m_s - 1e-9
+
+
 def test_seven_runs_side_by_side(qt_run):
     runs = [_variant(qt_run, f"run{k}", 0.5 + 0.1 * k) for k in range(7)]  # more than the report's six
     labels = [f"case {k}" for k in range(7)]
@@ -36,13 +41,13 @@ def test_seven_runs_side_by_side(qt_run):
             if name == "gaussian":
                 for ln, r in zip(lines, runs):
                     x, y = ln.get_xdata(), ln.get_ydata()
-                    m = r.forces[i, r.keep].mean() / 1e3
+                    m = r.forces[i, _window(r, i)].mean() / 1e3
                     assert abs(x[np.argmax(y)] - m) <= x[1] - x[0]
     dlc_ax = figs["dlc"].axes[0]
     assert [c.get_label() for c in dlc_ax.containers] == labels
     for c, r in zip(dlc_ax.containers, runs):
-        f = r.forces[:, r.keep]
-        np.testing.assert_allclose([p.get_height() for p in c], f.std(axis=1) / f.mean(axis=1), rtol=1e-9)
+        dlc = [r.forces[i, _window(r, i)].std() / r.forces[i, _window(r, i)].mean() for i in range(r.n_axles)]
+        np.testing.assert_allclose([p.get_height() for p in c], dlc, rtol=1e-9)
     load_ax = figs["load"].axes[0]
     bars = [c for c in load_ax.containers if c.get_label() in labels]
     assert len(bars) == 7 and all(len(c) == 2 for c in bars)
