@@ -20,7 +20,13 @@ from codegen.model import CompiledModel, compile_system
 from .assembly import System
 from .core.errors import InputError
 from .results.power import ForcePSD, force_psd, power_shares
-from .results.statistics import AxleStatistics, axle_statistics, format_table, window_note, window_starts
+from .results.statistics import (
+    AxleStatistics,
+    axle_statistics,
+    format_table,
+    window_note,
+    window_starts,
+)
 from .roads.base import Road
 from .roads.spec import make_road
 from .simulate import SimulationResult, simulate

@@ -76,7 +76,7 @@ def test_simulate_console_script_windows_and_reader(tmp_path):
     """Through `crane-sim simulate`: every axle's window in the JSON and the table, the reader agrees with the run."""
     out = tmp_path / "run"
     proc = subprocess.run([sys.executable, "-m", "crane_model.cli", "simulate", "lattice-8470", "--duration", "2.5",
-                           "--settle", "0.1", "--out", str(out), "--json"], capture_output=True, text=True)
+                           "--settle", "0.1", "--out", str(out), "--json"], check=False, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     s = json.loads(proc.stdout)
     assert [a["window_start_s"] for a in s["axles"]] == [1.0 + a["x_m"] / 20.0 + 0.1 for a in s["axles"]]
