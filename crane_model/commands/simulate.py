@@ -13,6 +13,7 @@ from ..progress import ProgressBar
 from ..results.run_files import check_run_dir, write_run_dir
 from ..roads.base import tire_elevations
 from ..run import RunResult, run
+from ..vehicles.gas_springs import gas_spring_states
 
 
 def parse_set(items: list[str] | None) -> dict[str, float]:
@@ -45,7 +46,8 @@ def load_vehicle(target: str, joints: str | None = None):
     return config, build_vehicle(config)
 
 
-def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=1e-3, progress=True) -> RunResult:
+def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=1e-3, settle=0.0,
+                     progress=True) -> RunResult:
     """Run a vehicle with the config's road/speed/duration unless given."""
     road = config.road if road is None else road
     speed = config.speed_m_s if speed is None else speed
@@ -56,7 +58,7 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
     p = vehicle.system.parameter_vector({**vehicle.parameters, **(overrides or {})})
     bar = ProgressBar(f"{vehicle.name} {duration:g} s") if progress else None
     return run(
-        vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, dt=dt,
+        vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, settle=settle, dt=dt,
         groups=[a.group for a in vehicle.axles], suspension_groups=[a.suspension for a in vehicle.axles], progress=bar,
     )
 
@@ -67,6 +69,7 @@ def vehicle_summary(vehicle, res: RunResult) -> dict:
     out["carrier"], out["dolly"], out["boom"] = vehicle.carrier, vehicle.dolly, vehicle.boom
     out["total_weight_N"] = float(vehicle.total_weight_N(res.simulation.p))
     out["sum_static_N"] = float(sum(a["static_N"] for a in out["axles"]))
+    out["gas_springs"] = gas_spring_states(vehicle.system, res.simulation.equilibrium.x, res.simulation.equilibrium.p)
     for a, axle in zip(out["axles"], vehicle.axles):
         a["index"], a["x_m"] = axle.index, axle.x_m
     return out
@@ -97,7 +100,7 @@ def command(args: argparse.Namespace) -> int:
     config, vehicle = load_vehicle(args.target, args.joints)
     res = simulate_vehicle(
         vehicle, config, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed,
-        overrides=parse_set(args.set), dt=args.dt, progress=not args.json,
+        overrides=parse_set(args.set), dt=args.dt, settle=args.settle, progress=not args.json,
     )
     summary = vehicle_summary(vehicle, res)
     out_dir = args.out or str(Path("runs") / vehicle.name)
