@@ -101,10 +101,11 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
     sm.add_argument("--duration", type=float, default=None, help="simulated time, s, including the first second at rest")
     sm.add_argument("--seed", type=int, default=None, help="random road seed")
-    sm.add_argument("--dt", type=float, default=1e-3, help="output sample interval, s (default 0.001)")
-    sm.add_argument("--settle", type=float, default=0.0, metavar="S", help="leave out S s more after each tire meets the road "
-                    "from its statistics (default 0: each tire's statistics start when it meets the road)")
-    sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
+    sm.add_argument("--dt", type=float, default=None, help="output sample interval, s (default: the configuration's, 0.001)")
+    sm.add_argument("--settle", type=float, default=None, metavar="S", help="leave out S s more after each tire meets the road "
+                    "from its statistics (default: the configuration's, 0: each tire's statistics start when it meets the road)")
+    sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter, repeatable; VALUE in SI "
+                    "or with a unit as in a configuration file: dolly_1.k_s=\"600 kN/m\"")
     sm.add_argument("--out", metavar="DIR", help="run directory (default runs/<name>)")
     sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)

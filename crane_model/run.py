@@ -10,13 +10,14 @@ from __future__ import annotations
 import functools
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from codegen.model import CompiledModel, compile_system
 
+from . import __version__
 from .assembly import System
 from .core.errors import InputError
 from .results.power import ForcePSD, force_psd, power_shares
@@ -55,6 +56,16 @@ class RunResult:
     wall_s: float
     start_time_s: float = 1.0
     settle_s: float = 0.0
+    wall_parts_s: dict = field(default_factory=dict)
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    engine: dict = field(default_factory=dict)
+
+    def wall_text(self) -> str:
+        """E.g. ``"7.65 s wall (compile 0.04 s, equilibrium 0.12 s, integrate 7.30 s)"``."""
+        w = self.wall_parts_s
+        parts = ", ".join(f"{k} {w[k]:.2f} s" for k in ("compile", "equilibrium", "integrate") if k in w)
+        return f"{self.wall_s:.2f} s wall ({parts})" if parts else f"{self.wall_s:.2f} s wall"
 
     @property
     def window_start_s(self) -> tuple[float, ...]:
@@ -86,7 +97,11 @@ class RunResult:
             },
             "states": self.system.nx,
             "backend": self.simulation.backend,
+            "engine": self.engine,
+            "tolerances": {"rtol": self.rtol, "atol": self.atol},
+            "crane_sim_version": __version__,
             "wall_s": self.wall_s,
+            "wall_parts_s": self.wall_parts_s,
         }
 
 
@@ -110,6 +125,10 @@ def run(
 ) -> RunResult:
     """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads.
 
+    The wall time is split in ``wall_parts_s``: road (building it), compile (C code
+    generation and build, or loading it from the cache; 0 when this process has it),
+    equilibrium, integrate (CVODES/IDAS and the outputs), statistics, and their total.
+
     Each tire's statistics, PSD and power share cover the samples from when it meets
     the road, ``start_time + system.tire_x[i] / speed``, plus ``settle`` s (>= 0).
     """
@@ -123,12 +142,35 @@ def run(
                          + (f" and settled {settle:g} s" if settle else ""))
     t0 = time.perf_counter()
     rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
+    t_road = time.perf_counter()
     model = compiled(system, backend)
+    t_compile = time.perf_counter()
     sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol, progress=progress)
+    t_sim = time.perf_counter()
     names = system.tire_names
     groups = groups or ["vehicle"] * len(names)
     sgroups = suspension_groups or names
     stats = axle_statistics(names, sim.t, sim.tire_forces, sim.equilibrium.tire_forces, start_s=starts)
     psd = force_psd(sim.t, sim.tire_forces, start_s=starts)
     shares = power_shares(psd, list(groups), list(sgroups))
-    return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, time.perf_counter() - t0, start_time, settle)
+    t_end = time.perf_counter()
+    wall = {
+        "road": t_road - t0, "compile": t_compile - t_road, "equilibrium": sim.equilibrium_s,
+        "integrate": t_sim - t_compile - sim.equilibrium_s, "statistics": t_end - t_sim, "total": t_end - t0,
+    }
+    return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, wall["total"],
+                     start_time, settle, wall, rtol, atol, engine(model, sim))
+
+
+def engine(model: CompiledModel, sim: SimulationResult) -> dict:
+    """What ran: compiled C kernels or CasADi's interpreter, CVODES or IDAS, and the C build (cached or not)."""
+    out = {
+        "kernels": "compiled C" if model.backend == "compiled" else "CasADi interpreter",
+        "integrator": "IDAS" if sim.stats.get("solver", "").startswith("idas") else "CVODES",
+        "solver": sim.stats.get("solver", ""),
+        "joints": "exact" if model.system.joints is not None else "stiff",
+    }
+    if model.backend == "compiled":
+        out.update({"library": str(model.library), "library_from_cache": bool(model.from_cache),
+                    "generate_s": model.generate_s, "build_s": model.compile_s})
+    return out

@@ -53,6 +53,7 @@ class SimulationResult:
         stats: solver statistics (steps, function and Jacobian evaluations, ...).
         wall_s: wall time of the integration (s).
         backend: "compiled" or "interpreter".
+        equilibrium_s: wall time of the static equilibrium (s).
     """
 
     system: System
@@ -65,6 +66,7 @@ class SimulationResult:
     stats: dict = field(default_factory=dict)
     wall_s: float = 0.0
     backend: str = "compiled"
+    equilibrium_s: float = 0.0
 
     @property
     def tire_forces(self) -> np.ndarray:
@@ -362,9 +364,11 @@ def simulate(
     m) must be 0 while the vehicle stands still.
     """
     system = model.system
+    t0 = time.perf_counter()
     eq = solve_equilibrium(system, p)
+    t_eq = time.perf_counter() - t0
     t = time_grid(duration, dt)
     table = road_table(system, road, t, speed)
     u = table.interval_means(t)
     x, y, stats, wall = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol, progress=progress, road=table)
-    return SimulationResult(system, t, x, y, u, eq.p, eq, stats, wall, model.backend)
+    return SimulationResult(system, t, x, y, u, eq.p, eq, stats, wall, model.backend, t_eq)

@@ -15,18 +15,30 @@ from ..roads.base import tire_elevations
 from ..run import RunResult, run
 
 
-def parse_set(items: list[str] | None) -> dict[str, float]:
-    """``NAME=VALUE`` overrides of runtime parameters (SI values)."""
-    out: dict[str, float] = {}
+def parse_set(items: list[str] | None, system=None) -> dict[str, float]:
+    """``NAME=VALUE`` overrides of runtime parameters.
+
+    Without ``system`` every VALUE must be a number in SI. With it a VALUE may
+    carry a unit as in a configuration file (``dolly_1.k_s="600 kN/m"``),
+    converted to the parameter's SI unit; a plain number is SI.
+    """
+    raw: dict[str, float | str] = {}
     for item in items or []:
         name, sep, value = item.partition("=")
-        if not sep or not name:
+        if not sep or not name.strip():
             raise InputError("--set", item, "NAME=VALUE with a runtime parameter name")
+        name, value = name.strip(), value.strip()
         try:
-            out[name.strip()] = float(value)
+            raw[name] = float(value)
         except ValueError:
-            raise InputError(f"--set {name}", value, "a number in SI units") from None
-    return out
+            if system is None:
+                raise InputError(f"--set {name}", value, "a number in SI units") from None
+            raw[name] = value
+    if system is None:
+        return raw  # type: ignore[return-value]
+    from ..vehicles.overrides import parameter_values
+
+    return parameter_values(system, raw, "--set")
 
 
 def load_vehicle(target: str, joints: str | None = None):
@@ -45,13 +57,42 @@ def load_vehicle(target: str, joints: str | None = None):
     return config, build_vehicle(config)
 
 
-def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=1e-3, settle=0.0,
+def effective_config(config, vehicle=None, *, road=None, speed=None, duration=None, seed=None, dt=None, settle=None, overrides=None):
+    """``config`` with the run's settings given on the command line (None: the configuration's).
+
+    ``overrides`` (SI, from :func:`parse_set` with the system) join the configuration's
+    ``[parameters]`` (converted to SI with ``vehicle``'s units), so the result records the
+    whole run and :func:`simulate_vehicle` with it repeats it.
+    """
+    import dataclasses
+
+    params = dict(config.parameters)
+    if vehicle is not None and params:
+        from ..vehicles.overrides import parameter_values
+
+        params = parameter_values(vehicle.system, params, "parameters")
+    def pick(given, own):
+        return own if given is None else given
+
+    return dataclasses.replace(
+        config, road=pick(road, config.road), speed_m_s=float(pick(speed, config.speed_m_s)),
+        duration_s=float(pick(duration, config.duration_s)), seed=int(pick(seed, config.seed)), dt_s=float(pick(dt, config.dt_s)),
+        settle_s=float(pick(settle, config.settle_s)), parameters={**params, **(overrides or {})},
+    )
+
+
+def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=None, settle=None,
                      progress=True) -> RunResult:
-    """Run a vehicle with the config's road/speed/duration unless given."""
+    """Run a vehicle with the config's road/speed/duration/seed/dt/settling time/tolerances unless given.
+
+    ``overrides``: runtime parameters {full name: SI value} on top of the vehicle's.
+    """
     road = config.road if road is None else road
     speed = config.speed_m_s if speed is None else speed
     duration = config.duration_s if duration is None else duration
     seed = config.seed if seed is None else seed
+    dt = config.dt_s if dt is None else dt
+    settle = config.settle_s if settle is None else settle
     if not (np.isfinite(speed) and speed > 0):
         raise InputError("speed", speed, "a finite speed > 0 m/s")
     p = vehicle.system.parameter_vector({**vehicle.parameters, **(overrides or {})})
@@ -59,10 +100,15 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
     return run(
         vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, settle=settle, dt=dt,
         groups=[a.group for a in vehicle.axles], suspension_groups=[a.suspension for a in vehicle.axles], progress=bar,
+        rtol=config.rtol, atol=config.atol,
     )
 
 
 def vehicle_summary(vehicle, res: RunResult) -> dict:
+    """JSON-ready summary of a vehicle run, with every parameter that differs from the preset it names."""
+    from ..vehicles import load_config, preset_names
+    from ..vehicles.overrides import parameter_differences
+
     out = res.summary()
     out["name"] = vehicle.name
     out["carrier"], out["dolly"], out["boom"] = vehicle.carrier, vehicle.dolly, vehicle.boom
@@ -70,34 +116,54 @@ def vehicle_summary(vehicle, res: RunResult) -> dict:
     out["sum_static_N"] = float(sum(a["static_N"] for a in out["axles"]))
     for a, axle in zip(out["axles"], vehicle.axles):
         a["index"], a["x_m"] = axle.index, axle.x_m
+    preset = load_config(vehicle.name) if vehicle.name in preset_names() else None
+    out["parameters_reference"] = (f"preset {vehicle.name}" if preset is not None
+                                   else f"no preset named {vehicle.name}: the configuration's own values")
+    out["parameters_changed"] = parameter_differences(vehicle, preset, np.asarray(res.simulation.p))
     return out
 
 
+def recorded_config(config, res: RunResult) -> tuple[object, dict[str, Path]]:
+    """The configuration to store in the run directory, and the files it references {name in the run directory: source}.
+
+    A profile road is copied into the run directory (``road_profile.<ext>``) and referenced
+    relatively, so the run directory repeats the run on its own.
+    """
+    import dataclasses
+
+    from ..roads import ProfileRoad
+
+    road = res.road
+    if isinstance(road, ProfileRoad) and road.source:
+        src = Path(road.source)
+        name = "road_profile" + src.suffix
+        table = {"type": "profile", "file": name, "spacing_m": float(road.spacing), "padding": bool(road.padding)}
+        return dataclasses.replace(config, road=table), {name: src}
+    return config, {}
+
+
 def write_outputs(vehicle, config, res: RunResult, out_dir: str, summary: dict) -> Path:
+    """Write the run directory; ``config`` should be the run's effective configuration (:func:`effective_config`)."""
     sim = res.simulation
     labels = [f"axle_{a.index}" for a in vehicle.axles]
     conn = [n for n in vehicle.connection_outputs]
     conn_f = np.array([sim.output(n) for n in conn]) if conn else np.zeros((0, sim.t.size))
     delays = np.asarray(vehicle.system.tire_x) / res.speed_m_s
     road = tire_elevations(res.road, sim.t, delays)
-    try:
-        from ..vehicles import config_text
+    from ..vehicles import config_text
 
-        text = config_text(config)
-    except ImportError:
-        text = None
+    record, files = recorded_config(config, res)
     return write_run_dir(
         out_dir, t=sim.t, axle_labels=labels, tire_forces=sim.tire_forces, connection_labels=conn,
-        connection_forces=conn_f, road_elevations=road, summary=summary, config_text=text,
+        connection_forces=conn_f, road_elevations=road, summary=summary, config_text=config_text(record), files=files,
     )
 
 
 def command(args: argparse.Namespace) -> int:
     config, vehicle = load_vehicle(args.target, args.joints)
-    res = simulate_vehicle(
-        vehicle, config, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed,
-        overrides=parse_set(args.set), dt=args.dt, settle=args.settle, progress=not args.json,
-    )
+    config = effective_config(config, vehicle, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed, dt=args.dt,
+                              settle=args.settle, overrides=parse_set(args.set, vehicle.system))
+    res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=not args.json)
     summary = vehicle_summary(vehicle, res)
     out_dir = args.out or str(Path("runs") / vehicle.name)
     write_outputs(vehicle, config, res, out_dir, summary)
@@ -105,7 +171,7 @@ def command(args: argparse.Namespace) -> int:
         print(json.dumps(summary, indent=2))
         return 0
     print(f"{vehicle.name}: carrier {vehicle.carrier}, dolly {vehicle.dolly}, boom {vehicle.boom}")
-    print(f"road {res.road.name}, {res.speed_m_s:g} m/s, {res.simulation.t[-1]:g} s, {vehicle.system.nx} states, {res.wall_s:.2f} s wall")
+    print(f"road {res.road.name}, {res.speed_m_s:g} m/s, {res.simulation.t[-1]:g} s, {vehicle.system.nx} states, {res.wall_text()}")
     print(res.table())
     ps = summary["power_share"]
     parts = [k for k in ("carrier", "dolly", "truck", "trailer") if k in ps]
@@ -120,7 +186,8 @@ def simulate_preset(name: str, *, duration: float = 60.0, road: str = "average",
     The one-call API behind ``crane-sim simulate`` and the example scripts.
     """
     config, vehicle = load_vehicle(name)
-    res = simulate_vehicle(vehicle, config, road=road, speed=speed, duration=duration, seed=seed, progress=verbose)
+    config = effective_config(config, vehicle, road=road, speed=speed, duration=duration, seed=seed)
+    res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=verbose)
     summary = vehicle_summary(vehicle, res)
     write_outputs(vehicle, config, res, out_dir or str(Path("runs") / vehicle.name), summary)
     if verbose:

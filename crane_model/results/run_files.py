@@ -7,7 +7,11 @@ A run directory holds:
 * ``connection_forces.csv``: time and every boom connection (pin) force (N).
 * ``road.csv``: time and the road elevation under every tire (m).
 * ``summary.json``: the per-axle statistics, power shares, configuration.
-* ``config.toml``: the configuration that produced it (when known).
+* ``config.toml``: the configuration that produced it (when known): with
+  ``crane-sim simulate``, the effective run (road, speed, duration, seed, dt,
+  joints, tolerances, ``--set`` overrides), so ``crane-sim simulate
+  RUN/config.toml`` repeats the run; files it references (a road profile)
+  are copied beside it.
 
 The directory is built under a temporary name beside the target and renamed
 into place at the end, so a failed run leaves nothing behind.
@@ -44,8 +48,12 @@ def write_run_dir(
     road_elevations: np.ndarray,
     summary: dict,
     config_text: str | None = None,
+    files: dict[str, os.PathLike | str] | None = None,
 ) -> Path:
-    """Write a run directory atomically; replaces an existing run directory of the same name."""
+    """Write a run directory atomically; replaces an existing run directory of the same name.
+
+    ``files``: {name in the run directory: source file} copied into it (e.g. the road profile config.toml references).
+    """
     out = Path(out_dir)
     if out.exists() and not (out / RUN_MARKER).exists() and any(out.iterdir()):
         raise InputError("--out", str(out), "a new directory or an earlier run directory (this one holds other files)")
@@ -71,6 +79,8 @@ def write_run_dir(
         _csv(tmp / "road.csv", ["t_s", *[f"{a}_road_m" for a in axle_labels]], [t, *road_elevations])
         if config_text is not None:
             (tmp / "config.toml").write_text(config_text)
+        for name, src in (files or {}).items():
+            shutil.copyfile(src, tmp / name)
         (tmp / RUN_MARKER).write_text(json.dumps(summary, indent=2) + "\n")
         if out.exists():
             old = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.old-"))

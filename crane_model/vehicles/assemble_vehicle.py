@@ -49,6 +49,7 @@ from .catalogue import (
 )
 from .config import VehicleConfig
 from .groups import BuiltGroup, build_group
+from .overrides import with_parameters
 from .vehicle import Axle, Vehicle
 
 BODY_KEYS = ("mass", "inertia", "axle_spacing", "cg", "pin")
@@ -289,4 +290,4 @@ def build_vehicle(config: VehicleConfig) -> Vehicle:
     a_p = _sized_piston_areas(vehicle, built)
     if a_p:
         vehicle, _ = _assemble(config, a_p)
-    return vehicle
+    return with_parameters(vehicle, config.parameters, "parameters")

@@ -14,6 +14,14 @@ File schema (``kind = "vehicle"``, ``schema_version = 1``; see docs/vehicles.md)
     duration = "60 s"
     seed = 1
     start_time = "1 s"
+    dt = "1 ms"                    # output sample interval
+    settle = "0 s"                 # left out after each tire meets the road, from its statistics
+    rtol = 1e-8                    # integrator tolerances
+    atol = 1e-10
+
+    [parameters]                   # runtime parameter overrides, as `crane-sim simulate --set`
+    "boom.stiffness_scale" = 2.0
+    "dolly_1.k_s" = "600 kN/m"
 
     [carrier_params]               # body: mass, inertia, axle_spacing, cg, pin; tandem (TRUCK)
     mass = "43500 kg"
@@ -50,10 +58,12 @@ PRESET_DIR = Path(__file__).resolve().parents[1] / "data" / "vehicles"
 SCHEMA_VERSION = 1
 
 BODY_UNITS = {"mass": "kg", "inertia": "kg*m^2", "cg": "m", "pin": "m"}
-RUN_UNITS = {"speed": "m/s", "duration": "s", "start_time": "s"}
+RUN_UNITS = {"speed": "m/s", "duration": "s", "start_time": "s", "dt": "s", "settle": "s"}
+RUN_DEFAULTS = {"speed": 20.0, "duration": 60.0, "start_time": 1.0, "dt": 1e-3, "settle": 0.0}
+TOLERANCES = {"rtol": 1e-8, "atol": 1e-10}
 TOP_KEYS = {
     "kind", "schema_version", "name", "description", "carrier", "dolly", "boom", "joints", "road", "seed", *RUN_UNITS,
-    "carrier_params", "dolly_params", "boom_params",
+    *TOLERANCES, "carrier_params", "dolly_params", "boom_params", "parameters",
 }
 PART_TABLE_KEYS = {*BODY_UNITS, "axle_spacing", "suspension", "groups", "tandem"}
 
@@ -88,6 +98,11 @@ class VehicleConfig:
             plungers, the faithful mode) or ``"exact"`` (rigid joints,
             ``crane_model.laws.joint``).
         road, speed_m_s, duration_s, seed, start_time_s: the run.
+        dt_s: output sample interval (s); settle_s: time left out of each tire's
+            statistics after it meets the road (s); rtol, atol: integrator tolerances.
+        parameters: runtime parameter overrides {full name: SI number or quantity
+            string}, applied to the built vehicle as ``--set`` is
+            (:mod:`crane_model.vehicles.overrides`).
     """
 
     name: str
@@ -104,6 +119,11 @@ class VehicleConfig:
     seed: int = 1
     start_time_s: float = 1.0
     description: str = ""
+    dt_s: float = 1e-3
+    settle_s: float = 0.0
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    parameters: dict = field(default_factory=dict)
 
 
 class _Problems:
@@ -276,13 +296,26 @@ def config_from_dict(doc: dict, source: str = "configuration", base_dir: Path | 
     elif not isinstance(road, (str, dict)):
         pr.add("road", road, "a road string (good, average, poor, ...) or a [road] table")
     run: dict[str, float] = {}
-    defaults = {"speed": 20.0, "duration": 60.0, "start_time": 1.0}
     for key, unit in RUN_UNITS.items():
-        v = pr.quantity(doc.get(key, defaults[key]), unit, key)
+        v = pr.quantity(doc.get(key, RUN_DEFAULTS[key]), unit, key)
         if v is not None:
-            if (key != "start_time" and not v > 0) or v < 0:
-                pr.add(key, doc.get(key), f"a number {'>' if key != 'start_time' else '>='} 0 {unit}")
+            zero_ok = key in ("start_time", "settle")
+            if (not zero_ok and not v > 0) or v < 0:
+                pr.add(key, doc.get(key), f"a number {'>=' if zero_ok else '>'} 0 {unit}")
             run[key] = v
+    for key, default in TOLERANCES.items():
+        v = doc.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v < 1:
+            pr.add(key, v, "a tolerance in (0, 1)")
+        else:
+            run[key] = float(v)
+    parameters = doc.get("parameters", {})
+    if not isinstance(parameters, dict):
+        pr.add("parameters", parameters, "a table of runtime parameter overrides: \"name\" = value")
+        parameters = {}
+    for key, value in parameters.items():
+        if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+            pr.add(f"parameters.{key}", value, "a number (SI) or a quantity string such as \"600 kN/m\"")
     joints = doc.get("joints", "stiff")
     if joints not in JOINT_MODES:
         pr.add("joints", joints, f"one of {', '.join(JOINT_MODES)}")
@@ -298,7 +331,8 @@ def config_from_dict(doc: dict, source: str = "configuration", base_dir: Path | 
         name=name, carrier=carrier, dolly=dolly, boom=boom,
         carrier_params=carrier_params, dolly_params=dolly_params, boom_params=boom_params, joints=joints,
         road=road, speed_m_s=run["speed"], duration_s=run["duration"], seed=seed,
-        start_time_s=run["start_time"], description=str(doc.get("description", "")),
+        start_time_s=run["start_time"], description=str(doc.get("description", "")), dt_s=run["dt"],
+        settle_s=run["settle"], rtol=run["rtol"], atol=run["atol"], parameters=dict(parameters),
     )
 
 
@@ -376,6 +410,10 @@ def config_to_toml(config: VehicleConfig) -> str:
         f"duration = {_value(float(config.duration_s))}",
         f"seed = {int(config.seed)}",
         f"start_time = {_value(float(config.start_time_s))}",
+        f"dt = {_value(float(config.dt_s))}",
+        f"settle = {_value(float(config.settle_s))}",
+        f"rtol = {_value(float(config.rtol))}",
+        f"atol = {_value(float(config.atol))}",
         "",
     ]
     if isinstance(config.road, dict):
@@ -383,6 +421,10 @@ def config_to_toml(config: VehicleConfig) -> str:
     for name, table in (("carrier_params", config.carrier_params), ("dolly_params", config.dolly_params), ("boom_params", config.boom_params)):
         if table:
             _table(lines, name, table)
+    if config.parameters:
+        lines.append("[parameters]  # runtime parameter overrides (full names, as --set)")
+        lines += [f"{_value(str(k))} = {_value(v)}" for k, v in config.parameters.items()]
+        lines.append("")
     return "\n".join(lines) + "\n"
 
 

@@ -50,6 +50,8 @@ class Vehicle:
         body_cg_x: ``{rigid-body component: x of its CG behind the front axle (m)}``;
             a body point's x is ``body_cg_x[body] + point.x_m``.
         config: the configuration it was built from.
+        base_parameters: ``parameters`` before the configuration's ``[parameters]``
+            overrides (None: none were given, the same as ``parameters``).
     """
 
     name: str
@@ -67,6 +69,7 @@ class Vehicle:
     boom_points: dict[str, int] = field(default_factory=dict)
     body_cg_x: dict[str, float] = field(default_factory=dict)
     config: object = field(default=None, repr=False)
+    base_parameters: dict[str, float] | None = field(default=None, repr=False)
 
     def parameter_vector(self) -> np.ndarray:
         """Runtime parameter vector with the configuration's values (SI)."""

@@ -109,3 +109,26 @@ def test_joint_mode_is_read_checked_and_written(tmp_path):
     assert e.value.field == "joints" and "stiff" in str(e.value) and "exact" in str(e.value)
     v = build_vehicle(c)
     assert v.system.name.endswith("_exact") and "joint_rate" in v.system.parameter_names
+
+
+def test_run_settings_and_parameter_overrides_round_trip(tmp_path):
+    """dt, settle, tolerances and the [parameters] table are read with units, checked, written and read back."""
+    c = config_from_dict({**BASE, "dt": "2 ms", "settle": "0.5 s", "rtol": 1e-6, "atol": 1e-9,
+                          "parameters": {"boom.stiffness_scale": 2, "dolly_1.k_s": "600 kN/m"}})
+    assert (c.dt_s, c.settle_s, c.rtol, c.atol) == (0.002, 0.5, 1e-6, 1e-9)
+    assert load_config(write_config(c, tmp_path / "c.toml")) == c
+    with pytest.raises(ConfigError) as e:
+        config_from_dict({**BASE, "dt": 0, "rtol": 2, "parameters": {"boom.stiffness_scale": True}})
+    assert [p[0] for p in e.value.problems] == ["dt", "rtol", "parameters.boom.stiffness_scale"]
+
+
+def test_parameters_table_is_applied_with_its_units():
+    from crane_model.vehicles.overrides import parameter_values
+
+    v = build_vehicle(load_config("truck-semi"))
+    assert parameter_values(v.system, {"carrier_1.k_s": "600 kN/m", "carrier.M": 5500}, "parameters") == {
+        "carrier_1.k_s": 600e3, "carrier.M": 5500.0}
+    for raw, needle in (({"carrier_1.k_s": "600 kg"}, "N/m"), ({"nope.k": 1.0}, "runtime parameter name"), ({"carrier.M": -1.0}, "kg")):
+        with pytest.raises(InputError) as e:
+            parameter_values(v.system, raw, "parameters")
+        assert e.value.field == f"parameters {next(iter(raw))}" and needle in str(e.value)

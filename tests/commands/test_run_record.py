@@ -1,0 +1,105 @@
+"""A run directory records the run: `crane-sim simulate RUN/config.toml` repeats it bit for bit (issue 11, item 2).
+
+Everything runs through the console script (`python -m crane_model.cli` of this tree) as a user runs it.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    return subprocess.run([sys.executable, "-m", "crane_model.cli", *args], capture_output=True, text=True, cwd=cwd, env=env,
+                          check=False)
+
+
+def _same_tire_forces(a: Path, b: Path) -> None:
+    """Bit-identical tire forces: the parquet columns equal exactly, the CSV files byte for byte."""
+    ta, tb = pq.read_table(a / "tire_forces.parquet"), pq.read_table(b / "tire_forces.parquet")
+    assert ta.column_names == tb.column_names and ta.num_rows == tb.num_rows > 100
+    for name in ta.column_names:
+        np.testing.assert_array_equal(ta[name].to_numpy(), tb[name].to_numpy())
+    assert (a / "tire_forces.csv").read_bytes() == (b / "tire_forces.csv").read_bytes()
+
+
+def test_config_toml_repeats_a_random_road_run_with_set_overrides(tmp_path):
+    r, r2 = tmp_path / "R", tmp_path / "R2"
+    proc = cli("simulate", "truck-semi", "--road", "good", "--duration", "3", "--speed", "15", "--seed", "9", "--dt", "0.002",
+               "--set", "carrier_1.k_s=600 kN/m", "--set", "carrier.M=5500", "--out", str(r), "--json")
+    assert proc.returncode == 0, proc.stderr
+    s = json.loads(proc.stdout)
+    doc = tomllib.loads((r / "config.toml").read_text())
+    assert (doc["road"], doc["speed"], doc["duration"], doc["seed"], doc["dt"], doc["joints"]) == ("good", 15.0, 3.0, 9, 0.002, "stiff")
+    assert (doc["rtol"], doc["atol"], doc["settle"]) == (1e-8, 1e-10, 0.0)
+    assert doc["parameters"] == {"carrier_1.k_s": 600e3, "carrier.M": 5500.0}  # the unit converted to SI
+    # summary.json: what differs from the preset, the engine, tolerances, version
+    assert s["parameters_reference"] == "preset truck-semi"
+    changed = {c["name"]: c for c in s["parameters_changed"]}
+    assert set(changed) == {"carrier_1.k_s", "carrier.M"}
+    assert (changed["carrier_1.k_s"]["preset"], changed["carrier_1.k_s"]["run"], changed["carrier_1.k_s"]["unit"]) == (520e3, 600e3, "N/m")
+    assert (changed["carrier.M"]["preset"], changed["carrier.M"]["run"]) == (5070.0, 5500.0)
+    assert s["engine"]["kernels"] == "compiled C" and s["engine"]["integrator"] == "CVODES"
+    assert s["tolerances"] == {"rtol": 1e-8, "atol": 1e-10}
+    import crane_model
+
+    assert s["crane_sim_version"] == crane_model.__version__
+    # the repeat, from another folder: the same tire forces to the last bit, the same record
+    proc = cli("simulate", str(r / "config.toml"), "--out", str(r2), "--json", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    _same_tire_forces(r, r2)
+    assert (r / "config.toml").read_text() == (r2 / "config.toml").read_text()
+    assert json.loads(proc.stdout)["parameters_changed"] == s["parameters_changed"]
+
+
+def test_config_toml_repeats_a_profile_road_run_on_its_own(tmp_path):
+    """The profile is copied into the run directory and referenced relatively: the run repeats with the original gone."""
+    profile = tmp_path / "measured.txt"
+    x = 0.1 * np.arange(600)
+    profile.write_text("\n".join(f"{0.005 * np.sin(2 * np.pi * xi / 3.7) + 0.002 * np.sin(2 * np.pi * xi / 0.9):.6f}" for xi in x))
+    r, r2 = tmp_path / "R", tmp_path / "elsewhere" / "R2"
+    proc = cli("simulate", "truck-semi", "--road", f"{profile}@0.1", "--duration", "3", "--speed", "15", "--out", str(r))
+    assert proc.returncode == 0, proc.stderr
+    doc = tomllib.loads((r / "config.toml").read_text())
+    assert doc["road"] == {"type": "profile", "file": "road_profile.txt", "spacing_m": 0.1, "padding": True}
+    assert (r / "road_profile.txt").read_bytes() == profile.read_bytes()
+    profile.unlink()
+    proc = cli("simulate", str(r / "config.toml"), "--out", str(r2), cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    _same_tire_forces(r, r2)
+    assert (r2 / "road_profile.txt").read_bytes() == (r / "road_profile.txt").read_bytes()
+
+
+def test_set_with_a_unit_of_the_wrong_dimension_is_one_line(tmp_path):
+    proc = cli("simulate", "truck-semi", "--duration", "2", "--set", "carrier_1.k_s=600 kg", "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2
+    [line] = proc.stderr.strip().splitlines()
+    assert line.startswith("error: --set carrier_1.k_s = '600 kg' is invalid") and "N/m" in line, line
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("value, expect", [("600 kN/m", 600e3), ("600000", 600e3), ("3427 lbf/in", 3427 * 4.4482216152605 / 0.0254)])
+def test_parse_set_takes_units_like_the_toml(value, expect):
+    from crane_model.commands.simulate import parse_set
+
+    assert parse_set([f"carrier_1.k_s={value}"], _truck_system())["carrier_1.k_s"] == pytest.approx(expect, rel=1e-12)
+
+
+_SYSTEM = []
+
+
+def _truck_system():
+    if not _SYSTEM:
+        from crane_model.vehicles import build_vehicle, load_config
+
+        _SYSTEM.append(build_vehicle(load_config("truck-semi")).system)
+    return _SYSTEM[0]
