@@ -12,8 +12,11 @@ heights: the model is vertical and pitch only, it has no heights.
 Right: the tire force of every axle at that instant (bars, kN) with its
 static load (black ticks).
 
-Frames are ``frame_dt`` apart (0.025 s as in the report). GIF is written
-with Pillow, MP4 with ffmpeg (system package ``ffmpeg``).
+Frames are ``frame_dt`` apart (0.025 s as in the report) and play at
+``fps`` frames per second (default real time, 1 / frame_dt: each frame
+lasts frame_dt * 1000 ms). GIF is written with Pillow, its delays rounded to
+the format's 10 ms steps so that the running time stays real
+(:func:`gif_delays_ms`); MP4 with ffmpeg (system package ``ffmpeg``).
 
 Window checks (the report's three movie problems): the window must start
 after the last axle has met the road (road start + its delay
@@ -246,6 +249,37 @@ def draw_frame(fig, frame: Frame, vehicle, *, static_N: np.ndarray, force_max_kN
     return scene.ax, scene.axf
 
 
+def gif_delays_ms(n_frames: int, frame_ms: float) -> list[int]:
+    """Per-frame GIF delays, ms, for frames ``frame_ms`` apart.
+
+    GIF stores delays in hundredths of a second, so 25 ms cannot be written
+    as such (Pillow truncates it to 20 ms: the movie ran 25 % fast). The
+    delays here are multiples of 10 ms (20, 30, 20, 30, ... for 25 ms) whose
+    running sum stays within 5 ms of ``k * frame_ms``: the movie keeps real
+    time over any stretch. No delay is below 10 ms.
+    """
+    edges = np.round(np.arange(n_frames + 1) * frame_ms / 10.0) * 10.0
+    return [max(10, int(d)) for d in np.diff(edges)]
+
+
+def _write_gif(fig, scene, frames: list[Frame], path: Path, *, frame_ms: float, dpi: float) -> None:
+    """Render every frame with Agg and write an endless-loop GIF with Pillow, delays from :func:`gif_delays_ms`."""
+    from PIL import Image
+
+    fig.set_dpi(dpi)
+    images = []
+    for fr in frames:
+        scene.update(fr)
+        fig.canvas.draw()
+        images.append(Image.fromarray(np.asarray(fig.canvas.buffer_rgba())[..., :3]))
+    delays = gif_delays_ms(len(images), frame_ms)
+    if min(delays) < 20:
+        import warnings
+
+        warnings.warn(f"GIF frames {frame_ms:.3g} ms apart: many viewers show delays below 20 ms slower (lower --fps)", stacklevel=3)
+    images[0].save(path, format="GIF", save_all=True, append_images=images[1:], duration=delays, loop=0)
+
+
 def animate(res, vehicle, out: str | os.PathLike, *, start: float, length: float, frame_dt: float = 0.025,
             fps: float | None = None, scale: float = 20.0, dpi: int = 80) -> Path:
     """Write the movie of ``res`` (a RunResult of ``vehicle``) over [start, start + length] to ``out`` (.gif or .mp4).
@@ -254,7 +288,7 @@ def animate(res, vehicle, out: str | os.PathLike, *, start: float, length: float
         fps: playback frames per second (default real time, 1 / frame_dt).
         scale: exaggeration of the vertical motion.
     """
-    from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+    from matplotlib.animation import FFMpegWriter, FuncAnimation
 
     out = Path(out)
     suffix = out.suffix.lower()
@@ -262,19 +296,25 @@ def animate(res, vehicle, out: str | os.PathLike, *, start: float, length: float
         raise InputError("--out", str(out), "a .gif or .mp4 file")
     if suffix == ".mp4" and shutil.which("ffmpeg") is None:
         raise InputError("--out", str(out), "a .gif file: MP4 needs ffmpeg (system package ffmpeg), which is not installed")
+    if not (np.isfinite(frame_dt) and frame_dt > 0):
+        raise InputError("--frame-dt", frame_dt, "a time between frames > 0 s")
+    if fps is not None and not (np.isfinite(fps) and fps > 0):
+        raise InputError("--fps", fps, "playback frames per second > 0 (default real time, 1 / frame_dt)")
     frames = movie_frames(res, vehicle, start=start, length=length, frame_dt=frame_dt, scale=scale)
     static = np.asarray(res.simulation.equilibrium.tire_forces, dtype=float)
     fmax = 1.1 * max(float(np.max([f.forces_N.max() for f in frames])), float(static.max())) / KN
     plt = pyplot()
     fig = plt.figure(figsize=(11, 3.6))
     scene = _Scene(fig, frames, vehicle, static_N=static, force_max_kN=fmax, scale=scale)
-    anim = FuncAnimation(fig, lambda j: scene.update(frames[j]), frames=len(frames), blit=False)
     fps = fps or 1.0 / frame_dt
-    writer = PillowWriter(fps=fps) if suffix == ".gif" else FFMpegWriter(fps=fps)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = out.with_name(f".{out.stem}.tmp{out.suffix}")
     try:
-        anim.save(str(tmp), writer=writer, dpi=dpi)
+        if suffix == ".gif":
+            _write_gif(fig, scene, frames, tmp, frame_ms=1000.0 / fps, dpi=dpi)
+        else:
+            anim = FuncAnimation(fig, lambda j: scene.update(frames[j]), frames=len(frames), blit=False)
+            anim.save(str(tmp), writer=FFMpegWriter(fps=fps), dpi=dpi)
         os.replace(tmp, out)
     finally:
         tmp.unlink(missing_ok=True)

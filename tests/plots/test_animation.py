@@ -76,6 +76,41 @@ def test_gif_and_mp4(lattice, tmp_path, monkeypatch):
         animate(res, vehicle, tmp_path / "x.avi", start=2.0, length=0.05)
 
 
+def _gif_delays(path):
+    from PIL import Image
+
+    im = Image.open(path)
+    out = []
+    for i in range(im.n_frames):
+        im.seek(i)
+        out.append(im.info["duration"])
+    return out
+
+
+def test_gif_delays_keep_real_time():
+    d = animation.gif_delays_ms(81, 25.0)  # a 2 s window at the report's 0.025 s
+    assert set(d) == {20, 30} and abs(sum(d) - 2025) <= 5
+    assert np.abs(np.cumsum(d) - 25.0 * np.arange(1, 82)).max() <= 5.0
+    assert animation.gif_delays_ms(4, 40.0) == [40, 40, 40, 40]
+
+
+@pytest.mark.parametrize("fps, frame_ms", [(None, 25.0), (10.0, 100.0), (30.0, 1000 / 30)])
+def test_gif_plays_at_the_promised_speed(lattice, tmp_path, fps, frame_ms):
+    """Read back with Pillow: frame k appears at k * frame_ms (within GIF's 10 ms steps), so the loop lasts the
+    window length / playback plus the last frame's own display time: real time by default."""
+    vehicle, res = lattice
+    length = 0.25
+    gif = animate(res, vehicle, tmp_path / "m.gif", start=1.9, length=length, fps=fps, dpi=30)
+    d = _gif_delays(gif)
+    assert len(d) == 11
+    playback = 1.0 if fps is None else fps * 0.025  # movie seconds per simulated second
+    assert abs(sum(d) - 1000 * length / playback) <= frame_ms + 5.0, d
+    onsets = np.cumsum([0, *d[:-1]])
+    assert np.abs(onsets - frame_ms * np.arange(11)).max() <= 5.0 + 1e-9, d
+    with pytest.raises(InputError, match="--fps"):
+        animate(res, vehicle, tmp_path / "x.gif", start=1.9, length=length, fps=-1)
+
+
 def test_cli_animate_checks_the_window_first(capsys):
     assert main(["animate", "lattice-8470", "--start", "1.2", "--length", "1"]) == 2
     err = capsys.readouterr().err
