@@ -81,49 +81,18 @@ def summary(boom: BoomFE, modal: ModalBoom) -> dict[str, Any]:
     }
 
 
-def _element_curve(boom: BoomFE, k: int, shape: np.ndarray, points: int = 9) -> tuple[np.ndarray, np.ndarray]:
-    """Hermite-interpolated deflection along element ``k`` for a global shape vector."""
-    e = boom.elements[k]
-    L = boom.element_length(k)
-    d = shape[boom.element_dofs(k)]
-    s = np.linspace(0.0, 1.0, points)
-    N = np.column_stack([1 - 3 * s**2 + 2 * s**3, L * (s - 2 * s**2 + s**3), 3 * s**2 - 2 * s**3, L * (-(s**2) + s**3)])
-    return boom.nodes_m[e.i] + s * L, N @ d
-
-
 def plot_modes(boom: BoomFE, modal: ModalBoom, path: str | Path, max_modes: int = 6) -> Path:
-    """Plot the kept mode shapes (vertical displacement along the boom) to an image file.
+    """Plot the kept mode shapes (one curve per mode, :func:`crane_model.plots.boom_modes.boom_mode_figure`) to an image file.
 
-    Bending modes are shown (the rigid heave and pitch modes for a rigid boom), each
-    normalised to a peak |w| of 1, with its frequency in the legend; carrier pin,
-    dolly and tip are marked. Returns the path written.
+    Returns the path written.
     """
-    import matplotlib
+    from ..plots.boom_modes import boom_mode_figure
+    from ..plots.common import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    cols = list(range(2, modal.n_modes)) or [0, 1]
-    cols = cols[:max_modes]
-    fig, axes = plt.subplots(len(cols), 1, figsize=(8, 1.9 * len(cols) + 0.8), sharex=True, squeeze=False)
-    w_dofs = [boom.dof(n, "w") for n in range(boom.n_nodes)]
-    for ax, c in zip(axes[:, 0], cols):
-        shape = modal.phi[:, c] / np.max(np.abs(modal.phi[w_dofs, c]))
-        kind = "bending" if c >= 2 else ("heave" if c == 0 else "pitch")
-        for k in range(len(boom.elements)):
-            x, w = _element_curve(boom, k, shape)
-            ax.plot(x, w, color="C0", lw=1.5, label=f"mode {c + 1} ({kind}): {modal.frequencies_hz[c]:.2f} Hz" if k == 0 else None)
-        for node, label, marker in ((boom.carrier_node, "carrier pin", "^"), (boom.dolly_node, "dolly", "s"), (boom.tip_node, "tip (load block)", "o")):
-            ax.plot(boom.nodes_m[node], shape[boom.dof(node, "w")], marker, color="C3" if marker != "o" else "k", ls="none", label=label)
-        ax.axhline(0.0, color="0.7", lw=0.8)
-        ax.set_ylabel("w (normalised)")
-        ax.legend(loc="best", fontsize=7)
-    axes[-1, 0].set_xlabel("x from carrier pin (m)")
-    fig.suptitle(f"Free-free boom modes: {boom.name or 'boom'}")
-    fig.tight_layout()
+    fig = boom_mode_figure(boom, modal, max_modes)
     out = Path(path)
     fig.savefig(out, dpi=120)
-    plt.close(fig)
+    pyplot().close(fig)
     return out
 
 
