@@ -15,8 +15,11 @@ from .core.errors import CraneSimError
 
 
 def _quarter_truck(args: argparse.Namespace) -> int:
-    from .studies.quarter_truck import QuarterTruckCase, analyse, plot_comparison
+    from .core.errors import InputError
+    from .studies.quarter_truck import BASIS, QuarterTruckCase, analyse, plot_comparison
 
+    if args.out is not None and args.simulate is None:
+        raise InputError("--out", args.out, "only with --simulate SECONDS (the run directory of the time run)")
     case = QuarterTruckCase(
         args.suspension,
         tire=args.tire,
@@ -30,22 +33,28 @@ def _quarter_truck(args: argparse.Namespace) -> int:
     res = analyse(case)
     out = res.to_json()
     if args.simulate is not None:
-        from .studies.quarter_truck_time import simulate_case
+        from .studies.quarter_truck_time import run_case, write_case_run
 
-        sim = simulate_case(case, duration=args.simulate, road=args.road, seed=args.seed)
-        out["simulation"] = sim
+        run_res = run_case(case, duration=args.simulate, road=args.road, seed=args.seed)
+        out["simulation"] = {**run_res.summary(), "table": run_res.table()}
+        if args.out is not None:
+            out["simulation"]["run_dir"] = str(write_case_run(run_res, case, args.out, {"quarter_truck": res.to_json()}))
     if args.plot:
         plot_comparison([res], args.plot, title=f"quarter truck, {case.suspension}")
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
-    print(f"quarter truck, {case.suspension} (tire {case.tire}, {case.axle} axle, sprung {case.sprung_kg:g} kg per side)")
+    front, rear = res.static_tire_force_N
+    print(f"quarter truck, {case.suspension} (tire {case.tire}, {case.axle} axle): {BASIS}")
+    print(f"  sprung mass    {2 * case.sprung_kg:g} kg on the two axles (2 x {case.sprung_kg:g} kg per side, --sprung-mass)")
+    print(f"  static tire force  front axle {front / 1e3:.2f} kN, rear axle {rear / 1e3:.2f} kN")
     print(f"  bounce peak    {res.bounce_hz:6.2f} Hz")
     print(f"  wheel-hop peak {res.wheel_hop_hz:6.2f} Hz")
     print("  eigenmodes: " + ", ".join(f"{e['freq_hz']:.2f} Hz (zeta {e['damping_ratio']:.3f})" for e in res.eigen))
-    print("  static tire force per axle: " + ", ".join(f"{f / 1e3:.2f} kN" for f in res.static_tire_force_N))
     if "simulation" in out:
         print(out["simulation"]["table"])
+        if "run_dir" in out["simulation"]:
+            print(f"  run directory {out['simulation']['run_dir']}")
     if args.plot:
         print(f"  plot: {args.plot}")
     return 0
@@ -79,7 +88,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--suspension", required=True, choices=SUSPENSIONS)
     q.add_argument("--tire", default="wide-single", choices=list(TIRES))
     q.add_argument("--axle", default="steering", choices=list(AXLES), help="unsprung mass: steering or drive axle")
-    q.add_argument("--sprung-mass", type=float, default=4440.0, help="sprung mass per side of the tandem, kg (default 4440)")
+    q.add_argument("--sprung-mass", type=float, default=4440.0, help="sprung mass per side of the tandem, kg (default 4440); "
+                   "the output is for both sides (2 x this), tire forces per axle")
     q.add_argument("--line-diameter", type=float, default=0.0127, help="hydraulic line diameter, m (hydro-pneumatic)")
     q.add_argument("--line-length", type=float, default=1.22, help="hydraulic line length, m (hydro-pneumatic)")
     q.add_argument("--pressure", type=float, default=1.0342e7, help="operating pressure the rams are sized for, Pa (hydro-pneumatic)")
@@ -87,6 +97,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--simulate", type=float, metavar="SECONDS", help="also run the compiled model in time for SECONDS")
     q.add_argument("--road", default="average", help="road for --simulate: good|average|poor|iso:C|sine:F,AMP|FILE (default average)")
     q.add_argument("--seed", type=int, default=1, help="seed of the random road (default 1)")
+    q.add_argument("--out", metavar="DIR", help="with --simulate: write the run directory (the layout of simulate: "
+                   "tire_forces.csv, road.csv, summary.json; crane-sim plot DIR draws it)")
     q.add_argument("--json", action="store_true", help="print one JSON object")
     q.add_argument("--plot", metavar="FILE", help="write the frequency-response plot (PNG or SVG)")
     q.set_defaults(func=_quarter_truck)

@@ -167,16 +167,24 @@ class QuarterTruckResult:
     response_rear_pade: np.ndarray = field(repr=False)
 
     def to_json(self) -> dict:
+        """JSON-ready result. ``sprung_mass_kg`` and the forces are for both sides (:data:`BASIS`);
+        ``case.sprung_kg`` is the per-side input."""
         return {
             "suspension": self.case.suspension,
             "case": asdict(self.case),
             "bounce_hz": self.bounce_hz,
             "wheel_hop_hz": self.wheel_hop_hz,
             "eigen": self.eigen,
+            "basis": BASIS,
+            "sprung_mass_kg": 2 * self.case.sprung_kg,
             "static_tire_force_N": self.static_tire_force_N,
             "peak_response_front_Ns_per_m": float(self.response_front.max()),
             "peak_response_rear_Ns_per_m": float(self.response_rear.max()),
         }
+
+
+#: Basis of every mass and force the quarter truck reports (the model's: both sides of the tandem).
+BASIS = "both sides of the tandem, tire forces per axle"
 
 
 def response_peaks(freq: np.ndarray, mag: np.ndarray, split_hz: float = 5.0) -> tuple[float, float]:

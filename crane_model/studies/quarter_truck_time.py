@@ -16,6 +16,17 @@ def run_case(case: QuarterTruckCase, *, duration: float, road: str | dict = "ave
     )
 
 
+def write_case_run(res: RunResult, case: QuarterTruckCase, out_dir: str, extra: dict | None = None):
+    """Write ``res`` (a :func:`run_case` run) as a run directory, the layout of ``crane-sim simulate``
+    (the same writer, :func:`crane_model.results.run_files.write_run_dir`); returns its path."""
+    from ..results.rundir import from_result, save_run
+    from .quarter_truck import BASIS
+
+    name = f"quarter-truck-{case.suspension}"
+    summary = {**res.summary(), "name": name, "basis": BASIS, **(extra or {})}
+    return save_run(from_result(res, name=name, summary=summary), out_dir)
+
+
 def simulate_case(case: QuarterTruckCase, *, duration: float, road: str | dict = "average", seed: int = 1) -> dict:
     """JSON-ready summary of :func:`run_case` with the printed table."""
     res = run_case(case, duration=duration, road=road, seed=seed)
