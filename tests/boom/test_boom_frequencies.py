@@ -45,8 +45,27 @@ def test_consistent_mass_frequencies_converge_from_above(uniform_beam):
     assert np.all(free_frequencies_hz(uniform_beam(6), 3) > ref)
 
 
-def test_tip_mass_lowers_supported_frequency_as_rayleigh_predicts(uniform_beam):
-    """Simply supported beam with dolly mid-span and a tip mass on the overhang: lower, not higher."""
-    light = supported_frequencies_hz(uniform_beam(24, dolly_at_end=False), 1)[0]
-    heavy = supported_frequencies_hz(uniform_beam(24, dolly_at_end=False, tip_mass_kg=2000.0), 1)[0]
-    assert heavy < light
+@pytest.mark.parametrize("tip_kg", [500.0, 2000.0])
+def test_tip_mass_lowers_supported_frequency_as_rayleigh_predicts(uniform_beam, tip_kg):
+    """Beam on supports at 0 and mid-span, tip mass M on the overhang: Rayleigh's quotient with the unloaded mode.
+
+    With the unloaded first mode phi (mass-normalised, phi_tip its tip
+    deflection) the quotient is omega_R^2 = omega_0^2 / (1 + M phi_tip^2): an
+    upper bound of the loaded frequency, and close to it while the shape
+    hardly changes (0.5 % at 500 kg, 1 % at 2000 kg on this 1884 kg beam).
+    """
+    import scipy.linalg
+
+    light = uniform_beam(24, dolly_at_end=False)
+    heavy = uniform_beam(24, dolly_at_end=False, tip_mass_kg=tip_kg)
+    fixed = [light.dof(light.carrier_node, "w"), light.dof(light.dolly_node, "w")]
+    free = np.setdiff1d(np.arange(light.n_dof), fixed)
+    w2, shapes = scipy.linalg.eigh(light.K[np.ix_(free, free)], light.M[np.ix_(free, free)])
+    phi = np.zeros(light.n_dof)
+    phi[free] = shapes[:, 0]
+    phi_tip = phi[light.dof(light.tip_node, "w")]
+    rayleigh_hz = math.sqrt(w2[0] / (1 + tip_kg * phi_tip**2)) / (2 * math.pi)
+    f0 = supported_frequencies_hz(light, 1)[0]
+    f = supported_frequencies_hz(heavy, 1)[0]
+    assert f0 == pytest.approx(math.sqrt(w2[0]) / (2 * math.pi), rel=1e-9)
+    assert f < rayleigh_hz < f * 1.015

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from crane_model.boom.modal import (
+    ModalBoom,
     free_frequencies_hz,
     modal_reduce,
     supported_frequencies_hz,
@@ -62,17 +63,44 @@ def test_damping_on_bending_modes_only(tm9120):
     assert err.value.field == "zeta"
 
 
-def test_modal_gravity_and_node_rows(tm9120):
+def test_modal_gravity(tm9120):
     m = modal_reduce(tm9120)
     np.testing.assert_allclose(m.modal_gravity, m.phi.T @ tm9120.F_g)
     # heave modal gravity: -g m_total / sqrt(m_total)
     assert m.modal_gravity[0] == pytest.approx(-tm9120.g * np.sqrt(tm9120.total_mass_kg), rel=1e-12)
-    # a unit upward force at the dolly: modal force = row; static response of the supported
-    # boom is reproduced by the modes (virtual work, reciprocity: row_a . (row_b / omega^2) symmetric)
-    row = m.node_rows(tm9120.dolly_node)
-    eta = np.zeros(m.n_modes)
-    eta[3] = 1.0
-    assert row @ eta == pytest.approx(m.phi[tm9120.dof(tm9120.dolly_node, "w"), 3])
+
+
+@pytest.mark.parametrize("name", ["lattice-8470", "telescoping-tm9120", "telescoping-gmk6250"])
+def test_node_rows_reproduce_the_supported_static_deflection(preset, name):
+    """Virtual work: a unit tip force enters the modes as the tip's row; the rows of the supports hold w = 0.
+
+    The reduced boom on its supports (constraint rows at the carrier and dolly
+    nodes, Lagrange multipliers) must deflect at the tip as the full
+    finite-element model with those two w removed does: within 2e-4 with the
+    modes below 2 kHz, from below (Ritz: a reduced model is stiffer), and
+    converging as modes are added.
+    """
+    boom = preset(name)
+    fixed = [boom.dof(boom.carrier_node, "w"), boom.dof(boom.dolly_node, "w")]
+    free = np.setdiff1d(np.arange(boom.n_dof), fixed)
+    F = np.zeros(boom.n_dof)
+    F[boom.dof(boom.tip_node, "w")] = 1.0
+    u = np.zeros(boom.n_dof)
+    u[free] = np.linalg.solve(boom.K[np.ix_(free, free)], F[free])
+    full = u[boom.dof(boom.tip_node, "w")]
+    assert full > 0
+
+    def reduced(cutoff):
+        m = modal_reduce(boom, cutoff_hz=cutoff)
+        A = np.vstack([m.node_rows(boom.carrier_node), m.node_rows(boom.dolly_node)])
+        kkt = np.block([[np.diag(m.omega**2), A.T], [A, np.zeros((2, 2))]])
+        eta = np.linalg.solve(kkt, np.concatenate([m.node_rows(boom.tip_node) * 1.0, [0.0, 0.0]]))[: m.n_modes]
+        assert np.abs(A @ eta).max() < 1e-12 * full
+        return m.node_rows(boom.tip_node) @ eta
+
+    coarse, fine = reduced(25.0), reduced(2000.0)
+    assert coarse < fine <= full * (1 + 1e-9)
+    assert fine == pytest.approx(full, rel=2e-4)
 
 
 def test_reduced_model_converges_to_supported_frequency(tm9120, lattice):
@@ -97,9 +125,11 @@ def test_default_basis_reproduces_supported_modes_below_cutoff(preset, name):
     assert full.size >= 1 and got.size == full.size
     np.testing.assert_array_less(got, full * 1.01 + 1e-12)
     np.testing.assert_array_less(full * (1 - 1e-9), got)  # Rayleigh-Ritz: from above
-    # and no more modes than needed: one mode fewer misses the target
+    # and no more modes than needed: one mode fewer misses the 1 % target
     fewer = modal_reduce(boom, cutoff_hz=25.0, cover_supported=False)
-    assert fewer.n_modes <= m.n_modes
+    assert fewer.n_modes < m.n_modes  # the supported modes needed free-free modes above the cut-off
+    one_less = ModalBoom(boom, m.omega[:-1], m.zeta[:-1], m.phi[:, :-1], m.modal_gravity[:-1], m.cutoff_hz, False)
+    assert np.max(one_less.supported_hz(full.size) / full - 1) > 0.01
 
 
 @pytest.mark.parametrize("which", ["supported", "free"])

@@ -1,6 +1,7 @@
 """Leaf-spring axle: closed-form frequencies, energy, equilibrium holding."""
 
 import numpy as np
+import pytest
 from model_fixtures import quarter_car
 
 from codegen import compile_system
@@ -33,13 +34,27 @@ def test_energy_conserved_without_damping():
     assert np.max(np.abs(E - E[0])) < 1e-6 * swing
 
 
-def test_damping_dissipates_energy():
+def test_damping_dissipates_what_the_dampers_absorb():
+    """Energy lost = integral of the dampers' power, b_s (v_axle - v_body)^2 + b_t v_axle^2, to 1e-6.
+
+    The road stands still (u = 0), so the tire damper's rate is -v_axle; the
+    push (0.05 m/s on the body) keeps the tire on the road (the tire law is
+    then linear). Simpson's rule on the 1 ms samples is exact to ~1e-8 here.
+    """
+    from scipy.integrate import simpson
+
     s = quarter_car("qc_damped")
     model = compile_system(s)
     eq = solve_equilibrium(s)
     x0 = eq.x.copy()
     x0[s.state_index("body.v")] = 0.05
-    t = np.linspace(0, 1.0, 101)
-    x, _, _, _ = integrate(model, t, np.zeros((1, 100)), x0, eq.p)
+    t = np.linspace(0, 1.0, 1001)
+    x, y, _, _ = integrate(model, t, np.zeros((1, 1000)), x0, eq.p, rtol=1e-11, atol=1e-13)
     E = np.asarray(s.energy_function().map(len(t))(x, np.zeros((1, len(t))), np.tile(eq.p[:, None], (1, len(t))))).ravel()
-    assert np.all(np.diff(E) <= 1e-9) and E[-1] < 0.5 * E[0] + 0.5 * E[-1]
+    assert y[s.tire_outputs[0]].min() > 0
+    b_s, b_t = eq.p[s.parameter_index("axle.b_s")], eq.p[s.parameter_index("axle.b_t")]
+    v_body, v_axle = x[s.state_index("body.v")], x[s.state_index("axle.v")]
+    absorbed = simpson(b_s * (v_axle - v_body) ** 2 + b_t * v_axle**2, x=t)
+    lost = E[0] - E[-1]
+    assert lost > 0.5 * 0.5 * 4000.0 * 0.05**2  # most of the push is gone after 1 s (68 %)
+    assert lost == pytest.approx(absorbed, rel=1e-6)
