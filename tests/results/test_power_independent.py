@@ -18,13 +18,13 @@ import pytest
 from crane_model.run import run
 from crane_model.vehicles import build_vehicle, load_config
 
-SEGMENT_S, SKIP_S, SPLIT_HZ = 8.0, 1.0, 5.0
+SEGMENT_S, SKIP_S, SPLIT_HZ, DURATION_S = 8.0, 1.0, 5.0, 20.0
 
 
 @pytest.fixture(scope="module")
 def truck_run():
     v = build_vehicle(load_config("truck-semi"))
-    return v, run(v.system, v.parameter_vector(), "average", speed=20.0, duration=13.0, seed=3,
+    return v, run(v.system, v.parameter_vector(), "average", speed=20.0, duration=DURATION_S, seed=3,
                   groups=[a.group for a in v.axles], suspension_groups=[a.suspension for a in v.axles])
 
 
@@ -59,7 +59,7 @@ def test_axle_and_group_shares_equal_the_time_domain_windowed_power(truck_run):
     for g in groups:
         expected = sum(s for s, a in zip(share, v.axles) if a.suspension == g)
         assert r.power_share["groups"][g] == pytest.approx(expected, rel=1e-9)
-    # the windowed power is the variance, up to the estimator's scatter (two 8 s segments here)
+    # the windowed power is the variance, up to the estimator's scatter (three 8 s segments here)
     t = r.simulation.t
     var = r.simulation.tire_forces[:, t >= SKIP_S].var(axis=1)
     np.testing.assert_allclose(r.power_share["axles"], var / var.sum(), atol=0.03)
@@ -83,3 +83,21 @@ def test_share_below_5hz_equals_a_direct_dft(truck_run):
     np.testing.assert_allclose(r.power_share["below_5hz"], low_power / total, rtol=1e-8)
     # a walking-beam tandem's power is mostly sprung-mass bounce below 5 Hz and some beam pitch above
     assert all(0.2 < b < 0.95 for b in r.power_share["below_5hz"])
+
+
+def test_mean_load_within_1_percent_of_static_over_19_s(truck_run):
+    """docs/validation.md's claim, where it is made: a run long enough for it (19 s after the rest).
+
+    Over T seconds a mode of frequency f oscillating with the axle's std
+    shifts the mean by at most about std / (2 pi f T): for the 1.5-2 Hz body
+    modes and DLC 0.5-0.65 that is ~0.3 % here, far below 1 %, while 2 s runs
+    (tests/vehicles/test_run.py) can be a few per cent off. The total of the
+    mean tire loads is the weight to the change of momentum over T (~1e-4).
+    """
+    v, r = truck_run
+    stats = r.statistics
+    dev = np.array([s.mean_N / s.static_N - 1 for s in stats])
+    assert np.all(np.abs(dev) < 0.01), dev
+    total = sum(s.mean_N for s in stats) / sum(s.static_N for s in stats) - 1
+    assert abs(total) < 1e-3, total
+    assert all(s.dlc > 0.2 for s in stats)  # the road did load every axle
