@@ -43,7 +43,7 @@ def _run(v) -> None:
     np.testing.assert_allclose(F[:, 0], static, rtol=1e-9)
     assert np.all(F.std(axis=1) > 0)  # the road reached every axle
     # Mean vs static over 2 s: a body mode of frequency f swinging with the axle's std shifts the mean by
-    # up to about std / (2 pi f T), a few per cent here (worst seen 2.4 %, 5-AC-WB-IF + 3-AD-AR), plus the
+    # up to about std / (2 pi f T), a few per cent here (worst seen 2.5 %, 5-AC-WB-IF + 2-AD-WB), plus the
     # bias of lift-off on walking-beam carriers. The 1 % claim of docs/validation.md is for runs of 20 s or
     # more (tests/results/test_power_independent.py). The total is the weight to the momentum change / T.
     assert np.all(np.abs(F.mean(axis=1) / static - 1) < 0.05), F.mean(axis=1) / static - 1
