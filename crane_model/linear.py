@@ -19,6 +19,7 @@ of the delay instead, available here for comparison.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import casadi as ca
@@ -60,11 +61,16 @@ class Mode:
 def linearize(system: System, eq: Equilibrium | None = None, p: np.ndarray | None = None) -> LinearModel:
     """Jacobians of the system at its static equilibrium (solved if not given)."""
     eq = eq or solve_equilibrium(system, p)
-    x, u, p_sym = system.x, system.u, system.p
-    f = ca.Function("lin", [x, u, p_sym], [ca.jacobian(system.ode, x), ca.jacobian(system.ode, u), ca.jacobian(system.y, x), ca.jacobian(system.y, u)])
-    A, B, C, D = (np.asarray(m) for m in f(eq.x, np.zeros(system.nu), eq.p))
+    A, B, C, D = (np.asarray(m) for m in _jacobians(system)(eq.x, np.zeros(system.nu), eq.p))
     kinds = np.array([s.kind for s in system.states])
     return LinearModel(system, eq, A, B, C, D, np.flatnonzero(kinds != "road"), np.flatnonzero(kinds == "road"))
+
+
+@functools.cache
+def _jacobians(system: System) -> ca.Function:
+    """(x, u, p) -> (df/dx, df/du, dy/dx, dy/du), built once per system."""
+    x, u, p_sym = system.x, system.u, system.p
+    return ca.Function("lin", [x, u, p_sym], [ca.jacobian(system.ode, x), ca.jacobian(system.ode, u), ca.jacobian(system.y, x), ca.jacobian(system.y, u)])
 
 
 def modes(lin: LinearModel) -> list[Mode]:

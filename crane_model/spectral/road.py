@@ -1,0 +1,121 @@
+"""Spectrum of the road velocity crane-sim generates, one-sided over f (Hz).
+
+The spectral statistics use exactly the stationary processes the time-domain
+roads generate (:mod:`crane_model.roads.random_road`, :mod:`crane_model.roads.iso8608`):
+
+* **white-noise slope, sampled and held** (``good | average | poor | A |
+  iso:X[:slope]``): the road velocity under the front axle is a uniform
+  variable of variance ``sigma^2 = pi A V / dt`` held for ``dt = 1 / f_max``
+  s. Its autocorrelation is the triangle of area ``sigma^2 dt`` (random hold
+  phase), so its PSD, **one-sided over f in Hz**, is
+
+      G_v(f) = 2 sigma^2 dt sinc^2(f dt) = 2 pi A V sinc^2(f dt),   sinc(u) = sin(pi u) / (pi u)
+
+  i.e. twice the two-sided ``S_v(w) = A V / 2 sinc^2(w dt / 2)`` of the
+  report's Eq. 4.5 times 2 pi (rad/s -> Hz). The hold halves the PSD at
+  0.44 f_max and puts zeros at k f_max; its integral is sigma^2 exactly.
+* **sum of cosines** (``iso:X:spectral``): displacement PSD Gd(n) one-sided
+  over n (cycles/m) in [n_min, n_max], so ``G_v(f) = (2 pi f)^2 Gd(f / V) / V``
+  for V n_min <= f <= V n_max, 0 outside.
+
+Other roads (sine, measured profiles) are not stationary random processes
+with a known spectrum and are refused.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..core.errors import InputError
+from ..roads.iso8608 import N0, SpectralRoad, iso_gd
+from ..roads.random_road import RandomRoad
+from ..roads.spec import make_road
+
+#: Road strings the spectral answer accepts (error messages).
+STATIONARY_ROADS = "good | average | poor | a roughness A in m | iso:A..H[:slope|:spectral] (a stationary random road)"
+
+
+@dataclass(frozen=True)
+class RoadSpectrum:
+    """One-sided PSD of the road velocity under the front axle.
+
+    Attributes:
+        name: label of the road.
+        speed: forward speed V, m/s.
+        kind: ``"held"`` (white-noise slope, sample and hold) or ``"cosines"`` (ISO sum of cosines).
+        A: roughness parameter, m (held roads).
+        dt: hold time 1 / f_max, s (held roads).
+        gd_n0, waviness, n_min, n_max: ISO spatial PSD parameters (cosine roads).
+    """
+
+    name: str
+    speed: float
+    kind: str
+    A: float = math.nan
+    dt: float = math.nan
+    gd_n0: float = math.nan
+    waviness: float = 2.0
+    n_min: float = math.nan
+    n_max: float = math.nan
+
+    def velocity_psd(self, f_hz: np.ndarray) -> np.ndarray:
+        """G_v(f): one-sided PSD of the road velocity, (m/s)^2/Hz, at f (Hz)."""
+        f = np.asarray(f_hz, dtype=float)
+        if self.kind == "held":
+            return 2.0 * math.pi * self.A * self.speed * np.sinc(f * self.dt) ** 2
+        n = f / self.speed
+        inside = (n >= self.n_min) & (n <= self.n_max)
+        gd = iso_gd(np.where(inside, n, 1.0), self.gd_n0, self.waviness)
+        return np.where(inside, (2.0 * math.pi * f) ** 2 * gd / self.speed, 0.0)
+
+    @property
+    def velocity_variance(self) -> float:
+        """Variance of the road velocity, (m/s)^2 (held: pi A V / dt exactly)."""
+        if self.kind == "held":
+            return math.pi * self.A * self.speed / self.dt
+        # integral of (2 pi V n)^2 Gd(n) dn over [n_min, n_max], Gd(n) = gd_n0 (n / n0)^-w
+        w = self.waviness
+        c = (2.0 * math.pi * self.speed) ** 2 * self.gd_n0 * N0**w
+        if abs(w - 3.0) < 1e-12:
+            return c * math.log(self.n_max / self.n_min)
+        return c * (self.n_max ** (3.0 - w) - self.n_min ** (3.0 - w)) / (3.0 - w)
+
+    @property
+    def edges_hz(self) -> tuple[float, ...]:
+        """Frequencies (Hz) where G_v has a kink, a zero or a jump (the grid puts points there)."""
+        if self.kind == "held":
+            return tuple(k / self.dt for k in range(1, 41))
+        return (self.speed * self.n_min, self.speed * self.n_max)
+
+    @property
+    def f_road_hz(self) -> float:
+        """Highest road frequency generated: f_max of the hold, or V n_max."""
+        return 1.0 / self.dt if self.kind == "held" else self.speed * self.n_max
+
+
+def road_spectrum(spec: str | Mapping[str, Any], speed: float) -> RoadSpectrum:
+    """The velocity spectrum of road ``spec`` (a road string or table) at ``speed`` m/s.
+
+    The road is built by :func:`crane_model.roads.spec.make_road` (one parser
+    for both answers), briefly, only to read its parameters.
+
+    Raises:
+        InputError: not a stationary random road, or a bad road/speed.
+    """
+    road = make_road(spec, speed=speed, duration=2.0, seed=1, start_time=1.0)
+    if isinstance(road, RandomRoad):
+        return RoadSpectrum(_label(spec, road), road.speed, "held", A=road.A, dt=road.dt)
+    if isinstance(road, SpectralRoad):
+        return RoadSpectrum(_label(spec, road), road.speed, "cosines", gd_n0=road.gd_n0, waviness=road.waviness,
+                            n_min=road.n_min, n_max=road.n_max)
+    raise InputError("road", spec if isinstance(spec, str) else dict(spec), STATIONARY_ROADS)
+
+
+def _label(spec: str | Mapping[str, Any], road) -> str:
+    """The road's name without its seed (a spectrum has none)."""
+    return road.name.rsplit(" seed=", 1)[0]
