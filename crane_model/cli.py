@@ -116,6 +116,8 @@ def build_parser() -> argparse.ArgumentParser:
     md.add_argument("--freq-file", metavar="FILE", help="tab-separated frequency file with the mode shapes")
     md.set_defaults(func=_lazy("modes"))
 
+    _add_spectral_commands(sub)
+
     pr = sub.add_parser("presets", help="list the shipped configurations, or write one out as a file to edit")
     pr.add_argument("--json", action="store_true")
     pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"), help="write PRESET's configuration to FILE")
@@ -194,6 +196,26 @@ def _add_output_commands(sub) -> None:
     an.add_argument("--scale", type=float, default=20.0, help="exaggeration of the vertical motion (default 20)")
     an.add_argument("--out", metavar="FILE", help="movie.gif (default) or .mp4 (needs ffmpeg)")
     an.set_defaults(func=_lazy("animate"))
+
+
+def _add_spectral_commands(sub) -> None:
+    """spectral and sensitivity: the linearised vehicle on a stationary random road (crane_model.spectral)."""
+    for name, text in (("spectral", "per-axle loads, lift-off and road damage from the road PSD (linearised, no time stepping)"),
+                       ("sensitivity", "exact elasticities of the spectral DLC / std / damage to every parameter, ranked")):
+        c = sub.add_parser(name, help=text)
+        c.add_argument("target", metavar="PRESET_OR_FILE", help="preset, configuration TOML, or quarter-truck:SUSPENSION")
+        if name == "sensitivity":
+            c.add_argument("--metric", required=True, help="dlc|std|damage[:AXLE_OR_GROUP] (axle number, tire name or group)")
+            c.add_argument("--param", action="append", metavar="NAME", help="only these parameters (default every settable one)")
+            c.add_argument("--plot", metavar="FILE", help="tornado plot of the largest elasticities (PNG or SVG)")
+            c.add_argument("--top", type=int, default=20, help="rows in the table (0: all; --json has all)")
+        c.add_argument("--road", default=None, help="good|average|poor|A|iso:C[:slope|:spectral] (default: the configuration's)")
+        c.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
+        c.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
+        c.add_argument("--exponent", type=int, default=4, help="road-damage exponent n of E[F^n]/P^n (default 4)")
+        c.add_argument("--json", action="store_true", help="print one JSON object")
+        c.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+        c.set_defaults(func=_lazy(name))
 
 
 def _lazy(name: str):

@@ -69,6 +69,9 @@ def vehicle_summary(vehicle, res: RunResult) -> dict:
     out["sum_static_N"] = float(sum(a["static_N"] for a in out["axles"]))
     for a, axle in zip(out["axles"], vehicle.axles):
         a["index"], a["x_m"] = axle.index, axle.x_m
+    from ..results.damage import run_damage
+
+    out["road_damage"] = run_damage(res)
     return out
 
 

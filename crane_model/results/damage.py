@@ -218,3 +218,17 @@ def gaussian_damage(
     vehicle = {"weighted_stress_factor": float(np.sum(P**n * dmg) / np.sum(P**n)), "aggregate_p95_N": None,
                "aggregate_static_N": float(np.sum(P**n) ** (1.0 / n)), "aggregate_p95_ratio": None}
     return {"exponent": n, "axles": axles, "groups": out_groups, "vehicle": vehicle}
+
+
+def run_damage(res, n: int = DAMAGE_EXPONENT) -> dict:
+    """:func:`time_damage` of a :class:`crane_model.run.RunResult` (suspension groups, its start time and speed).
+
+    A run too short for the last axle to reach the road gets ``{"unavailable": reason}``.
+    """
+    sim = res.simulation
+    delays = np.asarray(res.system.tire_x, float) / res.speed_m_s
+    try:
+        return time_damage(sim.t, sim.tire_forces, sim.equilibrium.tire_forces, delays, list(res.axle_names),
+                           list(res.suspension_groups), start_s=res.start_time_s, n=n)
+    except InputError as e:
+        return {"unavailable": f"run too short for the road-damage metrics ({e.allowed})"}

@@ -1,0 +1,81 @@
+"""``crane-sim sensitivity TARGET --metric dlc|std|damage[:AXLE_OR_GROUP]``: exact elasticities of the spectral metrics, ranked."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+
+from ..core.errors import InputError
+from .simulate import parse_set
+from .spectral import check_speed, load_target
+
+
+def parse_metric(text: str) -> tuple[str, str | None]:
+    """``dlc`` | ``std`` | ``damage``, optionally ``:AXLE_OR_GROUP``."""
+    from ..spectral.sensitivity import METRICS
+
+    name, _, sel = str(text).partition(":")
+    if name not in METRICS:
+        raise InputError("--metric", text, " | ".join(f"{m}[:AXLE_OR_GROUP]" for m in METRICS))
+    return name, (sel.strip() or None) if sel else None
+
+
+def select_rows(labels: tuple[str, ...], kinds: tuple[str, ...], selector: str | None) -> list[int]:
+    """Rows of a SpectralGradient: every axle (None), an axle by number (1..n) or tire name, or a group by label."""
+    axles = [i for i, k in enumerate(kinds) if k == "axle"]
+    if selector is None:
+        return axles
+    if selector.isdigit() and 1 <= int(selector) <= len(axles):
+        return [axles[int(selector) - 1]]
+    if selector in labels:
+        return [labels.index(selector)]
+    groups = [lb for lb, k in zip(labels, kinds) if k == "group"]
+    raise InputError("--metric axle/group", selector,
+                     f"an axle 1..{len(axles)}, a tire name ({', '.join(labels[i] for i in axles)}) or a group ({', '.join(groups)})")
+
+
+def command(args: argparse.Namespace) -> int:
+    from ..results.damage import check_exponent
+    from ..spectral.sensitivity import spectral_gradient
+
+    metric, selector = parse_metric(args.metric)
+    n = check_exponent(args.exponent)
+    tgt = load_target(args.target, parse_set(args.set), args.joints)
+    speed = check_speed(tgt.speed if args.speed is None else args.speed)
+    grad = spectral_gradient(tgt.system, tgt.p, args.road or tgt.road, speed=speed, suspension_groups=tgt.suspension_groups,
+                             parameters=args.param or None)
+    rows = select_rows(grad.labels, grad.kinds, selector)
+    value, deriv = grad.metric(metric, n)
+    entries = []
+    for k in rows:
+        for j, (name, pv) in enumerate(zip(grad.parameters, grad.values)):
+            el = float(deriv[k, j] * pv / value[k]) if value[k] != 0 else float("nan")
+            entries.append({"parameter": name, grad.kinds[k]: grad.labels[k], "value": float(pv),
+                            "derivative": float(deriv[k, j]), "elasticity": el})
+    entries.sort(key=lambda e: -abs(e["elasticity"]) if np.isfinite(e["elasticity"]) else 0.0)
+    label = metric if selector is None else f"{metric}:{selector}"
+    if args.plot:
+        from ..plots.tornado import tornado
+
+        who = lambda e: e.get("axle", e.get("group"))
+        tornado([f"{e['parameter']} ({who(e)})" if len(rows) > 1 else e["parameter"] for e in entries],
+                [e["elasticity"] for e in entries], args.plot, title=f"{tgt.name}: elasticities of {label}")
+    if args.json:
+        out = {"metric": label, "target": tgt.name, "road": str(args.road or tgt.road), "speed_m_s": speed,
+               "values": {grad.labels[k]: float(value[k]) for k in rows}, "sensitivities": entries}
+        print(json.dumps(out, indent=2))
+        return 0
+    print(f"{tgt.heading}\n{label} on road {args.road or tgt.road} at {speed:g} m/s: "
+          + ", ".join(f"{grad.labels[k]} {value[k]:.4g}" for k in rows))
+    top = entries if args.top == 0 else entries[: args.top]
+    w = max([9, *(len(e["parameter"]) for e in top)])
+    print(f"{'rank':>4} {'parameter':<{w}} {'axle/group':<20} {'value':>12} {'derivative':>12} {'elasticity':>10}")
+    for r, e in enumerate(top, 1):
+        print(f"{r:4d} {e['parameter']:<{w}} {e.get('axle', e.get('group')):<20} {e['value']:12.5g} {e['derivative']:12.5g} {e['elasticity']:10.4f}")
+    if len(top) < len(entries):
+        print(f"({len(entries) - len(top)} more; --top 0 or --json for all)")
+    if args.plot:
+        print(f"tornado plot: {args.plot}")
+    return 0

@@ -1,0 +1,90 @@
+"""``crane-sim spectral TARGET``: per-axle road-load statistics of the linearised vehicle, no time stepping."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.errors import InputError
+from .simulate import load_vehicle, parse_set
+
+QUARTER_TRUCK = "quarter-truck:"
+
+
+@dataclass(frozen=True)
+class SpectralTarget:
+    """What the spectral commands need of a target: system, parameters, axle layout, run defaults."""
+
+    name: str
+    heading: str
+    system: object
+    p: np.ndarray
+    groups: list[str]
+    suspension_groups: list[str]
+    road: object
+    speed: float
+    x_m: list[float]
+
+
+def load_target(target: str, overrides: dict[str, float], joints: str | None = None) -> SpectralTarget:
+    """A preset, configuration file or ``quarter-truck:SUSPENSION`` (default parameters) with ``overrides`` (SI)."""
+    if target.startswith(QUARTER_TRUCK):
+        from ..export_cli import resolve_target
+
+        tgt = resolve_target(target, overrides)
+        n = len(tgt.system.tire_outputs)
+        return SpectralTarget(target, tgt.codes, tgt.system, tgt.p, ["quarter truck"] * n,
+                              ["front axle", "rear axle"][:n] if n == 2 else list(tgt.system.tire_names), "average",
+                              tgt.speed or 20.0, list(tgt.system.tire_x))
+    config, vehicle = load_vehicle(target, joints)
+    p = vehicle.system.parameter_vector({**vehicle.parameters, **overrides})
+    heading = f"{vehicle.name}: carrier {vehicle.carrier}, dolly {vehicle.dolly}, boom {vehicle.boom}"
+    return SpectralTarget(vehicle.name, heading, vehicle.system, p, [a.group for a in vehicle.axles],
+                          [a.suspension for a in vehicle.axles], config.road, config.speed_m_s, [a.x_m for a in vehicle.axles])
+
+
+def check_speed(speed: float) -> float:
+    if not (np.isfinite(speed) and speed > 0):
+        raise InputError("--speed", speed, "a finite speed > 0 m/s")
+    return float(speed)
+
+
+def command(args: argparse.Namespace) -> int:
+    from ..results.damage import check_exponent
+    from ..spectral import spectral_statistics
+
+    n = check_exponent(args.exponent)
+    tgt = load_target(args.target, parse_set(args.set), args.joints)
+    speed = check_speed(tgt.speed if args.speed is None else args.speed)
+    res = spectral_statistics(tgt.system, tgt.p, args.road or tgt.road, speed=speed, groups=tgt.groups,
+                              suspension_groups=tgt.suspension_groups, n_damage=n)
+    summary = res.summary()
+    summary["name"] = tgt.name
+    for a, x in zip(summary["axles"], tgt.x_m):
+        a["x_m"] = float(x)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    print(tgt.heading)
+    print(f"road {res.road.name} (stationary PSD), {speed:g} m/s, spectral: {res.grid.freq_hz.size} frequencies "
+          f"{res.grid.freq_hz[0]:g}-{res.grid.f_hi:g} Hz (truncated share {res.truncation:.1e}), {tgt.system.nx} states, "
+          f"{res.wall_s:.2f} s wall")
+    print(res.table())
+    dmg = summary["road_damage"]
+    print(f"{'group':<24} {'static kN':>10} {'std kN':>9} {'DLC':>7} {f'dmg^{n}':>7} {'p95 kN':>9}  LSC")
+    for g, d in zip(summary["groups"], dmg["groups"]):
+        lsc = ", ".join(f"{v:.3f}" for v in d.get("lsc", []))
+        print(f"{g['name']:<24} {g['static_N'] / 1e3:10.2f} {g['std_N'] / 1e3:9.3f} {g['dlc']:7.4f} "
+              f"{d['relative_damage']:7.4f} {d['p95_N'] / 1e3:9.2f}  {lsc}")
+    ps = summary["power_share"]
+    parts = [k for k in ("carrier", "dolly", "truck", "trailer") if k in ps]
+    if parts:
+        print("share of dynamic road power: " + ", ".join(f"{k} {100 * ps[k]:.0f} %" for k in parts))
+    print(f"weighted stress factor (n = {n}): {dmg['vehicle']['weighted_stress_factor']:.4f}")
+    lift = max(a["liftoff_probability"] for a in summary["axles"])
+    if lift > 0.01:
+        print(f"warning: a tire lifts off {100 * lift:.1f} % of the time (Gaussian): the linear answer overestimates its load swings")
+    return 0
