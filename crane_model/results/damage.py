@@ -221,14 +221,17 @@ def gaussian_damage(
 
 
 def run_damage(res, n: int = DAMAGE_EXPONENT) -> dict:
-    """:func:`time_damage` of a :class:`crane_model.run.RunResult` (suspension groups, its start time and speed).
+    """:func:`time_damage` of a :class:`crane_model.run.RunResult` (suspension groups, speed, start and settling time).
 
-    A run too short for the last axle to reach the road gets ``{"unavailable": reason}``.
+    Each axle's window starts where the run's statistics start: road arrival
+    plus the run's settling time. A run too short for the last axle to reach
+    the road gets ``{"unavailable": reason}``.
     """
     sim = res.simulation
     delays = np.asarray(res.system.tire_x, float) / res.speed_m_s
+    start = res.start_time_s + res.settle_s
     try:
         return time_damage(sim.t, sim.tire_forces, sim.equilibrium.tire_forces, delays, list(res.axle_names),
-                           list(res.suspension_groups), start_s=res.start_time_s, n=n)
+                           list(res.suspension_groups), start_s=start, n=n)
     except InputError as e:
         return {"unavailable": f"run too short for the road-damage metrics ({e.allowed})"}

@@ -89,7 +89,7 @@ def test_simulate_json_has_the_time_domain_road_damage(tmp_path, capsys):
     import csv
 
     out = tmp_path / "run"
-    assert main(["simulate", "truck-semi", "--duration", "4", "--json", "--out", str(out)]) == 0
+    assert main(["simulate", "truck-semi", "--duration", "4", "--settle", "0.5", "--json", "--out", str(out)]) == 0
     s = json.loads(capsys.readouterr().out)
     d = s["road_damage"]
     with open(out / "tire_forces.csv") as fh:
@@ -97,7 +97,9 @@ def test_simulate_json_has_the_time_domain_road_damage(tmp_path, capsys):
     data = np.array(rows[1:], dtype=float)
     t = data[:, 0]
     for k, (axle, dmg) in enumerate(zip(s["axles"], d["axles"])):
-        f = data[t >= s["start_time_s"] + axle["x_m"] / s["speed_m_s"] - 1e-12, k + 1]  # from the axle's road arrival
+        start = s["start_time_s"] + axle["x_m"] / s["speed_m_s"] + 0.5  # road arrival + settling: the run's own window
+        assert axle["window_start_s"] == pytest.approx(start, abs=1e-9)
+        f = data[t >= start - 1e-12, k + 1]
         assert dmg["relative_damage"] == pytest.approx(np.mean(f**4) / axle["static_N"] ** 4, rel=1e-6)
         assert dmg["p95_N"] == pytest.approx(np.percentile(f, 95), rel=1e-6)
     assert {g["name"] for g in d["groups"]} == {a["suspension"] for a in s["axles"]}
