@@ -122,6 +122,9 @@ def vehicle_summary(vehicle, res: RunResult) -> dict:
     out["parameters_reference"] = (f"preset {vehicle.name}" if preset is not None
                                    else f"no preset named {vehicle.name}: the configuration's own values")
     out["parameters_changed"] = parameter_differences(vehicle, preset, np.asarray(res.simulation.p))
+    from ..results.damage import run_damage
+
+    out["road_damage"] = run_damage(res)
     return out
 
 
