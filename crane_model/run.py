@@ -10,17 +10,24 @@ from __future__ import annotations
 import functools
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from codegen.model import CompiledModel, compile_system
 
+from . import __version__
 from .assembly import System
 from .core.errors import InputError
 from .results.power import ForcePSD, force_psd, power_shares
-from .results.statistics import AxleStatistics, axle_statistics, format_table
+from .results.statistics import (
+    AxleStatistics,
+    axle_statistics,
+    format_table,
+    window_note,
+    window_starts,
+)
 from .roads.base import Road
 from .roads.spec import make_road
 from .simulate import SimulationResult, simulate
@@ -48,15 +55,33 @@ class RunResult:
     power_share: dict
     wall_s: float
     start_time_s: float = 1.0
+    settle_s: float = 0.0
+    wall_parts_s: dict = field(default_factory=dict)
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    engine: dict = field(default_factory=dict)
+
+    def wall_text(self) -> str:
+        """E.g. ``"7.65 s wall (compile 0.04 s, equilibrium 0.12 s, integrate 7.30 s)"``."""
+        w = self.wall_parts_s
+        parts = ", ".join(f"{k} {w[k]:.2f} s" for k in ("compile", "equilibrium", "integrate") if k in w)
+        return f"{self.wall_s:.2f} s wall ({parts})" if parts else f"{self.wall_s:.2f} s wall"
+
+    @property
+    def window_start_s(self) -> tuple[float, ...]:
+        """Each tire's statistics window start (s): when it meets the road, plus the settling time."""
+        return tuple(s.window_start_s for s in self.statistics)
 
     def table(self) -> str:
-        return format_table(list(self.statistics), list(self.groups))
+        """Per-axle table, with a line stating the statistics window."""
+        return format_table(list(self.statistics), list(self.groups), window_note(self.start_time_s, self.speed_m_s, self.settle_s))
 
     def summary(self) -> dict:
         """JSON-ready summary (issue-4 layout)."""
         return {
             "axles": [
-                {"index": i + 1, "name": s.name, "group": g, "suspension": sg, "static_N": s.static_N, "mean_N": s.mean_N, "std_N": s.std_N, "dlc": s.dlc}
+                {"index": i + 1, "name": s.name, "group": g, "suspension": sg, "static_N": s.static_N, "mean_N": s.mean_N,
+                 "std_N": s.std_N, "dlc": s.dlc, "window_start_s": s.window_start_s, "liftoff_fraction": s.liftoff_fraction}
                 for i, (s, g, sg) in enumerate(zip(self.statistics, self.groups, self.suspension_groups))
             ],
             "total_weight_N": float(sum(s.static_N for s in self.statistics)),
@@ -65,9 +90,18 @@ class RunResult:
             "speed_m_s": self.speed_m_s,
             "duration_s": float(self.simulation.t[-1]),
             "start_time_s": self.start_time_s,
+            "statistics_window": {
+                "rule": "each tire from window_start_s = start_time_s + (its distance behind the front axle) / speed_m_s + settle_s "
+                        "to the end of the run",
+                "settle_s": self.settle_s,
+            },
             "states": self.system.nx,
             "backend": self.simulation.backend,
+            "engine": self.engine,
+            "tolerances": {"rtol": self.rtol, "atol": self.atol},
+            "crane_sim_version": __version__,
             "wall_s": self.wall_s,
+            "wall_parts_s": self.wall_parts_s,
         }
 
 
@@ -80,6 +114,7 @@ def run(
     duration: float,
     seed: int | None = 1,
     start_time: float = 1.0,
+    settle: float = 0.0,
     dt: float = 1e-3,
     groups: list[str] | None = None,
     suspension_groups: list[str] | None = None,
@@ -88,17 +123,54 @@ def run(
     atol: float = 1e-10,
     progress: Callable[[float], None] | None = None,
 ) -> RunResult:
-    """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads."""
+    """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads.
+
+    The wall time is split in ``wall_parts_s``: road (building it), compile (C code
+    generation and build, or loading it from the cache; 0 when this process has it),
+    equilibrium, integrate (CVODES/IDAS and the outputs), statistics, and their total.
+
+    Each tire's statistics, PSD and power share cover the samples from when it meets
+    the road, ``start_time + system.tire_x[i] / speed``, plus ``settle`` s (>= 0).
+    """
     if not (np.isfinite(duration) and duration > start_time):
         raise InputError("duration", duration, f"a finite duration > start time {start_time} s")
+    if not (np.isfinite(speed) and speed > 0):
+        raise InputError("speed", speed, "a finite speed > 0 m/s")
+    starts = window_starts(system.tire_x, speed, start_time, settle)
+    if not duration > float(starts.max()) + dt:
+        raise InputError("duration", duration, f"> {starts.max():g} s, when the last tire has met the road"
+                         + (f" and settled {settle:g} s" if settle else ""))
     t0 = time.perf_counter()
     rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
+    t_road = time.perf_counter()
     model = compiled(system, backend)
+    t_compile = time.perf_counter()
     sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol, progress=progress)
+    t_sim = time.perf_counter()
     names = system.tire_names
     groups = groups or ["vehicle"] * len(names)
     sgroups = suspension_groups or names
-    stats = axle_statistics(names, sim.t, sim.tire_forces, sim.equilibrium.tire_forces, skip_s=start_time)
-    psd = force_psd(sim.t, sim.tire_forces, skip_s=start_time)
+    stats = axle_statistics(names, sim.t, sim.tire_forces, sim.equilibrium.tire_forces, start_s=starts)
+    psd = force_psd(sim.t, sim.tire_forces, start_s=starts)
     shares = power_shares(psd, list(groups), list(sgroups))
-    return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, time.perf_counter() - t0, start_time)
+    t_end = time.perf_counter()
+    wall = {
+        "road": t_road - t0, "compile": t_compile - t_road, "equilibrium": sim.equilibrium_s,
+        "integrate": t_sim - t_compile - sim.equilibrium_s, "statistics": t_end - t_sim, "total": t_end - t0,
+    }
+    return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, wall["total"],
+                     start_time, settle, wall, rtol, atol, engine(model, sim))
+
+
+def engine(model: CompiledModel, sim: SimulationResult) -> dict:
+    """What ran: compiled C kernels or CasADi's interpreter, CVODES or IDAS, and the C build (cached or not)."""
+    out = {
+        "kernels": "compiled C" if model.backend == "compiled" else "CasADi interpreter",
+        "integrator": "IDAS" if sim.stats.get("solver", "").startswith("idas") else "CVODES",
+        "solver": sim.stats.get("solver", ""),
+        "joints": "exact" if model.system.joints is not None else "stiff",
+    }
+    if model.backend == "compiled":
+        out.update({"library": str(model.library), "library_from_cache": bool(model.from_cache),
+                    "generate_s": model.generate_s, "build_s": model.compile_s})
+    return out
