@@ -40,10 +40,10 @@ ROAD_START = 0.0
 
 #: (rtol, atol) per workload and path: one pair for every path of a workload, so "matched
 #: accuracy" compares like with like. rtol 1e-5 / atol 1e-9: CVODES at rtol 1e-4 reached 9e-4
-#: on the quarter truck (no margin), and scipy BDF at rtol 1e-4 steps over the kHz ringing of
-#: the stiff joints (tests/benchmarks/test_paths_agree.py shows it missing the target). The
-#: exact-joint models run at the same pair; their error is against the STIFF reference, so it
-#: includes the model difference (7-9.5e-4 of static on the GMK6250; see docs/performance.md).
+#: on the quarter truck (no margin); scipy BDF at rtol 1e-4 reached 4.9e-4 with the road shift
+#: on a steady-state window (1.3e-3 restarted per interval), 7e-6 at 1e-5. The exact-joint
+#: models run at the same pair; their error is against the STIFF reference, so it includes the
+#: model difference (7-9.5e-4 of static on the GMK6250; see docs/performance.md).
 MATCHED_TOL = (1e-5, 1e-9)
 TOLERANCES = {
     "a": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL, "compiled_exact": MATCHED_TOL},
