@@ -31,7 +31,7 @@ def untouched(f: Path) -> None:
 
 
 def test_simulate_out_existing_file(a_file):
-    line = one_error_line(cli("simulate", "truck-semi", "--duration", "1.5", "--out", str(a_file)))
+    line = one_error_line(cli("simulate", "truck-semi", "--duration", "2.5", "--out", str(a_file)))
     assert line == f"error: --out = '{a_file}' is invalid: allowed a directory path (a file of that name exists)"
     untouched(a_file)
 

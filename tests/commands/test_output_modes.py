@@ -39,7 +39,7 @@ def ok(proc):
 @pytest.mark.parametrize("mask", MASKS)
 def test_run_directory_figures_report_compare(tmp_path, qt_dir, mask):
     run = tmp_path / "run"
-    ok(cli("simulate", "truck-semi", "--duration", "1.5", "--out", str(run), "--json", umask=mask))
+    ok(cli("simulate", "truck-semi", "--duration", "2.5", "--out", str(run), "--json", umask=mask))
     assert check_tree(run, mask) >= 4  # tire_forces.csv/.parquet, road.csv, summary.json, config.toml ...
 
     figs = tmp_path / "figs"

@@ -146,7 +146,7 @@ def test_quarter_truck_json_matches_the_tree(installed):
 
 def test_short_simulate(installed):
     out = installed.work / "run_lattice"
-    proc = installed.run("simulate", "lattice-8470", "--duration", "1.5", "--json", "--out", str(out))
+    proc = installed.run("simulate", "lattice-8470", "--duration", "2.5", "--json", "--out", str(out))
     summary = json.loads(proc.stdout)
     assert summary["name"] == "lattice-8470"
     assert len(summary["axles"]) == 7  # 4 carrier + 3 dolly axles
