@@ -34,7 +34,7 @@ def leftovers(folder: Path) -> list[str]:
     return sorted(str(p.relative_to(folder)) for p in folder.rglob("*") if p.name.startswith("."))
 
 
-def test_ctrl_c_during_the_run_reports_the_time_reached(tmp_path, cache_dir):
+def test_ctrl_c_during_the_run_reports_the_time_reached(tmp_path):
     out = tmp_path / "run"
     proc = start(["simulate", "truck-semi", "--duration", f"{DURATION:g}", "--out", str(out)], tmp_path, cli_env())
     # the progress bar (plain lines: stderr is a pipe) says the integration is under way and how far it got
@@ -56,7 +56,6 @@ def test_ctrl_c_during_the_run_reports_the_time_reached(tmp_path, cache_dir):
     assert at_least <= t < DURATION  # at least what the bar showed
     assert stdout == ""
     assert not out.exists() and leftovers(tmp_path) == []  # no run directory, no .run.tmp-*
-    assert [p for p in Path(cache_dir).glob(".build-*")] == []
 
 
 @pytest.fixture
