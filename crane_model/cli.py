@@ -65,8 +65,10 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"error: {self.prog}: {message}\n")
 
 
-JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1e10 N/m springs, faithful) or exact (rigid joints; "
-                    "no kHz modes, much faster to integrate; default: the configuration's, stiff)")
+JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1e10 N/m springs, faithful) or exact (rigid joints "
+               "as a DAE for IDAS, no kHz modes; at the default tolerances not faster: GMK6250 5 s 3.9 s against 2.6 s stiff, and the "
+               "first exact run of a vehicle generates and compiles much more C, GMK6250 about 36 s, then cached; faster only at loose "
+               "tolerances, docs/joints.md); default: the configuration's, stiff")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -134,14 +134,22 @@ def recorded_config(config, res: RunResult) -> tuple[object, dict[str, Path]]:
     import dataclasses
 
     from ..roads import ProfileRoad
+    from ..roads.spec import split_profile_spec
 
-    road = res.road
-    if isinstance(road, ProfileRoad) and road.source:
-        src = Path(road.source)
-        name = "road_profile" + src.suffix
-        table = {"type": "profile", "file": name, "spacing_m": float(road.spacing), "padding": bool(road.padding)}
-        return dataclasses.replace(config, road=table), {name: src}
-    return config, {}
+    if not (isinstance(res.road, ProfileRoad) and res.road.source):
+        return config, {}
+    src = Path(res.road.source)
+    name = "road_profile" + src.suffix  # the suffix tells the format (.erd)
+    if isinstance(config.road, dict):
+        table = {**config.road, "file": name}
+    else:
+        _, spacing, channel = split_profile_spec(str(config.road), None)
+        table = {"type": "profile", "file": name, "padding": True}
+        if spacing is not None:
+            table["spacing_m"] = float(spacing)
+        if channel is not None:
+            table["channel"] = channel
+    return dataclasses.replace(config, road=table), {name: src}
 
 
 def write_outputs(vehicle, config, res: RunResult, out_dir: str, summary: dict) -> Path:

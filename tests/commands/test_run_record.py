@@ -50,6 +50,8 @@ def test_config_toml_repeats_a_random_road_run_with_set_overrides(tmp_path):
     assert (changed["carrier.M"]["preset"], changed["carrier.M"]["run"]) == (5070.0, 5500.0)
     assert s["engine"]["kernels"] == "compiled C" and s["engine"]["integrator"] == "CVODES"
     assert s["tolerances"] == {"rtol": 1e-8, "atol": 1e-10}
+    parts = s["wall_parts_s"]
+    assert parts["total"] == s["wall_s"] and sum(v for k, v in parts.items() if k != "total") == pytest.approx(s["wall_s"], abs=1e-6)
     import crane_model
 
     assert s["crane_sim_version"] == crane_model.__version__
@@ -61,22 +63,35 @@ def test_config_toml_repeats_a_random_road_run_with_set_overrides(tmp_path):
     assert json.loads(proc.stdout)["parameters_changed"] == s["parameters_changed"]
 
 
-def test_config_toml_repeats_a_profile_road_run_on_its_own(tmp_path):
+def _elevation(x):
+    return 0.005 * np.sin(2 * np.pi * x / 3.7) + 0.002 * np.sin(2 * np.pi * x / 0.9)
+
+
+@pytest.mark.parametrize("kind", ["one-column", "distance-elevation"])
+def test_config_toml_repeats_a_profile_road_run_on_its_own(tmp_path, kind):
     """The profile is copied into the run directory and referenced relatively: the run repeats with the original gone."""
-    profile = tmp_path / "measured.txt"
     x = 0.1 * np.arange(600)
-    profile.write_text("\n".join(f"{0.005 * np.sin(2 * np.pi * xi / 3.7) + 0.002 * np.sin(2 * np.pi * xi / 0.9):.6f}" for xi in x))
+    if kind == "one-column":
+        profile, spec, table = tmp_path / "measured.txt", None, {"spacing_m": 0.1}
+        profile.write_text("\n".join(f"{z:.6f}" for z in _elevation(x)))
+        spec = f"{profile}@0.1"
+    else:  # the file gives its own spacing: none recorded
+        profile, table = tmp_path / "measured.csv", {}
+        profile.write_text("distance_m,elevation_m\n" + "".join(f"{a:.3f},{z:.6f}\n" for a, z in zip(x, _elevation(x))))
+        spec = str(profile)
     r, r2 = tmp_path / "R", tmp_path / "elsewhere" / "R2"
-    proc = cli("simulate", "truck-semi", "--road", f"{profile}@0.1", "--duration", "3", "--speed", "15", "--out", str(r))
+    proc = cli("simulate", "truck-semi", "--road", spec, "--duration", "3", "--speed", "15", "--out", str(r))
     assert proc.returncode == 0, proc.stderr
+    assert " s wall (compile " in proc.stdout and ", integrate " in proc.stdout
     doc = tomllib.loads((r / "config.toml").read_text())
-    assert doc["road"] == {"type": "profile", "file": "road_profile.txt", "spacing_m": 0.1, "padding": True}
-    assert (r / "road_profile.txt").read_bytes() == profile.read_bytes()
+    name = "road_profile" + profile.suffix
+    assert doc["road"] == {"type": "profile", "file": name, "padding": True, **table}
+    assert (r / name).read_bytes() == profile.read_bytes()
     profile.unlink()
     proc = cli("simulate", str(r / "config.toml"), "--out", str(r2), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     _same_tire_forces(r, r2)
-    assert (r2 / "road_profile.txt").read_bytes() == (r / "road_profile.txt").read_bytes()
+    assert (r2 / name).read_bytes() == (r / name).read_bytes()
 
 
 def test_set_with_a_unit_of_the_wrong_dimension_is_one_line(tmp_path):
@@ -103,3 +118,40 @@ def _truck_system():
 
         _SYSTEM.append(build_vehicle(load_config("truck-semi")).system)
     return _SYSTEM[0]
+
+
+def test_joints_help_says_what_is_measured():
+    """Issue 11 item 8: the exact joints are not 'much faster to integrate' at the default tolerances."""
+    proc = cli("simulate", "--help")
+    text = " ".join(proc.stdout.split())
+    assert proc.returncode == 0 and "much faster" not in text
+    assert "at the default tolerances not faster" in text and "compiles much more C" in text
+
+
+def test_wall_time_is_split_into_compile_equilibrium_integrate():
+    import time
+
+    from crane_model.run import run
+    from crane_model.studies.quarter_truck import (
+        QuarterTruckCase,
+        build_quarter_truck,
+        case_overrides,
+    )
+
+    case = QuarterTruckCase("air-ride")
+    system = build_quarter_truck(case.suspension)
+    p = system.parameter_vector(case_overrides(system, case))
+    walls = []
+    for _ in range(2):
+        t0 = time.perf_counter()
+        res = run(system, p, "average", speed=20.0, duration=2.0)
+        elapsed = time.perf_counter() - t0
+        w = res.wall_parts_s
+        assert set(w) == {"road", "compile", "equilibrium", "integrate", "statistics", "total"}
+        assert all(v >= 0 for v in w.values())
+        assert sum(v for k, v in w.items() if k != "total") == pytest.approx(w["total"], abs=1e-6)
+        assert w["total"] == res.wall_s and elapsed - 0.05 <= w["total"] <= elapsed
+        assert w["integrate"] >= res.simulation.wall_s  # CVODES' own loop is inside it
+        assert res.wall_text().startswith(f"{res.wall_s:.2f} s wall (compile {w['compile']:.2f} s, equilibrium ")
+        walls.append(w)
+    assert walls[1]["compile"] < 0.01 and walls[1]["compile"] <= walls[0]["compile"]  # the second run has the kernels loaded
