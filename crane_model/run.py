@@ -29,6 +29,7 @@ from .results.statistics import (
     window_starts,
 )
 from .roads.base import Road
+from .roads.limits import warn_outside_operating_range
 from .roads.spec import make_road
 from .simulate import SimulationResult, simulate
 
@@ -142,6 +143,7 @@ def run(
                          + (f" and settled {settle:g} s" if settle else ""))
     t0 = time.perf_counter()
     rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
+    warn_outside_operating_range(rd, speed)
     t_road = time.perf_counter()
     model = compiled(system, backend)
     t_compile = time.perf_counter()
