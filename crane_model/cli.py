@@ -111,7 +111,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "from its statistics (default: the configuration's, 0: each tire's statistics start when it meets the road)")
     sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter, repeatable; VALUE in SI "
                     "or with a unit as in a configuration file: dolly_1.k_s=\"600 kN/m\"")
-    sm.add_argument("--out", metavar="DIR", help="run directory (default runs/<name>)")
+    sm.add_argument("--out", metavar="DIR", help="run directory, replaced if it holds an earlier run (default runs/<name>, "
+                    "always the latest run: an earlier one there is kept as runs/<name>-N)")
     sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     sm.set_defaults(func=_lazy("simulate"))

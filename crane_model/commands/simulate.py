@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -169,6 +170,32 @@ def write_outputs(vehicle, config, res: RunResult, out_dir: str, summary: dict) 
     )
 
 
+def write_keeping_earlier(vehicle, config, res: RunResult, out_dir: str, summary: dict) -> Path | None:
+    """Write the run to ``out_dir`` (the default ``runs/<name>``: always the latest run), keeping an earlier run there.
+
+    An earlier run directory at ``out_dir`` is renamed to ``<out_dir>-<N>`` first (N = 1, 2, ...: the
+    first free number, so higher numbers are later runs); returns that path, or None if there was none.
+    If writing the new run fails, the earlier one is put back.
+    """
+    from ..results.run_files import RUN_MARKER
+
+    out = Path(out_dir)
+    if not (out / RUN_MARKER).is_file():
+        write_outputs(vehicle, config, res, out_dir, summary)
+        return None
+    n = 1
+    while Path(f"{out}-{n}").exists():
+        n += 1
+    kept = Path(f"{out}-{n}")
+    os.replace(out, kept)
+    try:
+        write_outputs(vehicle, config, res, out_dir, summary)
+    except BaseException:
+        os.replace(kept, out)
+        raise
+    return kept
+
+
 def command(args: argparse.Namespace) -> int:
     config, vehicle = load_vehicle(args.target, args.joints)
     config = effective_config(config, vehicle, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed, dt=args.dt,
@@ -176,7 +203,9 @@ def command(args: argparse.Namespace) -> int:
     res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=not args.json)
     summary = vehicle_summary(vehicle, res)
     out_dir = args.out or str(Path("runs") / vehicle.name)
-    write_outputs(vehicle, config, res, out_dir, summary)
+    kept = write_keeping_earlier(vehicle, config, res, out_dir, summary) if args.out is None else None
+    if args.out is not None:
+        write_outputs(vehicle, config, res, out_dir, summary)
     if args.json:
         print(json.dumps(summary, indent=2))
         return 0
@@ -186,7 +215,8 @@ def command(args: argparse.Namespace) -> int:
     ps = summary["power_share"]
     parts = [k for k in ("carrier", "dolly", "truck", "trailer") if k in ps]
     print("share of dynamic road power: " + ", ".join(f"{k} {100 * ps[k]:.0f} %" for k in parts))
-    print(f"total weight {summary['total_weight_N'] / 1e3:.2f} kN; run directory {out_dir}")
+    print(f"total weight {summary['total_weight_N'] / 1e3:.2f} kN; run directory {out_dir}"
+          + (f" (the previous run kept as {kept})" if kept else ""))
     return 0
 
 

@@ -155,3 +155,17 @@ def test_wall_time_is_split_into_compile_equilibrium_integrate():
         assert res.wall_text().startswith(f"{res.wall_s:.2f} s wall (compile {w['compile']:.2f} s, equilibrium ")
         walls.append(w)
     assert walls[1]["compile"] < 0.01 and walls[1]["compile"] <= walls[0]["compile"]  # the second run has the kernels loaded
+
+
+def test_default_run_directory_keeps_the_earlier_runs(tmp_path):
+    """runs/<name> is always the latest run; earlier ones move to runs/<name>-1, -2, ... (not overwritten silently)."""
+    seeds = ["3", "4", "5"]
+    for k, seed in enumerate(seeds):
+        proc = cli("simulate", "truck-semi", "--duration", "2.2", "--seed", seed, cwd=tmp_path)
+        assert proc.returncode == 0, proc.stderr
+        if k:
+            assert f"(the previous run kept as runs/truck-semi-{k})" in proc.stdout
+    runs = tmp_path / "runs"
+    assert sorted(p.name for p in runs.iterdir()) == ["truck-semi", "truck-semi-1", "truck-semi-2"]
+    seed_of = {d: tomllib.loads((runs / d / "config.toml").read_text())["seed"] for d in ("truck-semi-1", "truck-semi-2", "truck-semi")}
+    assert seed_of == {"truck-semi-1": 3, "truck-semi-2": 4, "truck-semi": 5}
