@@ -11,7 +11,7 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..progress import ProgressBar
-from ..results.run_files import write_run_dir
+from ..results.run_files import check_run_dir, write_run_dir
 from ..roads.base import tire_elevations
 from ..run import RunResult, run
 from ..vehicles.gas_springs import gas_spring_states
@@ -123,6 +123,9 @@ def vehicle_summary(vehicle, res: RunResult) -> dict:
     out["parameters_reference"] = (f"preset {vehicle.name}" if preset is not None
                                    else f"no preset named {vehicle.name}: the configuration's own values")
     out["parameters_changed"] = parameter_differences(vehicle, preset, np.asarray(res.simulation.p))
+    from ..results.damage import run_damage
+
+    out["road_damage"] = run_damage(res)
     return out
 
 
@@ -197,6 +200,8 @@ def write_keeping_earlier(vehicle, config, res: RunResult, out_dir: str, summary
 
 
 def command(args: argparse.Namespace) -> int:
+    if args.out:
+        check_run_dir(args.out)  # before the run, not after it
     config, vehicle = load_vehicle(args.target, args.joints)
     config = effective_config(config, vehicle, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed, dt=args.dt,
                               settle=args.settle, overrides=parse_set(args.set, vehicle.system))
