@@ -76,8 +76,10 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"error: {self.prog}: {message}\n")
 
 
-JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1e10 N/m springs, faithful) or exact (rigid joints; "
-                    "no kHz modes, much faster to integrate; default: the configuration's, stiff)")
+JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1e10 N/m springs, faithful) or exact (rigid joints "
+               "as a DAE for IDAS, no kHz modes; at the default tolerances not faster: GMK6250 5 s 3.9 s against 2.6 s stiff, and the "
+               "first exact run of a vehicle generates and compiles much more C, GMK6250 about 36 s, then cached; faster only at loose "
+               "tolerances, docs/joints.md); default: the configuration's, stiff")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -123,7 +125,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "from its statistics (default: the configuration's, 0: each tire's statistics start when it meets the road)")
     sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter, repeatable; VALUE in SI "
                     "or with a unit as in a configuration file: dolly_1.k_s=\"600 kN/m\"")
-    sm.add_argument("--out", metavar="DIR", help="run directory (default runs/<name>)")
+    sm.add_argument("--out", metavar="DIR", help="run directory, replaced if it holds an earlier run (default runs/<name>, "
+                    "always the latest run: an earlier one there is kept as runs/<name>-N)")
     sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     sm.set_defaults(func=_lazy("simulate"))
