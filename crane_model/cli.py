@@ -8,15 +8,20 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import warnings
 from collections.abc import Sequence
 
 from .core.errors import CraneSimError
 
 
 def _quarter_truck(args: argparse.Namespace) -> int:
-    from .studies.quarter_truck import QuarterTruckCase, analyse, plot_comparison
+    from .core.errors import InputError
+    from .studies.quarter_truck import BASIS, QuarterTruckCase, analyse, plot_comparison
 
+    if args.out is not None and args.simulate is None:
+        raise InputError("--out", args.out, "only with --simulate SECONDS (the run directory of the time run)")
     case = QuarterTruckCase(
         args.suspension,
         tire=args.tire,
@@ -31,22 +36,28 @@ def _quarter_truck(args: argparse.Namespace) -> int:
     res = analyse(case)
     out = res.to_json()
     if args.simulate is not None:
-        from .studies.quarter_truck_time import simulate_case
+        from .studies.quarter_truck_time import run_case, write_case_run
 
-        sim = simulate_case(case, duration=args.simulate, road=args.road, seed=args.seed)
-        out["simulation"] = sim
+        run_res = run_case(case, duration=args.simulate, road=args.road, seed=args.seed)
+        out["simulation"] = {**run_res.summary(), "table": run_res.table()}
+        if args.out is not None:
+            out["simulation"]["run_dir"] = str(write_case_run(run_res, case, args.out, {"quarter_truck": res.to_json()}))
     if args.plot:
         plot_comparison([res], args.plot, title=f"quarter truck, {case.suspension}")
     if args.json:
         print(json.dumps(out, indent=2))
         return 0
-    print(f"quarter truck, {case.suspension} (tire {case.tire}, {case.axle} axle, sprung {case.sprung_kg:g} kg per side)")
+    front, rear = res.static_tire_force_N
+    print(f"quarter truck, {case.suspension} (tire {case.tire}, {case.axle} axle): {BASIS}")
+    print(f"  sprung mass    {2 * case.sprung_kg:g} kg on the two axles (2 x {case.sprung_kg:g} kg per side, --sprung-mass)")
+    print(f"  static tire force  front axle {front / 1e3:.2f} kN, rear axle {rear / 1e3:.2f} kN")
     print(f"  bounce peak    {res.bounce_hz:6.2f} Hz")
     print(f"  wheel-hop peak {res.wheel_hop_hz:6.2f} Hz")
     print("  eigenmodes: " + ", ".join(f"{e['freq_hz']:.2f} Hz (zeta {e['damping_ratio']:.3f})" for e in res.eigen))
-    print("  static tire force per axle: " + ", ".join(f"{f / 1e3:.2f} kN" for f in res.static_tire_force_N))
     if "simulation" in out:
         print(out["simulation"]["table"])
+        if "run_dir" in out["simulation"]:
+            print(f"  run directory {out['simulation']['run_dir']}")
     if args.plot:
         print(f"  plot: {args.plot}")
     return 0
@@ -74,13 +85,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     ap = _Parser(prog="crane-sim", description="Heavy-vehicle road-load simulator (cranes with boom dollies, truck + semi-trailer).")
     ap.add_argument("--version", action="version", version=f"crane-sim {__import__('crane_model').__version__}")
-    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
 
     q = sub.add_parser("quarter-truck", help="quarter truck of report Ch. 6: eigenmodes, frequency response, optional time run")
     q.add_argument("--suspension", required=True, choices=SUSPENSIONS)
     q.add_argument("--tire", default="wide-single", choices=list(TIRES))
     q.add_argument("--axle", default="steering", choices=list(AXLES), help="unsprung mass: steering or drive axle")
-    q.add_argument("--sprung-mass", type=float, default=4440.0, help="sprung mass per side of the tandem, kg (default 4440)")
+    q.add_argument("--sprung-mass", type=float, default=4440.0, help="sprung mass per side of the tandem, kg (default 4440); "
+                   "the output is for both sides (2 x this), tire forces per axle")
     q.add_argument("--line-diameter", type=float, default=0.0127, help="hydraulic line diameter, m (hydro-pneumatic)")
     q.add_argument("--line-length", type=float, default=1.22, help="hydraulic line length, m (hydro-pneumatic)")
     q.add_argument("--pressure", type=float, default=1.0342e7, help="operating pressure the rams are sized for, Pa (hydro-pneumatic)")
@@ -90,6 +102,8 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--simulate", type=float, metavar="SECONDS", help="also run the compiled model in time for SECONDS")
     q.add_argument("--road", default="average", help="road for --simulate: good|average|poor|iso:C|sine:F,AMP|FILE (default average)")
     q.add_argument("--seed", type=int, default=1, help="seed of the random road (default 1)")
+    q.add_argument("--out", metavar="DIR", help="with --simulate: write the run directory (the layout of simulate: "
+                   "tire_forces.csv, road.csv, summary.json; crane-sim plot DIR draws it)")
     q.add_argument("--json", action="store_true", help="print one JSON object")
     q.add_argument("--plot", metavar="FILE", help="write the frequency-response plot (PNG or SVG)")
     q.set_defaults(func=_quarter_truck)
@@ -104,10 +118,11 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
     sm.add_argument("--duration", type=float, default=None, help="simulated time, s, including the first second at rest")
     sm.add_argument("--seed", type=int, default=None, help="random road seed")
-    sm.add_argument("--dt", type=float, default=1e-3, help="output sample interval, s (default 0.001)")
-    sm.add_argument("--settle", type=float, default=0.0, metavar="S", help="leave out S s more after each tire meets the road "
-                    "from its statistics (default 0: each tire's statistics start when it meets the road)")
-    sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
+    sm.add_argument("--dt", type=float, default=None, help="output sample interval, s (default: the configuration's, 0.001)")
+    sm.add_argument("--settle", type=float, default=None, metavar="S", help="leave out S s more after each tire meets the road "
+                    "from its statistics (default: the configuration's, 0: each tire's statistics start when it meets the road)")
+    sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter, repeatable; VALUE in SI "
+                    "or with a unit as in a configuration file: dolly_1.k_s=\"600 kN/m\"")
     sm.add_argument("--out", metavar="DIR", help="run directory (default runs/<name>)")
     sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
@@ -115,19 +130,40 @@ def build_parser() -> argparse.ArgumentParser:
 
     md = sub.add_parser("modes", help="eigenmodes of the linearised vehicle; sprung mode shapes below 5 Hz")
     md.add_argument("target", metavar="PRESET_OR_FILE")
-    md.add_argument("--json", action="store_true")
+    md.add_argument("--json", action="store_true", help="print the modes (frequency, damping, sprung shape) as one JSON object")
     md.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     md.add_argument("--plot", metavar="FILE", help="mode-shape plot (PNG or SVG)")
     md.add_argument("--freq-file", metavar="FILE", help="tab-separated frequency file with the mode shapes")
     md.set_defaults(func=_lazy("modes"))
 
+    _add_spectral_commands(sub)
+
     pr = sub.add_parser("presets", help="list the shipped configurations, or write one out as a file to edit")
-    pr.add_argument("--json", action="store_true")
-    pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"), help="write PRESET's configuration to FILE")
+    pr.add_argument("--json", action="store_true", help="print the list as JSON (name, carrier, dolly, boom, description per preset)")
+    pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"),
+                    help="write PRESET's configuration to FILE (parent folders are created; - writes to stdout)")
     pr.add_argument("--force", action="store_true", help="overwrite FILE")
     pr.set_defaults(func=_lazy("presets"))
     _add_output_commands(sub)
+    _order_and_describe(sub)
     return ap
+
+
+#: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
+COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "animate", "quarter-truck", "boom",
+                 "export-c", "export-fmu")
+
+
+def _order_and_describe(sub: argparse._SubParsersAction) -> None:
+    """List the subcommands in :data:`COMMAND_ORDER`; each one's --help opens with its one-line description."""
+    # argparse lists subcommands in the order they were added; reorder its two records of them
+    rank = {name: i for i, name in enumerate(COMMAND_ORDER)}
+    sub._choices_actions.sort(key=lambda a: rank.get(a.dest, len(rank)))
+    sub.choices = dict(sorted(sub.choices.items(), key=lambda kv: rank.get(kv[0], len(rank))))
+    for action in sub._choices_actions:
+        parser = sub.choices[action.dest]
+        if parser.description is None and action.help:
+            parser.description = action.help[0].upper() + action.help[1:] + "."
 
 
 def _add_output_commands(sub) -> None:
@@ -201,6 +237,26 @@ def _add_output_commands(sub) -> None:
     an.set_defaults(func=_lazy("animate"))
 
 
+def _add_spectral_commands(sub) -> None:
+    """spectral and sensitivity: the linearised vehicle on a stationary random road (crane_model.spectral)."""
+    for name, text in (("spectral", "per-axle loads, lift-off and road damage from the road PSD (linearised, no time stepping)"),
+                       ("sensitivity", "exact elasticities of the spectral DLC / std / damage to every parameter, ranked")):
+        c = sub.add_parser(name, help=text)
+        c.add_argument("target", metavar="PRESET_OR_FILE", help="preset, configuration TOML, or quarter-truck:SUSPENSION")
+        if name == "sensitivity":
+            c.add_argument("--metric", required=True, help="dlc|std|damage[:AXLE_OR_GROUP] (axle number, tire name or group)")
+            c.add_argument("--param", action="append", metavar="NAME", help="only these parameters (default every settable one)")
+            c.add_argument("--plot", metavar="FILE", help="tornado plot of the largest elasticities (PNG or SVG)")
+            c.add_argument("--top", type=int, default=20, help="rows in the table (0: all; --json has all)")
+        c.add_argument("--road", default=None, help="good|average|poor|A|iso:C[:slope|:spectral] (default: the configuration's)")
+        c.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
+        c.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
+        c.add_argument("--exponent", type=int, default=4, help="road-damage exponent n of E[F^n]/P^n (default 4)")
+        c.add_argument("--json", action="store_true", help="print one JSON object")
+        c.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+        c.set_defaults(func=_lazy(name))
+
+
 def _lazy(name: str):
     def call(args: argparse.Namespace) -> int:
         import importlib
@@ -210,29 +266,65 @@ def _lazy(name: str):
     return call
 
 
-def _warning_line(message, category, filename, lineno, line=None) -> str:
-    """Warnings from crane-sim's own code as one line ``warning: ...`` (no source path)."""
+def _dispatch(argv: list[str]) -> int:
+    if argv and argv[0] == "boom":
+        return _boom(argv[1:])
+    if argv and argv[0] in ("export-c", "export-fmu"):
+        from . import export_cli
+
+        run = export_cli.run_export_c if argv[0] == "export-c" else export_cli.run_export_fmu
+        return run(argv[1:])
+    args = build_parser().parse_args(argv)
+    return args.func(args)
+
+
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    """Warnings on the command line: ``warning: <message>``, one line (no source line)."""
     return f"warning: {message}\n"
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    import warnings
-
-    warnings.formatwarning = _warning_line
+def _silence_stdout() -> None:
+    """After a broken pipe: point stdout at /dev/null so the interpreter's final flush stays quiet."""
     try:
-        if argv and argv[0] == "boom":
-            return _boom(argv[1:])
-        if argv and argv[0] in ("export-c", "export-fmu"):
-            from . import export_cli
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
 
-            run = export_cli.run_export_c if argv[0] == "export-c" else export_cli.run_export_fmu
-            return run(argv[1:])
-        args = build_parser().parse_args(argv)
-        return args.func(args)
-    except CraneSimError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; returns the exit code.
+
+    0 done; 2 bad input (one line ``error: ...`` on stderr); 1 a file-system
+    error outside crane-sim's own checks (one line too); 130 Ctrl-C (one line
+    saying what was interrupted, e.g. the simulated time reached); 141 (as if
+    killed by SIGPIPE) when the reader of stdout went away (``| head``): quietly.
+    """
+    from .progress import Interrupted, end_line
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    formatwarning, warnings.formatwarning = warnings.formatwarning, _one_line_warning
+    try:
+        try:
+            try:
+                return _dispatch(argv)
+            finally:
+                warnings.formatwarning = formatwarning
+                sys.stdout.flush()  # a closed pipe shows here (also after --help), not in the interpreter's exit
+        except CraneSimError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+    except KeyboardInterrupt as e:
+        end_line()
+        print(str(e) if isinstance(e, Interrupted) and str(e) else "interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        _silence_stdout()
+        return 141
+    except OSError as e:
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"error: {where}{e.strerror or e}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":
