@@ -55,8 +55,11 @@ def check_parameter(system, name: str) -> int:
     """
     from ..boom.scaling import FREQUENCY_PARAMETER, SCALE_PARAMETER
 
-    name = SCALE_PARAMETER if name == FREQUENCY_PARAMETER else name
     names = list(system.parameter_names)
+    if name == FREQUENCY_PARAMETER:
+        if SCALE_PARAMETER not in names:
+            raise InputError("--param", name, "a vehicle with a flexible boom (this one has a rigid boom or none)")
+        name = SCALE_PARAMETER
     if name not in names:
         close = difflib.get_close_matches(name, names, n=4, cutoff=0.5)
         hint = f"; did you mean {', '.join(close)}?" if close else ""

@@ -120,7 +120,7 @@ def test_console_quarter_truck_air_charge():
 
 
 def test_console_simulate_json_lists_gas_springs(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "crane_model.cli", "simulate", "telescoping-gmk6250", "--duration", "1.2",
+    out = subprocess.run([sys.executable, "-m", "crane_model.cli", "simulate", "telescoping-gmk6250", "--duration", "2.5",
                           "--json", "--out", str(tmp_path / "run")], capture_output=True, text=True, cwd=ROOT, check=False)
     assert out.returncode == 0, out.stderr
     springs = json.loads(out.stdout)["gas_springs"]
