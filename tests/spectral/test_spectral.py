@@ -138,3 +138,20 @@ def test_quarter_truck_within_2_percent_of_the_time_domain_over_five_seeds():
     ratio = spec.std_N / stds.mean(axis=0)
     # seed-to-seed scatter of the mean is ~1 %; the fixed seeds make the test deterministic
     assert np.all(np.abs(ratio - 1) < 0.02), (ratio, stds.std(axis=0, ddof=1) / math.sqrt(5) / stds.mean(axis=0))
+
+
+def test_whole_vehicle_within_5_percent_of_the_time_domain():
+    """GMK6250 (hydro-pneumatic carrier, air-ride dolly: no lift-off), average road, 3 seeds x 20 s.
+
+    Exact joints (the kappa -> infinity limit of the stiff pins; the spectral
+    answer of both agrees to 0.1 %) keep the time runs cheap: ~1 min on an idle
+    2-core machine. The seed-to-seed standard error of the mean is 2-6 %;
+    examples/spectral_validation.py runs 10 seeds x 60 s on every preset.
+    """
+    from crane_model.commands.spectral import load_target
+    from crane_model.spectral.validation import compare_time_domain
+
+    tgt = load_target("telescoping-gmk6250", {}, "exact")
+    c = compare_time_domain(tgt.system, tgt.p, "average", speed=20.0, seeds=range(1, 4), duration=20.0)
+    assert c.liftoff_probability.max() < 0.01
+    assert np.all(np.abs(c.ratio - 1) < 0.05), dict(zip(c.names, c.ratio))
