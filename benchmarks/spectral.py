@@ -42,7 +42,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--preset", default="telescoping-gmk6250")
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args(argv)
-    tgt = load_target(args.preset, {})
+    tgt = load_target(args.preset)
     road, v = tgt.road, tgt.speed
     t_spec = best_of(lambda: spectral_statistics(tgt.system, tgt.p, road, speed=v, groups=tgt.groups,
                                                  suspension_groups=tgt.suspension_groups), args.repeat)

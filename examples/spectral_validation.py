@@ -43,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
              "|---|---|---:|---:|---:|---:|---|"]
     for name in presets:
         t0 = time.perf_counter()
-        tgt = load_target(name, {}, args.joints)
+        tgt = load_target(name, joints=args.joints)
         c = compare_time_domain(tgt.system, tgt.p, tgt.road, speed=tgt.speed, seeds=range(1, args.seeds + 1),
                                 duration=args.duration, suspension_groups=tgt.suspension_groups,
                                 progress=lambda m, name=name: print(f"  {name} {m}", file=sys.stderr, flush=True))

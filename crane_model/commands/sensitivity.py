@@ -8,7 +8,6 @@ import json
 import numpy as np
 
 from ..core.errors import InputError
-from .simulate import parse_set
 from .spectral import check_speed, load_target
 
 
@@ -42,7 +41,7 @@ def command(args: argparse.Namespace) -> int:
 
     metric, selector = parse_metric(args.metric)
     n = check_exponent(args.exponent)
-    tgt = load_target(args.target, parse_set(args.set), args.joints)
+    tgt = load_target(args.target, args.set, args.joints)
     speed = check_speed(tgt.speed if args.speed is None else args.speed)
     grad = spectral_gradient(tgt.system, tgt.p, args.road or tgt.road, speed=speed, suspension_groups=tgt.suspension_groups,
                              parameters=args.param or None)

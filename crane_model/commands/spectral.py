@@ -29,18 +29,21 @@ class SpectralTarget:
     x_m: list[float]
 
 
-def load_target(target: str, overrides: dict[str, float], joints: str | None = None) -> SpectralTarget:
-    """A preset, configuration file or ``quarter-truck:SUSPENSION`` (default parameters) with ``overrides`` (SI)."""
+def load_target(target: str, sets: list[str] | None = None, joints: str | None = None) -> SpectralTarget:
+    """A preset, configuration file or ``quarter-truck:SUSPENSION`` (default parameters) with ``--set`` items.
+
+    A vehicle's ``--set`` values may carry units (as ``simulate``'s); a quarter truck's are SI numbers (as ``export-c``'s).
+    """
     if target.startswith(QUARTER_TRUCK):
         from ..export_cli import resolve_target
 
-        tgt = resolve_target(target, overrides)
+        tgt = resolve_target(target, parse_set(sets))
         n = len(tgt.system.tire_outputs)
         return SpectralTarget(target, tgt.codes, tgt.system, tgt.p, ["quarter truck"] * n,
                               ["front axle", "rear axle"][:n] if n == 2 else list(tgt.system.tire_names), "average",
                               tgt.speed or 20.0, list(tgt.system.tire_x))
     config, vehicle = load_vehicle(target, joints)
-    p = vehicle.system.parameter_vector({**vehicle.parameters, **overrides})
+    p = vehicle.system.parameter_vector({**vehicle.parameters, **parse_set(sets, vehicle.system)})
     heading = f"{vehicle.name}: carrier {vehicle.carrier}, dolly {vehicle.dolly}, boom {vehicle.boom}"
     return SpectralTarget(vehicle.name, heading, vehicle.system, p, [a.group for a in vehicle.axles],
                           [a.suspension for a in vehicle.axles], config.road, config.speed_m_s, [a.x_m for a in vehicle.axles])
@@ -57,7 +60,7 @@ def command(args: argparse.Namespace) -> int:
     from ..spectral import spectral_statistics
 
     n = check_exponent(args.exponent)
-    tgt = load_target(args.target, parse_set(args.set), args.joints)
+    tgt = load_target(args.target, args.set, args.joints)
     speed = check_speed(tgt.speed if args.speed is None else args.speed)
     res = spectral_statistics(tgt.system, tgt.p, args.road or tgt.road, speed=speed, groups=tgt.groups,
                               suspension_groups=tgt.suspension_groups, n_damage=n)

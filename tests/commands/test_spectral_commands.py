@@ -104,3 +104,15 @@ def test_simulate_json_has_the_time_domain_road_damage(tmp_path, capsys):
         assert dmg["p95_N"] == pytest.approx(np.percentile(f, 95), rel=1e-6)
     assert {g["name"] for g in d["groups"]} == {a["suspension"] for a in s["axles"]}
     assert d["vehicle"]["weighted_stress_factor"] > 1.0
+
+
+
+def test_vehicle_set_values_may_carry_units_as_in_simulate():
+    from crane_model.commands.spectral import load_target
+
+    with_unit = load_target("truck-semi", ["carrier_1.k_t=2 MN/m"])
+    si = load_target("truck-semi", ["carrier_1.k_t=2e6"])
+    i = with_unit.system.parameter_index("carrier_1.k_t")
+    assert with_unit.p[i] == si.p[i] == 2e6
+    r = cli("spectral", "truck-semi", "--set", "carrier_1.k_t=2 parsecs")
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "carrier_1.k_t" in r.stderr

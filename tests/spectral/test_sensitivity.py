@@ -78,7 +78,7 @@ def test_derived_gas_charge_is_differentiated_through_the_equilibrium():
 def test_whole_vehicle_gradients_match_central_differences():
     from crane_model.commands.spectral import load_target
 
-    tgt = load_target("telescoping-gmk6250", {})
+    tgt = load_target("telescoping-gmk6250")
     names = ["carrier_1.k_t", "carrier_2.D", "carrier_3.A_p", "dolly_1.V_s", "dolly_2.b_ab", "carrier.M", "boom.zeta"]
     assert _check_against_fd(tgt.system, tgt.p, tgt.suspension_groups, names) > 20
 

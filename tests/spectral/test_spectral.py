@@ -151,7 +151,7 @@ def test_whole_vehicle_within_5_percent_of_the_time_domain():
     from crane_model.commands.spectral import load_target
     from crane_model.spectral.validation import compare_time_domain
 
-    tgt = load_target("telescoping-gmk6250", {}, "exact")
+    tgt = load_target("telescoping-gmk6250", joints="exact")
     c = compare_time_domain(tgt.system, tgt.p, "average", speed=20.0, seeds=range(1, 4), duration=20.0)
     assert c.liftoff_probability.max() < 0.01
     assert np.all(np.abs(c.ratio - 1) < 0.05), dict(zip(c.names, c.ratio))
