@@ -250,7 +250,8 @@ def _add_spectral_commands(sub) -> None:
             c.add_argument("--top", type=int, default=20, help="rows in the table (0: all; --json has all)")
         c.add_argument("--road", default=None, help="good|average|poor|A|iso:C[:slope|:spectral] (default: the configuration's)")
         c.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
-        c.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
+        c.add_argument("--set", action="append", metavar="NAME=VALUE",
+                       help="override a runtime parameter, repeatable: SI, or a vehicle's value with a unit ('600 kN/m')")
         c.add_argument("--exponent", type=int, default=4, help="road-damage exponent n of E[F^n]/P^n (default 4)")
         c.add_argument("--json", action="store_true", help="print one JSON object")
         c.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
