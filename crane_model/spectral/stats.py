@@ -28,7 +28,6 @@ from ..assembly import System
 from ..linear import LinearModel, linearize
 from ..results.damage import DAMAGE_EXPONENT, gaussian_damage, group_members
 from ..results.power import ForcePSD, power_shares
-from ..results.statistics import AxleStatistics, format_table
 from .grid import FrequencyGrid, frequency_grid
 from .response import ModalForm, modal_form, responses
 from .road import RoadSpectrum, road_spectrum
@@ -117,15 +116,21 @@ class SpectralResult:
         }
 
     def table(self) -> str:
-        """``simulate``'s per-axle table plus P(F<0), relative damage and the 95th-percentile load."""
-        stats = [AxleStatistics(n, float(s), float(s), float(sd), float("nan"), float("nan"))
-                 for n, s, sd in zip(self.names, self.static_N, self.std_N)]
-        lines = format_table(stats, list(self.groups)).split("\n")
+        """Per-axle table in kN (``simulate``'s first columns) with P(F<0), relative damage and the 95th-percentile load.
+
+        No window or lift-off-share columns: the spectral answer is stationary and linear.
+        """
+        wa = max([4, *(len(n) for n in self.names)])
+        wg = max([5, *(len(g) for g in self.groups)])
         dmg = self.damage()
-        extra = [f"{'P(F<0)':>9} {f'dmg^{self.n_damage}':>7} {'p95 kN':>9}", "-" * 27]
-        extra += [f"{lp:9.2e} {a['relative_damage']:7.4f} {a['p95_N'] / 1e3:9.2f}"
-                  for lp, a in zip(self.liftoff_probability, dmg["axles"])]
-        return "\n".join(f"{a} {b}" for a, b in zip(lines, extra))
+        head = (f"{'axle':<{wa}} {'group':<{wg}} {'static kN':>10} {'mean kN':>10} {'std kN':>9} {'DLC':>7} "
+                f"{'P(F<0)':>9} {f'dmg^{self.n_damage}':>7} {'p95 kN':>9}")
+        rows = [head, "-" * len(head)]
+        for n, g, P, sd, d, lp, a in zip(self.names, self.groups, self.static_N, self.std_N, self.dlc,
+                                          self.liftoff_probability, dmg["axles"]):
+            rows.append(f"{n:<{wa}} {g:<{wg}} {P / 1e3:10.2f} {P / 1e3:10.2f} {sd / 1e3:9.3f} {d:7.4f} "
+                        f"{lp:9.2e} {a['relative_damage']:7.4f} {a['p95_N'] / 1e3:9.2f}")
+        return "\n".join(rows)
 
 
 def output_selection(lin: LinearModel) -> tuple[np.ndarray, np.ndarray, list[str], list[str], list[str]]:

@@ -41,6 +41,8 @@ def test_spectral_table_prints_liftoff_and_damage(capsys):
     assert main(["spectral", QT, "--exponent", "2"]) == 0
     out = capsys.readouterr().out
     assert "P(F<0)" in out and "dmg^2" in out and "static kN" in out and "weighted stress factor (n = 2)" in out
+    header = next(line for line in out.splitlines() if line.startswith("axle"))
+    assert "lift-off" not in header and "from s" not in header  # time-window columns do not apply to the spectral answer
 
 
 def test_sensitivity_json_ranked_elasticities_and_plot(tmp_path, capsys):
