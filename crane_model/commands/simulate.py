@@ -190,7 +190,11 @@ def write_keeping_earlier(vehicle, config, res: RunResult, out_dir: str, summary
     while Path(f"{out}-{n}").exists():
         n += 1
     kept = Path(f"{out}-{n}")
-    os.replace(out, kept)
+    try:
+        os.replace(out, kept)
+    except OSError as e:
+        raise InputError("--out", str(out), f"a run directory that can be renamed to {kept} to keep it ({e.strerror}); "
+                         "or give --out DIR") from None
     try:
         write_outputs(vehicle, config, res, out_dir, summary)
     except BaseException:
