@@ -16,6 +16,7 @@ from .core.errors import CraneSimError
 
 def _quarter_truck(args: argparse.Namespace) -> int:
     from .core.errors import InputError
+    from .results.units_out import json_in_units, output_units
     from .studies.quarter_truck import BASIS, QuarterTruckCase, analyse, plot_comparison
 
     if args.out is not None and args.simulate is None:
@@ -37,18 +38,21 @@ def _quarter_truck(args: argparse.Namespace) -> int:
         from .studies.quarter_truck_time import run_case, write_case_run
 
         run_res = run_case(case, duration=args.simulate, road=args.road, seed=args.seed)
-        out["simulation"] = {**run_res.summary(), "table": run_res.table()}
+        out["simulation"] = {**run_res.summary(), "table": run_res.table(args.units)}
         if args.out is not None:
             out["simulation"]["run_dir"] = str(write_case_run(run_res, case, args.out, {"quarter_truck": res.to_json()}))
     if args.plot:
         plot_comparison([res], args.plot, title=f"quarter truck, {case.suspension}")
+    u = output_units(args.units)
     if args.json:
-        print(json.dumps(out, indent=2))
+        print(json.dumps(json_in_units(out, u), indent=2))
         return 0
-    front, rear = res.static_tire_force_N
+    front, rear = (u.force(f) for f in res.static_tire_force_N)
+    d = 2 if u.system == "si" else 0
     print(f"quarter truck, {case.suspension} (tire {case.tire}, {case.axle} axle): {BASIS}")
-    print(f"  sprung mass    {2 * case.sprung_kg:g} kg on the two axles (2 x {case.sprung_kg:g} kg per side, --sprung-mass)")
-    print(f"  static tire force  front axle {front / 1e3:.2f} kN, rear axle {rear / 1e3:.2f} kN")
+    print(f"  sprung mass    {u.mass(2 * case.sprung_kg):.6g} {u.mass.name} on the two axles "
+          f"(2 x {u.mass(case.sprung_kg):.6g} {u.mass.name} per side, --sprung-mass)")
+    print(f"  static tire force  front axle {front:.{d}f} {u.force.name}, rear axle {rear:.{d}f} {u.force.name}")
     print(f"  bounce peak    {res.bounce_hz:6.2f} Hz")
     print(f"  wheel-hop peak {res.wheel_hop_hz:6.2f} Hz")
     print("  eigenmodes: " + ", ".join(f"{e['freq_hz']:.2f} Hz (zeta {e['damping_ratio']:.3f})" for e in res.eigen))
@@ -78,6 +82,11 @@ JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1
                     "no kHz modes, much faster to integrate; default: the configuration's, stiff)")
 
 
+UNITS = ("si", "us")
+UNITS_HELP = ("units of the printed table and JSON and of the figures: si (kN, mm, kg, m/s; default) or us (lbf, in, lb, mph; "
+              "JSON keys then say their unit, e.g. static_lbf). Run-directory files stay SI")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .studies.quarter_truck import AXLES, SUSPENSIONS, TIRES
 
@@ -103,6 +112,7 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--out", metavar="DIR", help="with --simulate: write the run directory (the layout of simulate: "
                    "tire_forces.csv, road.csv, summary.json; crane-sim plot DIR draws it)")
     q.add_argument("--json", action="store_true", help="print one JSON object")
+    q.add_argument("--units", choices=UNITS, default="si", help="units of the printed output: si (kg, kN) or us (lb, lbf); inputs stay SI")
     q.add_argument("--plot", metavar="FILE", help="write the frequency-response plot (PNG or SVG)")
     q.set_defaults(func=_quarter_truck)
 
@@ -122,6 +132,7 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
     sm.add_argument("--out", metavar="DIR", help="run directory (default runs/<name>)")
     sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    sm.add_argument("--units", choices=UNITS, default="si", help=UNITS_HELP)
     sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     sm.set_defaults(func=_lazy("simulate"))
 
@@ -150,6 +161,7 @@ def _add_output_commands(sub) -> None:
                     "normalised_gaussian,psd,power,load,dlc,connections (comma-separated)")
     pl.add_argument("--axles", default=None, help="axles for per-axle figures: 1,3 or 2-4 (default all)")
     pl.add_argument("--svg", action="store_true", help="also write SVG")
+    pl.add_argument("--units", choices=UNITS, default="si", help="figure units: si (kN, mm; default) or us (lbf, in)")
     pl.add_argument("--out", metavar="DIR", help="figure folder (default RUN_DIR/figures)")
     pl.add_argument("--modes", action="store_true", help="mark the sprung modes on the PSD (from RUN_DIR/config.toml); "
                     "also writes mode_shapes.png and frequency_out.txt")

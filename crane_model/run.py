@@ -61,9 +61,9 @@ class RunResult:
         """Each tire's statistics window start (s): when it meets the road, plus the settling time."""
         return tuple(s.window_start_s for s in self.statistics)
 
-    def table(self) -> str:
-        """Per-axle table, with a line stating the statistics window."""
-        return format_table(list(self.statistics), list(self.groups), window_note(self.start_time_s, self.speed_m_s, self.settle_s))
+    def table(self, units: str = "si") -> str:
+        """Per-axle table, with a line stating the statistics window; ``units`` "si" (kN) or "us" (lbf)."""
+        return format_table(list(self.statistics), list(self.groups), window_note(self.start_time_s, self.speed_m_s, self.settle_s), units)
 
     def summary(self) -> dict:
         """JSON-ready summary (issue-4 layout)."""

@@ -58,7 +58,7 @@ def command(args: argparse.Namespace) -> int:
     freqs = parse_floats(args.mode_freqs, "--mode-freqs")
     if args.modes:
         freqs += run_modes(run, out)
-    files = write_figures(run, out, args.what, args.axles, svg=args.svg, mode_freqs_hz=freqs or None)
+    files = write_figures(run, out, args.what, args.axles, svg=args.svg, mode_freqs_hz=freqs or None, units=args.units)
     if args.modes:
         files += [f for f in (out / "mode_shapes.png", out / "frequency_out.txt") if f.exists()]
     print(f"{run.name}: {len(files)} files in {out}")

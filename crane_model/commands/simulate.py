@@ -11,6 +11,7 @@ import numpy as np
 from ..core.errors import InputError
 from ..progress import ProgressBar
 from ..results.run_files import write_run_dir
+from ..results.units_out import json_in_units, output_units
 from ..roads.base import tire_elevations
 from ..run import RunResult, run
 from ..vehicles.gas_springs import gas_spring_states
@@ -103,16 +104,17 @@ def command(args: argparse.Namespace) -> int:
     summary = vehicle_summary(vehicle, res)
     out_dir = args.out or str(Path("runs") / vehicle.name)
     write_outputs(vehicle, config, res, out_dir, summary)
+    u = output_units(getattr(args, "units", None))  # --units: printed output only; the run directory stays SI
     if args.json:
-        print(json.dumps(summary, indent=2))
+        print(json.dumps(json_in_units(summary, u), indent=2))
         return 0
     print(f"{vehicle.name}: carrier {vehicle.carrier}, dolly {vehicle.dolly}, boom {vehicle.boom}")
     print(f"road {res.road.name}, {res.speed_m_s:g} m/s, {res.simulation.t[-1]:g} s, {vehicle.system.nx} states, {res.wall_s:.2f} s wall")
-    print(res.table())
+    print(res.table(u.system))
     ps = summary["power_share"]
     parts = [k for k in ("carrier", "dolly", "truck", "trailer") if k in ps]
     print("share of dynamic road power: " + ", ".join(f"{k} {100 * ps[k]:.0f} %" for k in parts))
-    print(f"total weight {summary['total_weight_N'] / 1e3:.2f} kN; run directory {out_dir}")
+    print(f"total weight {u.force(summary['total_weight_N']):.{2 if u.system == 'si' else 0}f} {u.force.name}; run directory {out_dir}")
     return 0
 
 

@@ -85,7 +85,7 @@ def parse_what(what) -> list[str]:
 
 
 def make_figure(run, name: str, axles=None, *, mode_freqs_hz=None, **kwargs):
-    """One named figure of ``run`` (see the table above)."""
+    """One named figure of ``run`` (see the table above); ``units="us"`` draws lbf and in (default SI: kN, mm)."""
     [name] = parse_what([name])
     fn, per_axle = FIGURES[name]
     if name == "psd":
@@ -94,10 +94,11 @@ def make_figure(run, name: str, axles=None, *, mode_freqs_hz=None, **kwargs):
 
 
 def write_figures(run, out_dir: str | os.PathLike, what=None, axles=None, *, svg: bool = False,
-                  mode_freqs_hz=None, dpi: float | None = None) -> list[Path]:
+                  mode_freqs_hz=None, dpi: float | None = None, units: str = "si") -> list[Path]:
     """Write the selected figures of ``run`` into ``out_dir`` as ``<name>.png`` (and .svg).
 
     The power tables are also written as ``power_shares.txt`` and ``power_shares.csv``.
+    ``units``: "si" (kN, mm) or "us" (lbf, in) on the figures' axes.
     Figures a run cannot have (``connections`` without a boom, ``road`` without
     road.csv) are skipped when ``what`` is all and an error when asked for by name.
     """
@@ -110,7 +111,7 @@ def write_figures(run, out_dir: str | os.PathLike, what=None, axles=None, *, svg
     for name in names:
         if not explicit and ((name == "connections" and not run.connection_names) or (name == "road" and run.road is None)):
             continue
-        fig = make_figure(run, name, axles, mode_freqs_hz=mode_freqs_hz)
+        fig = make_figure(run, name, axles, mode_freqs_hz=mode_freqs_hz, units=units)
         written += save(fig, out / name, svg=svg, dpi=dpi)
         if name == "power":
             t = power_tables(run)

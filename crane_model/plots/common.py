@@ -7,7 +7,14 @@ from pathlib import Path
 
 import numpy as np
 
-KN = 1e3  # forces are plotted in kN
+KN = 1e3  # forces are plotted in kN (SI; see units())
+
+
+def units(system: str | None = "si"):
+    """Display units of the figures (:func:`crane_model.results.units_out.output_units`): "si" kN, mm; "us" lbf, in."""
+    from ..results.units_out import output_units
+
+    return output_units(system)
 
 
 def pyplot():

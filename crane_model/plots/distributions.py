@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..results.rundir import RunData, as_run
-from .common import KN, colours, finish, pyplot, subplots
+from .common import KN, colours, finish, pyplot, subplots, units as _units
 
 
 def gaussian(x: np.ndarray, mean: float, std: float) -> np.ndarray:
@@ -63,23 +63,31 @@ def _curve(run: RunData, i: int, n: int = 400, width: float = 4.0) -> tuple[np.n
     return x, gaussian(x, m, sd)
 
 
-def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None):
+def _per_kN(units: str) -> tuple[float, str]:
+    """(display force units per kN, their name): the histograms and curves are computed in kN."""
+    f = _units(units).force
+    return KN / f.per, f.name
+
+
+def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None, units: str = "si"):
     """Histogram of the tire force (occurrences per interval) per selected axle, one panel each."""
+    c, name = _per_kN(units)
     run = as_run(run)
     idx = run.select(axles)
     fig, axs = subplots(len(idx), sharex=False)
     cs = colours(run.n_axles)
     for ax, i in zip(axs, idx):
         h = histogram_data(run, i, bins)
-        ax.bar(h.edges_kN[:-1], h.counts, width=h.delta_kN, align="edge", color=cs[i], alpha=0.8, label=run.axles[i].label)
-        ax.set_xlabel("tire force (kN)")
+        ax.bar(c * h.edges_kN[:-1], h.counts, width=c * h.delta_kN, align="edge", color=cs[i], alpha=0.8, label=run.axles[i].label)
+        ax.set_xlabel(f"tire force ({name})")
         ax.set_ylabel("occurrences (samples)")
         ax.legend(loc="upper right", fontsize=8)
     return finish(fig, title or f"{run.name}: histogram of tire force (each tire from its arrival on the road)")
 
 
-def gaussian_plot(run, axles=None, *, title: str | None = None):
+def gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
     """Gaussian curve (mean, std of the force) of every selected axle on one axes, one line per axle."""
+    c, name = _per_kN(units)
     run = as_run(run)
     idx = run.select(axles)
     plt = pyplot()
@@ -88,27 +96,29 @@ def gaussian_plot(run, axles=None, *, title: str | None = None):
     for i in idx:
         x, y = _curve(run, i)
         s = run.statistics[i]
-        ax.plot(x, y, color=cs[i], label=f"{run.axles[i].label}: {s.mean_N / KN:.1f} ± {s.std_N / KN:.2f} kN")
-    ax.set_xlabel("tire force (kN)")
-    ax.set_ylabel("probability density (1/kN)")
+        ax.plot(c * x, y / c, color=cs[i], label=f"{run.axles[i].label}: {c * s.mean_N / KN:.1f} ± {c * s.std_N / KN:.2f} {name}")
+    ax.set_xlabel(f"tire force ({name})")
+    ax.set_ylabel(f"probability density (1/{name})")
     ax.legend(fontsize=8, ncol=2)
     ax.grid(alpha=0.3)
     return finish(fig, title or f"{run.name}: Gaussian distribution of tire force")
 
 
-def histogram_gaussian_plot(run, axles=None, *, bins: int = 100, title: str | None = None):
+def histogram_gaussian_plot(run, axles=None, *, bins: int = 100, title: str | None = None, units: str = "si"):
     """Rescaled histogram (area 1, D.1-D.2) with the Gaussian (D.3) superimposed, one panel per axle (Fig. D.4)."""
+    c, name = _per_kN(units)
     run = as_run(run)
     idx = run.select(axles)
     fig, axs = subplots(len(idx), sharex=False)
     cs = colours(run.n_axles)
     for ax, i in zip(axs, idx):
         h = histogram_data(run, i, bins)
-        ax.bar(h.edges_kN[:-1], h.density, width=h.delta_kN, align="edge", color=cs[i], alpha=0.5, label=f"{run.axles[i].label} rescaled histogram")
+        ax.bar(c * h.edges_kN[:-1], h.density / c, width=c * h.delta_kN, align="edge", color=cs[i], alpha=0.5,
+               label=f"{run.axles[i].label} rescaled histogram")
         x, y = _curve(run, i)
-        ax.plot(x, y, color="k", lw=1.2, label="Gaussian")
-        ax.set_xlabel("tire force (kN)")
-        ax.set_ylabel("probability density (1/kN)")
+        ax.plot(c * x, y / c, color="k", lw=1.2, label="Gaussian")
+        ax.set_xlabel(f"tire force ({name})")
+        ax.set_ylabel(f"probability density (1/{name})")
         ax.legend(loc="upper right", fontsize=8)
     return finish(fig, title or f"{run.name}: Gaussian vs rescaled histogram (each tire from its arrival on the road)")
 
@@ -122,7 +132,7 @@ def normalised_gaussian_data(run: RunData, i: int, n: int = 400, width: float = 
     return x, gaussian(x, m, sd)
 
 
-def normalised_gaussian_plot(run, axles=None, *, title: str | None = None):
+def normalised_gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si"):  # noqa: ARG001 - F / F_static
     """Gaussian of F / F_static per selected axle on one axes (see the module note)."""
     run = as_run(run)
     idx = run.select(axles)

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..results.rundir import as_run
-from .common import KN, colours, finish, pyplot
+from .common import colours, finish, pyplot, units as _units
 
 
-def load_plot(run, axles=None, *, title: str | None = None):
-    """Static load per axle (bars, kN) with the static +- 1 and +- 2 standard-deviation bands.
+def load_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
+    """Static load per axle (bars, kN; lbf with ``units="us"``) with the static +- 1 and +- 2 standard-deviation bands.
 
     The thick bar through each axle is static +- 1 sigma, the thin one static +- 2 sigma.
     """
@@ -18,21 +18,22 @@ def load_plot(run, axles=None, *, title: str | None = None):
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(max(6.0, 1.1 * len(idx) + 3), 4.2))
     x = np.arange(len(idx))
-    static = np.array([run.axles[i].static_N for i in idx]) / KN
-    std = np.array([run.statistics[i].std_N for i in idx]) / KN
+    f = _units(units).force
+    static = f(np.array([run.axles[i].static_N for i in idx]))
+    std = f(np.array([run.statistics[i].std_N for i in idx]))
     cs = colours(run.n_axles)
     ax.bar(x, static, width=0.6, color=[cs[i] for i in idx], alpha=0.7, label="static load")
     ax.errorbar(x, static, yerr=2 * std, fmt="none", ecolor="k", elinewidth=1.0, capsize=8, label="± 2 std")
     ax.errorbar(x, static, yerr=std, fmt="none", ecolor="r", elinewidth=3.0, capsize=5, label="± 1 std")
     ax.set_xticks(x, [run.axles[i].label for i in idx], rotation=30, ha="right")
     ax.set_xlabel("axle")
-    ax.set_ylabel("tire force (kN)")
+    ax.set_ylabel(f"tire force ({f.name})")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, axis="y")
     return finish(fig, title or f"{run.name}: static load with 1 and 2 standard deviations")
 
 
-def dlc_plot(run, axles=None, *, title: str | None = None):
+def dlc_plot(run, axles=None, *, title: str | None = None, units: str = "si"):  # noqa: ARG001 - unit-free
     """Dynamic load coefficient (std / mean, eq. 5.1) per axle, bars."""
     run = as_run(run)
     idx = run.select(axles)

@@ -102,19 +102,24 @@ def window_note(start_time_s: float, speed_m_s: float, settle_s: float = 0.0) ->
             f"{settle} (when it meets the road); lift-off = share of those samples at zero force")
 
 
-def format_table(stats: list[AxleStatistics], groups: list[str] | None = None, note: str | None = None) -> str:
+def format_table(stats: list[AxleStatistics], groups: list[str] | None = None, note: str | None = None, units: str = "si") -> str:
     """Per-axle table in kN (static, mean, std, DLC), each axle's window start (s) and lift-off share (%).
 
-    ``note`` (e.g. :func:`window_note`) is printed as a line below it.
+    ``note`` (e.g. :func:`window_note`) is printed as a line below it. ``units="us"``: forces in lbf
+    (:mod:`crane_model.results.units_out`).
     """
+    from .units_out import output_units
+
+    f = output_units(units).force
+    d = 2 if f.name == "kN" else 0  # decimals: 10 N in kN, 1 lbf
     groups = groups or [""] * len(stats)
     wa = max([4, *(len(s.name) for s in stats)])
     wg = max([5, *(len(g) for g in groups)])
-    head = (f"{'axle':<{wa}} {'group':<{wg}} {'static kN':>10} {'mean kN':>10} {'std kN':>9} {'DLC':>7} "
+    head = (f"{'axle':<{wa}} {'group':<{wg}} {'static ' + f.name:>10} {'mean ' + f.name:>10} {'std ' + f.name:>9} {'DLC':>7} "
             f"{'from s':>7} {'lift-off':>8}")
     rows = [head, "-" * len(head)]
     for s, g in zip(stats, groups):
-        rows.append(f"{s.name:<{wa}} {g:<{wg}} {s.static_N / 1e3:10.2f} {s.mean_N / 1e3:10.2f} {s.std_N / 1e3:9.3f} {s.dlc:7.4f} "
+        rows.append(f"{s.name:<{wa}} {g:<{wg}} {f(s.static_N):10.{d}f} {f(s.mean_N):10.{d}f} {f(s.std_N):9.{d + 1}f} {s.dlc:7.4f} "
                     f"{s.window_start_s:7.3f} {100 * s.liftoff_fraction:7.2f}%")
     if note:
         rows.append(note)
