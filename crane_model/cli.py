@@ -184,6 +184,7 @@ def _add_output_commands(sub) -> None:
     cp.add_argument("--out", metavar="DIR", help="output folder (default ./comparison)")
     cp.add_argument("--svg", action="store_true", help="also write SVG")
     cp.add_argument("--strict", action="store_true", help="also require the same suspension groups (tandems)")
+    cp.add_argument("--units", choices=UNITS, default="si", help="figure units: si (kN; default) or us (lbf); the table stays SI")
     cp.set_defaults(func=_lazy("compare"))
 
     sw = sub.add_parser("sweep", help="parameter study: one runtime parameter over values, same seeded road, one compilation")

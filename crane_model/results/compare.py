@@ -104,10 +104,14 @@ def _axes_grid(n: int):
     return subplots(n, sharex=False, row_height=2.6)
 
 
-def compare_gaussian_plot(runs, labels, axles=None, *, normalised: bool = False, title: str | None = None):
-    """One panel per selected axle, one Gaussian line per run (normalised: against F / F_static)."""
-    from ..plots.common import colours, finish
+def compare_gaussian_plot(runs, labels, axles=None, *, normalised: bool = False, title: str | None = None, units: str = "si"):
+    """One panel per selected axle, one Gaussian line per run (normalised: against F / F_static); ``units`` "si" kN, "us" lbf."""
+    from ..plots.common import KN, colours, finish
     from ..plots.distributions import _curve, normalised_gaussian_data
+    from .units_out import output_units
+
+    fu = output_units(units).force
+    c_ = KN / fu.per  # display units per kN
 
     idx = runs[0].select(axles)
     fig, axs = _axes_grid(len(idx))
@@ -115,6 +119,8 @@ def compare_gaussian_plot(runs, labels, axles=None, *, normalised: bool = False,
     for ax, i in zip(axs, idx):
         for r, lab, c in zip(runs, labels, cs):
             x, y = normalised_gaussian_data(r, i) if normalised else _curve(r, i)
+            if not normalised:
+                x, y = c_ * x, y / c_
             ax.plot(x, y, color=c, label=lab)
         ax.set_title(runs[0].axles[i].label, fontsize=9)
         if normalised:
@@ -122,8 +128,8 @@ def compare_gaussian_plot(runs, labels, axles=None, *, normalised: bool = False,
             ax.set_xlabel("tire force / static load (-)")
             ax.set_ylabel("probability density (-)")
         else:
-            ax.set_xlabel("tire force (kN)")
-            ax.set_ylabel("probability density (1/kN)")
+            ax.set_xlabel(f"tire force ({fu.name})")
+            ax.set_ylabel(f"probability density (1/{fu.name})")
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
     what = "normalised Gaussian" if normalised else "Gaussian"
@@ -147,23 +153,26 @@ def _grouped_bars(ax, runs, labels, idx, values, *, errors=None):
     ax.set_xlabel("axle")
 
 
-def compare_load_plot(runs, labels, axles=None, *, title: str | None = None):
-    """Grouped bars per axle, one per run: static load (kN) with +-1 std (red) and +-2 std (black) bars."""
-    from ..plots.common import KN, finish, pyplot
+def compare_load_plot(runs, labels, axles=None, *, title: str | None = None, units: str = "si"):
+    """Grouped bars per axle, one per run: static load (kN; lbf for ``units="us"``) with +-1 std (red) and +-2 std (black) bars."""
+    from ..plots.common import finish, pyplot
+    from .units_out import output_units
+
+    fu = output_units(units).force
 
     idx = runs[0].select(axles)
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(max(7.0, 0.9 * len(idx) * max(1, len(runs) / 2) + 3), 4.5))
-    static = [np.array([r.axles[i].static_N for i in idx]) / KN for r in runs]
-    std = [np.array([r.statistics[i].std_N for i in idx]) / KN for r in runs]
+    static = [fu(np.array([r.axles[i].static_N for i in idx])) for r in runs]
+    std = [fu(np.array([r.statistics[i].std_N for i in idx])) for r in runs]
     _grouped_bars(ax, runs, labels, idx, static, errors=std)
-    ax.set_ylabel("tire force (kN)")
+    ax.set_ylabel(f"tire force ({fu.name})")
     ax.legend(fontsize=8, title="static load, ±1 std (red), ±2 std (black)", title_fontsize=7)
     ax.grid(alpha=0.3, axis="y")
     return finish(fig, title or f"comparison of {len(runs)} runs: static load with 1 and 2 standard deviations")
 
 
-def compare_dlc_plot(runs, labels, axles=None, *, title: str | None = None):
+def compare_dlc_plot(runs, labels, axles=None, *, title: str | None = None, units: str = "si"):  # noqa: ARG001 - unit-free
     """Grouped bars per axle, one per run: dynamic load coefficient (std / mean)."""
     from ..plots.common import finish, pyplot
 
@@ -211,8 +220,8 @@ def compare_connection_plot(runs, labels, *, title: str | None = None):
 
 
 COMPARE_FIGURES = {
-    "gaussian": lambda runs, labels, axles: compare_gaussian_plot(runs, labels, axles),
-    "normalised_gaussian": lambda runs, labels, axles: compare_gaussian_plot(runs, labels, axles, normalised=True),
+    "gaussian": lambda runs, labels, axles, units="si": compare_gaussian_plot(runs, labels, axles, units=units),
+    "normalised_gaussian": lambda runs, labels, axles, units="si": compare_gaussian_plot(runs, labels, axles, normalised=True),
     "load": compare_load_plot,
     "dlc": compare_dlc_plot,
 }
@@ -243,7 +252,7 @@ def comparison_csv(runs: list[RunData], labels: list[str], axles=None) -> str:
 
 
 def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os.PathLike | None = None,
-                 svg: bool = False, strict: bool = False, dpi: float | None = None) -> dict:
+                 svg: bool = False, strict: bool = False, dpi: float | None = None, units: str = "si") -> dict:
     """Compare runs: check their layouts, build the figures, optionally write them into ``out_dir``.
 
     Args:
@@ -254,6 +263,7 @@ def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os
         out_dir: where to write ``compare_<name>.png`` (+ .svg), ``comparison.txt`` and ``comparison.csv``.
         strict: also require the same suspension groups (otherwise a difference is only a note).
         dpi: PNG resolution (default 120).
+        units: figure units, "si" (kN) or "us" (lbf); the table and CSV stay SI.
 
     Returns:
         ``{"runs", "labels", "figures": {name: Figure}, "table": str, "files": [Path], "notes": [str]}``;
@@ -269,7 +279,7 @@ def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os
         bad = [w for w in names if w not in COMPARE_FIGURES]
         if bad:
             raise InputError("--what", bad[0], f"one or more of {', '.join(COMPARE_FIGURES)}")
-    figs = {n: COMPARE_FIGURES[n](runs, labels, axles) for n in names}
+    figs = {n: COMPARE_FIGURES[n](runs, labels, axles, units=units) for n in names}
     table = comparison_table(runs, labels, axles)
     files: list[Path] = []
     if out_dir is not None:

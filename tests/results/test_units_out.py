@@ -99,3 +99,18 @@ def test_console_quarter_truck_units_us(tmp_path):
     js = json.loads(_cli("quarter-truck", "--suspension", "leaf-spring", "--units", "us", "--json", cwd=tmp_path).stdout)
     assert js["static_tire_force_lbf"] == pytest.approx([static, static], rel=1e-9)
     assert js["sprung_mass_lb"] == pytest.approx(2 * 4440 / LB_KG) and js["case"]["sprung_lb"] == pytest.approx(4440 / LB_KG)
+
+
+def test_compare_figures_in_lbf(qt_run):
+    from crane_model.results.compare import compare_runs
+
+    res = compare_runs([qt_run, qt_run], ["a", "b"], what="gaussian,load", units="us")
+    load = res["figures"]["load"].axes[0]
+    assert load.get_ylabel() == "tire force (lbf)"
+    heights = sorted(p.get_height() for p in load.patches)
+    np.testing.assert_allclose(heights, sorted(2 * [a.static_N / LBF_N for a in qt_run.axles]))
+    g = res["figures"]["gaussian"].axes[0]
+    assert g.get_xlabel() == "tire force (lbf)" and g.get_ylabel() == "probability density (1/lbf)"
+    x, y = g.get_lines()[0].get_xydata().T
+    assert np.trapezoid(y, x) == pytest.approx(1.0, abs=1e-3)  # still a density, now per lbf
+    assert abs(x[np.argmax(y)] - qt_run.statistics[0].mean_N / LBF_N) < 0.01 * qt_run.statistics[0].mean_N / LBF_N
