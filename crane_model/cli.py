@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import warnings
 from collections.abc import Sequence
 
 from .core.errors import CraneSimError
@@ -78,8 +80,10 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"error: {self.prog}: {message}\n")
 
 
-JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1e10 N/m springs, faithful) or exact (rigid joints; "
-                    "no kHz modes, much faster to integrate; default: the configuration's, stiff)")
+JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1e10 N/m springs, faithful) or exact (rigid joints "
+               "as a DAE for IDAS, no kHz modes; at the default tolerances not faster: GMK6250 5 s 3.9 s against 2.6 s stiff, and the "
+               "first exact run of a vehicle generates and compiles much more C, GMK6250 about 36 s, then cached; faster only at loose "
+               "tolerances, docs/joints.md); default: the configuration's, stiff")
 
 
 UNITS = ("si", "us")
@@ -92,7 +96,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     ap = _Parser(prog="crane-sim", description="Heavy-vehicle road-load simulator (cranes with boom dollies, truck + semi-trailer).")
     ap.add_argument("--version", action="version", version=f"crane-sim {__import__('crane_model').__version__}")
-    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
 
     q = sub.add_parser("quarter-truck", help="quarter truck of report Ch. 6: eigenmodes, frequency response, optional time run")
     q.add_argument("--suspension", required=True, choices=SUSPENSIONS)
@@ -126,11 +130,13 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
     sm.add_argument("--duration", type=float, default=None, help="simulated time, s, including the first second at rest")
     sm.add_argument("--seed", type=int, default=None, help="random road seed")
-    sm.add_argument("--dt", type=float, default=1e-3, help="output sample interval, s (default 0.001)")
-    sm.add_argument("--settle", type=float, default=0.0, metavar="S", help="leave out S s more after each tire meets the road "
-                    "from its statistics (default 0: each tire's statistics start when it meets the road)")
-    sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
-    sm.add_argument("--out", metavar="DIR", help="run directory (default runs/<name>)")
+    sm.add_argument("--dt", type=float, default=None, help="output sample interval, s (default: the configuration's, 0.001)")
+    sm.add_argument("--settle", type=float, default=None, metavar="S", help="leave out S s more after each tire meets the road "
+                    "from its statistics (default: the configuration's, 0: each tire's statistics start when it meets the road)")
+    sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter, repeatable; VALUE in SI "
+                    "or with a unit as in a configuration file: dolly_1.k_s=\"600 kN/m\"")
+    sm.add_argument("--out", metavar="DIR", help="run directory, replaced if it holds an earlier run (default runs/<name>, "
+                    "always the latest run: an earlier one there is kept as runs/<name>-N)")
     sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     sm.add_argument("--units", choices=UNITS, default="si", help=UNITS_HELP)
     sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
@@ -138,19 +144,40 @@ def build_parser() -> argparse.ArgumentParser:
 
     md = sub.add_parser("modes", help="eigenmodes of the linearised vehicle; sprung mode shapes below 5 Hz")
     md.add_argument("target", metavar="PRESET_OR_FILE")
-    md.add_argument("--json", action="store_true")
+    md.add_argument("--json", action="store_true", help="print the modes (frequency, damping, sprung shape) as one JSON object")
     md.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     md.add_argument("--plot", metavar="FILE", help="mode-shape plot (PNG or SVG)")
     md.add_argument("--freq-file", metavar="FILE", help="tab-separated frequency file with the mode shapes")
     md.set_defaults(func=_lazy("modes"))
 
+    _add_spectral_commands(sub)
+
     pr = sub.add_parser("presets", help="list the shipped configurations, or write one out as a file to edit")
-    pr.add_argument("--json", action="store_true")
-    pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"), help="write PRESET's configuration to FILE")
+    pr.add_argument("--json", action="store_true", help="print the list as JSON (name, carrier, dolly, boom, description per preset)")
+    pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"),
+                    help="write PRESET's configuration to FILE (parent folders are created; - writes to stdout)")
     pr.add_argument("--force", action="store_true", help="overwrite FILE")
     pr.set_defaults(func=_lazy("presets"))
     _add_output_commands(sub)
+    _order_and_describe(sub)
     return ap
+
+
+#: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
+COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "spectral", "sensitivity", "animate",
+                 "quarter-truck", "boom", "export-c", "export-fmu")
+
+
+def _order_and_describe(sub: argparse._SubParsersAction) -> None:
+    """List the subcommands in :data:`COMMAND_ORDER`; each one's --help opens with its one-line description."""
+    # argparse lists subcommands in the order they were added; reorder its two records of them
+    rank = {name: i for i, name in enumerate(COMMAND_ORDER)}
+    sub._choices_actions.sort(key=lambda a: rank.get(a.dest, len(rank)))
+    sub.choices = dict(sorted(sub.choices.items(), key=lambda kv: rank.get(kv[0], len(rank))))
+    for action in sub._choices_actions:
+        parser = sub.choices[action.dest]
+        if parser.description is None and action.help:
+            parser.description = action.help[0].upper() + action.help[1:] + "."
 
 
 def _add_output_commands(sub) -> None:
@@ -226,6 +253,27 @@ def _add_output_commands(sub) -> None:
     an.set_defaults(func=_lazy("animate"))
 
 
+def _add_spectral_commands(sub) -> None:
+    """spectral and sensitivity: the linearised vehicle on a stationary random road (crane_model.spectral)."""
+    for name, text in (("spectral", "per-axle loads, lift-off and road damage from the road PSD (linearised, no time stepping)"),
+                       ("sensitivity", "exact elasticities of the spectral DLC / std / damage to every parameter, ranked")):
+        c = sub.add_parser(name, help=text)
+        c.add_argument("target", metavar="PRESET_OR_FILE", help="preset, configuration TOML, or quarter-truck:SUSPENSION")
+        if name == "sensitivity":
+            c.add_argument("--metric", required=True, help="dlc|std|damage[:AXLE_OR_GROUP] (axle number, tire name or group)")
+            c.add_argument("--param", action="append", metavar="NAME", help="only these parameters (default every settable one)")
+            c.add_argument("--plot", metavar="FILE", help="tornado plot of the largest elasticities (PNG or SVG)")
+            c.add_argument("--top", type=int, default=20, help="rows in the table (0: all; --json has all)")
+        c.add_argument("--road", default=None, help="good|average|poor|A|iso:C[:slope|:spectral] (default: the configuration's)")
+        c.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
+        c.add_argument("--set", action="append", metavar="NAME=VALUE",
+                       help="override a runtime parameter, repeatable: SI, or a vehicle's value with a unit ('600 kN/m')")
+        c.add_argument("--exponent", type=int, default=4, help="road-damage exponent n of E[F^n]/P^n (default 4)")
+        c.add_argument("--json", action="store_true", help="print one JSON object")
+        c.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+        c.set_defaults(func=_lazy(name))
+
+
 def _lazy(name: str):
     def call(args: argparse.Namespace) -> int:
         import importlib
@@ -235,29 +283,65 @@ def _lazy(name: str):
     return call
 
 
-def _warning_line(message, category, filename, lineno, line=None) -> str:
-    """Warnings from crane-sim's own code as one line ``warning: ...`` (no source path)."""
+def _dispatch(argv: list[str]) -> int:
+    if argv and argv[0] == "boom":
+        return _boom(argv[1:])
+    if argv and argv[0] in ("export-c", "export-fmu"):
+        from . import export_cli
+
+        run = export_cli.run_export_c if argv[0] == "export-c" else export_cli.run_export_fmu
+        return run(argv[1:])
+    args = build_parser().parse_args(argv)
+    return args.func(args)
+
+
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    """Warnings on the command line: ``warning: <message>``, one line (no source line)."""
     return f"warning: {message}\n"
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    import warnings
-
-    warnings.formatwarning = _warning_line
+def _silence_stdout() -> None:
+    """After a broken pipe: point stdout at /dev/null so the interpreter's final flush stays quiet."""
     try:
-        if argv and argv[0] == "boom":
-            return _boom(argv[1:])
-        if argv and argv[0] in ("export-c", "export-fmu"):
-            from . import export_cli
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
 
-            run = export_cli.run_export_c if argv[0] == "export-c" else export_cli.run_export_fmu
-            return run(argv[1:])
-        args = build_parser().parse_args(argv)
-        return args.func(args)
-    except CraneSimError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run one command; returns the exit code.
+
+    0 done; 2 bad input (one line ``error: ...`` on stderr); 1 a file-system
+    error outside crane-sim's own checks (one line too); 130 Ctrl-C (one line
+    saying what was interrupted, e.g. the simulated time reached); 141 (as if
+    killed by SIGPIPE) when the reader of stdout went away (``| head``): quietly.
+    """
+    from .progress import Interrupted, end_line
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    formatwarning, warnings.formatwarning = warnings.formatwarning, _one_line_warning
+    try:
+        try:
+            try:
+                return _dispatch(argv)
+            finally:
+                warnings.formatwarning = formatwarning
+                sys.stdout.flush()  # a closed pipe shows here (also after --help), not in the interpreter's exit
+        except CraneSimError as e:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+    except KeyboardInterrupt as e:
+        end_line()
+        print(str(e) if isinstance(e, Interrupted) and str(e) else "interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        _silence_stdout()
+        return 141
+    except OSError as e:
+        where = f"{e.filename}: " if e.filename else ""
+        print(f"error: {where}{e.strerror or e}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":
