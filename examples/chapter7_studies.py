@@ -59,7 +59,7 @@ def main(preset: str = "lattice-8470", out_dir: str | None = None, duration: flo
                                config=base and base["config"], dpi=dpi)
     path = out / f"chapter7_{s.slug}.txt"
     old = _sections(path.read_text(), names) if only is not None and path.exists() else {}
-    new = _sections("\n".join((base["lines"] if base else []) + lines), names)
+    new = _sections(("" if base else "\n") + "\n".join((base["lines"] if base else []) + lines), names)
     if base is None:
         new.pop("power", None)
     merged = {**old, **new}
