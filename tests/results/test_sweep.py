@@ -51,7 +51,10 @@ def test_ten_point_sweep_compiles_once_with_progress(qt, monkeypatch):
     # static loads follow the sprung mass (the axle masses add a constant)
     np.testing.assert_allclose(np.diff(res.static_N.sum(axis=1)), 9.81 * np.diff(values), rtol=2e-3)
     out = stream.getvalue()
-    assert "100.0 %" in out and out.count("100.0 %") == 1 and out.endswith("\n")
+    # a StringIO is not a terminal: plain lines, no \r, the last one at 100 %
+    lines = out.splitlines()
+    assert "\r" not in out and out.endswith("\n") and lines[-1].startswith("sweep: 100 % after ")
+    assert sum("100 %" in line for line in lines) == 1
     table = res.table()
     assert table.count("\n") == 3 + 10 and "sprung.M (kg)" in table
 
