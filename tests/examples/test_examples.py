@@ -79,7 +79,7 @@ def test_chapter7_line_diameter_sweeps_every_carrier_group(tmp_path):
 
 
 def test_chapter7_cases_statics(tmp_path):
-    res = load("chapter7_cases").main("telescoping-tm9120", str(tmp_path), duration=1.5, lean=True)
+    res = load("chapter7_cases").main("telescoping-tm9120", str(tmp_path), duration=2.0, lean=True)
     runs = dict(zip(res["labels"], res["runs"]))
     assert list(runs) == ["no boom", "rigid boom", "flexible boom", "walking-beam dolly"]
     dolly = {k: sum(a.static_N for a in r.axles if a.group == "dolly") for k, r in runs.items()}
@@ -93,7 +93,7 @@ def test_chapter7_cases_statics(tmp_path):
 
 
 def test_chapter7_rear_axle_comparison(tmp_path):
-    res = load("chapter7_comparison").main(str(tmp_path), duration=1.6, lean=True)
+    res = load("chapter7_comparison").main(str(tmp_path), duration=2.3, lean=True)
     assert [c.axle for c in res["cases"]] == [4, 4, 4, 6, 3, 3]
     for c, r in zip(res["cases"], res["runs"]):
         s = r.statistics[c.axle - 1]
