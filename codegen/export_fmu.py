@@ -45,7 +45,7 @@ import numpy as np
 from crane_model import __version__
 from crane_model.assembly import System
 from crane_model.core.errors import InputError
-from crane_model.results.files import default_mode
+from crane_model.results.files import atomic_write
 
 from .build import find_compiler
 from .export_c import (
@@ -265,22 +265,16 @@ def export_fmu(
         entries = [("modelDescription.xml", xml.encode(), 0o644)]
         entries += [(f"binaries/linux64/{so}", binary, 0o755)]
         entries += [(f"sources/{n}", sources[n].encode(), 0o644) for n in names]
-        fd, tmp_zip = tempfile.mkstemp(dir=final.parent, prefix=f".{final.name}.", suffix=".tmp")
-        os.close(fd)
-        try:
-            with zipfile.ZipFile(tmp_zip, "w") as z:
+        def write_zip(path: Path) -> None:
+            with zipfile.ZipFile(path, "w") as z:
                 for name, data, mode in entries:
                     info = zipfile.ZipInfo(name, ZIP_DATE)
                     info.compress_type = zipfile.ZIP_DEFLATED
                     info.external_attr = (0o100000 | mode) << 16
                     info.create_system = 3
                     z.writestr(info, data)
-            os.chmod(tmp_zip, default_mode())  # mkstemp makes it 0600; the umask decides
-            os.replace(tmp_zip, final)
-        except BaseException:
-            if os.path.exists(tmp_zip):
-                os.remove(tmp_zip)
-            raise
+
+        atomic_write(final, write_zip, field="--out")
     return FmuExport(final, em.model, guid, vrs)
 
 

@@ -28,7 +28,11 @@ DT = 1e-3
 
 
 def quarter_truck():
-    from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+    from crane_model.studies.quarter_truck import (
+        QuarterTruckCase,
+        build_quarter_truck,
+        case_overrides,
+    )
 
     s = build_quarter_truck("hydro-pneumatic")
     return s, s.parameter_vector(case_overrides(s, QuarterTruckCase("hydro-pneumatic")))

@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..results.rundir import RunData, as_run
-from .common import KN, colours, finish, pyplot, subplots, units as _units
+from .common import KN, colours, finish, pyplot, subplots
+from .common import units as _units
 
 
 def gaussian(x: np.ndarray, mean: float, std: float) -> np.ndarray:
@@ -132,7 +133,7 @@ def normalised_gaussian_data(run: RunData, i: int, n: int = 400, width: float = 
     return x, gaussian(x, m, sd)
 
 
-def normalised_gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si"):  # noqa: ARG001 - F / F_static
+def normalised_gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
     """Gaussian of F / F_static per selected axle on one axes (see the module note)."""
     run = as_run(run)
     idx = run.select(axles)

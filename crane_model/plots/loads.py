@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..results.rundir import as_run
-from .common import colours, finish, pyplot, units as _units
+from .common import colours, finish, pyplot
+from .common import units as _units
 
 
 def load_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
@@ -33,7 +34,7 @@ def load_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
     return finish(fig, title or f"{run.name}: static load with 1 and 2 standard deviations")
 
 
-def dlc_plot(run, axles=None, *, title: str | None = None, units: str = "si"):  # noqa: ARG001 - unit-free
+def dlc_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
     """Dynamic load coefficient (std / mean, eq. 5.1) per axle, bars."""
     run = as_run(run)
     idx = run.select(axles)

@@ -146,7 +146,7 @@ def power_tables_html(tables: PowerTables, part_title: str = "Parts") -> str:
     return "\n".join(upper + lower)
 
 
-def power_share_plot(run, *, title: str | None = None, units: str = "si"):  # noqa: ARG001 - shares, unit-free
+def power_share_plot(run, *, title: str | None = None, units: str = "si"):
     """Figure of the power tables: (top) share of total power per axle, group and part; (bottom) per axle 0-5 Hz vs above.
 
     Top axes: one bar per axle (container label "single axle"), one per group

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from ..results.rundir import as_run
-from .common import colours, finish, set_xlabels, subplots, units as _units
+from .common import colours, finish, set_xlabels, subplots
+from .common import units as _units
 
 
 def psd_plot(run, axles=None, *, mode_freqs_hz=None, fmax_hz: float = 25.0, log: bool = False, title: str | None = None,

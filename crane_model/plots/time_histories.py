@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from ..core.errors import InputError
 from ..results.rundir import RunData, as_run
-from .common import colours, finish, pyplot, subplots, units as _units
+from .common import colours, finish, pyplot, subplots
+from .common import units as _units
 
 
 def road_plot(run, *, title: str | None = None, units: str = "si"):

@@ -172,7 +172,7 @@ def compare_load_plot(runs, labels, axles=None, *, title: str | None = None, uni
     return finish(fig, title or f"comparison of {len(runs)} runs: static load with 1 and 2 standard deviations")
 
 
-def compare_dlc_plot(runs, labels, axles=None, *, title: str | None = None, units: str = "si"):  # noqa: ARG001 - unit-free
+def compare_dlc_plot(runs, labels, axles=None, *, title: str | None = None, units: str = "si"):
     """Grouped bars per axle, one per run: dynamic load coefficient (std / mean)."""
     from ..plots.common import finish, pyplot
 

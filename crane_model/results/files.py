@@ -19,6 +19,7 @@ onto it. What that means at the edges:
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -36,13 +37,11 @@ STDOUT = "-"
 
 def current_umask() -> int:
     """The process's file-mode creation mask (e.g. ``0o022``)."""
-    try:  # Linux: read without setting it (os.umask is the only portable way, and it writes)
-        with open("/proc/self/status") as fh:
-            for line in fh:
-                if line.startswith("Umask:"):
-                    return int(line.split()[1], 8)
-    except (OSError, ValueError, IndexError):
-        pass
+    # Linux: read without setting it (os.umask is the only portable way, and it writes)
+    with contextlib.suppress(OSError, ValueError, IndexError), open("/proc/self/status") as fh:
+        for line in fh:
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
     mask = os.umask(0o022)
     os.umask(mask)
     return mask

@@ -11,7 +11,7 @@ ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from mutations.run_mutations import ListError, _env, load, run_one  # noqa: E402
+from mutations.run_mutations import ListError, _env, load, run_one
 
 LIST_HEAD = '''[defaults]
 min_caught = 2

@@ -10,7 +10,13 @@ from pathlib import Path
 import pytest
 
 from crane_model.core.errors import InputError
-from crane_model.results.files import atomic_savefig, atomic_write_text, check_output_dir, current_umask, default_mode
+from crane_model.results.files import (
+    atomic_savefig,
+    atomic_write_text,
+    check_output_dir,
+    current_umask,
+    default_mode,
+)
 
 
 @pytest.fixture

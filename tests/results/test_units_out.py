@@ -12,7 +12,14 @@ import pytest
 
 from crane_model.core.errors import InputError
 from crane_model.results.statistics import AxleStatistics, format_table
-from crane_model.results.units_out import IN_M, LB_KG, LBF_N, MPH_M_S, json_in_units, output_units
+from crane_model.results.units_out import (
+    IN_M,
+    LB_KG,
+    LBF_N,
+    MPH_M_S,
+    json_in_units,
+    output_units,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 
