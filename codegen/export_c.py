@@ -48,7 +48,7 @@ from crane_model import __version__
 from crane_model.assembly import System
 from crane_model.core.constants import LIFT_OFF
 from crane_model.core.errors import CraneSimError, InputError
-from crane_model.results.files import default_mode
+from crane_model.results.files import default_mode, replace_directory
 
 from .generate import c_identifier
 
@@ -369,21 +369,6 @@ def check_target(path: Path, *, kind: str, overwrite: bool) -> Path:
     return path
 
 
-def replace_dir(tmp: Path, final: Path) -> None:
-    """Move directory ``tmp`` to ``final``, replacing an old export there."""
-    if final.exists():
-        old = Path(tempfile.mkdtemp(dir=final.parent, prefix=f".{final.name}.old-"))
-        os.replace(final, old / "d")
-        try:
-            os.replace(tmp, final)
-        except OSError:
-            os.replace(old / "d", final)
-            raise
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        os.replace(tmp, final)
-
-
 # --------------------------------------------------------------------------
 # the C export
 # --------------------------------------------------------------------------
@@ -463,7 +448,7 @@ def export_c(
             run_make(tmp)
             exe = final / f"{em.model}_sim"
         os.chmod(tmp, default_mode(directory=True))  # mkdtemp makes it 0700; the umask decides
-        replace_dir(tmp, final)
+        replace_directory(tmp, final)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -150,3 +150,35 @@ def atomic_savefig(fig, path: str | os.PathLike, **kwargs) -> Path:
     path = Path(path)
     dpi = kwargs.pop("dpi", 120)
     return atomic_write(path, lambda p: fig.savefig(p, dpi=dpi, format=(path.suffix[1:] or "png"), **kwargs))
+
+
+def replace_directory(tmp: Path, final: Path, *, in_place: Callable[[Path, Path], None] | None = None) -> None:
+    """Rename the finished directory ``tmp`` to ``final``, replacing an earlier one there.
+
+    The earlier directory is first renamed aside (into a hidden ``.NAME.old-*``
+    folder, removed afterwards, also on failure) and put back if the new one
+    cannot take its place. When ``final`` itself cannot be renamed (a mount
+    point, EBUSY; an immutable or sticky folder, EPERM/EACCES; another file
+    system, EXDEV), ``in_place(tmp, final)`` refills it instead and ``tmp`` is
+    removed; without ``in_place`` the OSError propagates.
+    """
+    if not final.exists():
+        os.replace(tmp, final)
+        return
+    old = Path(tempfile.mkdtemp(dir=final.parent, prefix=f".{final.name}.old-"))
+    try:
+        try:
+            os.replace(final, old / "d")
+        except OSError:
+            if in_place is None:
+                raise
+            in_place(tmp, final)
+            shutil.rmtree(tmp)
+            return
+        try:
+            os.replace(tmp, final)
+        except BaseException:
+            os.replace(old / "d", final)
+            raise
+    finally:
+        shutil.rmtree(old, ignore_errors=True)

@@ -30,7 +30,13 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
-from .files import atomic_copy, check_output_dir, default_mode, make_dirs
+from .files import (
+    atomic_copy,
+    check_output_dir,
+    default_mode,
+    make_dirs,
+    replace_directory,
+)
 
 RUN_MARKER = "summary.json"
 
@@ -44,35 +50,6 @@ def check_run_dir(out_dir: str | os.PathLike) -> Path:
         raise InputError("--out", str(out), "a new directory or an earlier run directory (this one holds other files)")
     check_output_dir(out, "--out")
     return out
-
-
-def _move_into_place(tmp: Path, out: Path, parent: Path) -> None:
-    """Rename the finished run ``tmp`` to ``out``, replacing an earlier run there.
-
-    The earlier run is first renamed aside (into a hidden ``.NAME.old-*`` folder,
-    removed afterwards) and put back if the new one cannot take its place. When
-    ``out`` itself cannot be renamed (a mount point, EBUSY; an immutable or
-    sticky folder, EPERM/EACCES; another file system, EXDEV), the new run is
-    written into it file by file instead, each file atomically.
-    """
-    if not out.exists():
-        os.replace(tmp, out)
-        return
-    old = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.old-"))
-    try:
-        try:
-            os.replace(out, old / "run")
-        except OSError:
-            _replace_in_place(tmp, out)
-            shutil.rmtree(tmp)
-            return
-        try:
-            os.replace(tmp, out)
-        except BaseException:
-            os.replace(old / "run", out)
-            raise
-    finally:
-        shutil.rmtree(old, ignore_errors=True)
 
 
 def _replace_in_place(tmp: Path, out: Path) -> None:
@@ -145,7 +122,7 @@ def write_run_dir(
             shutil.copyfile(src, tmp / name)
         (tmp / RUN_MARKER).write_text(json.dumps(summary, indent=2) + "\n")
         os.chmod(tmp, default_mode(directory=True))  # mkdtemp makes it 0700
-        _move_into_place(tmp, out, parent)
+        replace_directory(tmp, out, in_place=_replace_in_place)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
