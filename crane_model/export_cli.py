@@ -59,7 +59,7 @@ def resolve_target(target: str, overrides: dict[str, float] | None = None) -> Ta
 
 
 def _overrides(items: Sequence[str]) -> dict[str, float]:
-    from .commands.simulate import parse_set
+    from .api import parse_set
 
     return parse_set(list(items))
 

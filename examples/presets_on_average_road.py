@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from crane_model.commands.simulate import simulate_vehicle, vehicle_summary
+from crane_model.api import simulate_vehicle, vehicle_summary
 from crane_model.vehicles import build_vehicle, load_config, preset_names
 
 #: Report Chapter 7: share of road power from the carrier (truck).

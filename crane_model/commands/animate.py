@@ -14,8 +14,8 @@ from ..core.errors import InputError
 
 
 def command(args: argparse.Namespace) -> int:
+    from ..api import load_vehicle, parse_set, simulate_vehicle
     from ..plots.animation import animate, check_window, check_window_values
-    from .simulate import load_vehicle, parse_set, simulate_vehicle
 
     out = Path(args.out) if args.out else Path("movie.gif")
     if out.suffix.lower() not in (".gif", ".mp4"):

@@ -159,7 +159,7 @@ def plot_shapes(vehicle, ms: list[Mode], shapes: list[list[ShapeLine]], path: st
 
 
 def command(args: argparse.Namespace) -> int:
-    from .simulate import load_vehicle
+    from ..api import load_vehicle
 
     _, vehicle = load_vehicle(args.target, args.joints)
     ms, shapes, lin = vehicle_modes(vehicle)

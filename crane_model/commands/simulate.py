@@ -4,204 +4,19 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 from pathlib import Path
 
-import numpy as np
-
-from ..core.errors import InputError
-from ..progress import ProgressBar
-from ..results.run_files import check_run_dir, write_run_dir
+from ..api import (
+    effective_config,
+    load_vehicle,
+    parse_set,
+    simulate_vehicle,
+    vehicle_summary,
+    write_keeping_earlier,
+    write_outputs,
+)
+from ..results.run_files import check_run_dir
 from ..results.units_out import json_in_units, output_units
-from ..roads.base import tire_elevations
-from ..run import RunResult, run
-from ..vehicles.gas_springs import gas_spring_states
-
-
-def parse_set(items: list[str] | None, system=None) -> dict[str, float]:
-    """``NAME=VALUE`` overrides of runtime parameters.
-
-    Without ``system`` every VALUE must be a number in SI. With it a VALUE may
-    carry a unit as in a configuration file (``dolly_1.k_s="600 kN/m"``),
-    converted to the parameter's SI unit; a plain number is SI.
-    """
-    raw: dict[str, float | str] = {}
-    for item in items or []:
-        name, sep, value = item.partition("=")
-        if not sep or not name.strip():
-            raise InputError("--set", item, "NAME=VALUE with a runtime parameter name")
-        name, value = name.strip(), value.strip()
-        try:
-            raw[name] = float(value)
-        except ValueError:
-            if system is None:
-                raise InputError(f"--set {name}", value, "a number in SI units") from None
-            raw[name] = value
-    if system is None:
-        return raw  # type: ignore[return-value]
-    from ..vehicles.overrides import parameter_values
-
-    return parameter_values(system, raw, "--set")
-
-
-def load_vehicle(target: str, joints: str | None = None):
-    """Vehicle of a preset name or a configuration file, plus its config.
-
-    ``joints`` (``"stiff"`` or ``"exact"``) overrides the configuration's joint mode.
-    """
-    import dataclasses
-
-    from ..laws.joint import check_joints
-    from ..vehicles import build_vehicle, load_config
-
-    config = load_config(target)
-    if joints is not None:
-        config = dataclasses.replace(config, joints=check_joints(joints, "--joints"))
-    return config, build_vehicle(config)
-
-
-def effective_config(config, vehicle=None, *, road=None, speed=None, duration=None, seed=None, dt=None, settle=None, overrides=None):
-    """``config`` with the run's settings given on the command line (None: the configuration's).
-
-    ``overrides`` (SI, from :func:`parse_set` with the system) join the configuration's
-    ``[parameters]`` (converted to SI with ``vehicle``'s units), so the result records the
-    whole run and :func:`simulate_vehicle` with it repeats it.
-    """
-    import dataclasses
-
-    params = dict(config.parameters)
-    if vehicle is not None and params:
-        from ..vehicles.overrides import parameter_values
-
-        params = parameter_values(vehicle.system, params, "parameters")
-    def pick(given, own):
-        return own if given is None else given
-
-    return dataclasses.replace(
-        config, road=pick(road, config.road), speed_m_s=float(pick(speed, config.speed_m_s)),
-        duration_s=float(pick(duration, config.duration_s)), seed=int(pick(seed, config.seed)), dt_s=float(pick(dt, config.dt_s)),
-        settle_s=float(pick(settle, config.settle_s)), parameters={**params, **(overrides or {})},
-    )
-
-
-def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=None, settle=None,
-                     progress=True) -> RunResult:
-    """Run a vehicle with the config's road/speed/duration/seed/dt/settling time/tolerances unless given.
-
-    ``overrides``: runtime parameters {full name: SI value} on top of the vehicle's.
-    """
-    road = config.road if road is None else road
-    speed = config.speed_m_s if speed is None else speed
-    duration = config.duration_s if duration is None else duration
-    seed = config.seed if seed is None else seed
-    dt = config.dt_s if dt is None else dt
-    settle = config.settle_s if settle is None else settle
-    if not (np.isfinite(speed) and speed > 0):
-        raise InputError("speed", speed, "a finite speed > 0 m/s")
-    p = vehicle.system.parameter_vector({**vehicle.parameters, **(overrides or {})})
-    bar = ProgressBar(f"{vehicle.name} {duration:g} s") if progress else None
-    return run(
-        vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, settle=settle, dt=dt,
-        groups=[a.group for a in vehicle.axles], suspension_groups=[a.suspension for a in vehicle.axles], progress=bar,
-        rtol=config.rtol, atol=config.atol,
-    )
-
-
-def vehicle_summary(vehicle, res: RunResult) -> dict:
-    """JSON-ready summary of a vehicle run, with every parameter that differs from the preset it names."""
-    from ..vehicles import load_config, preset_names
-    from ..vehicles.overrides import parameter_differences
-
-    out = res.summary()
-    out["name"] = vehicle.name
-    out["carrier"], out["dolly"], out["boom"] = vehicle.carrier, vehicle.dolly, vehicle.boom
-    out["total_weight_N"] = float(vehicle.total_weight_N(res.simulation.p))
-    out["sum_static_N"] = float(sum(a["static_N"] for a in out["axles"]))
-    out["gas_springs"] = gas_spring_states(vehicle.system, res.simulation.equilibrium.x, res.simulation.equilibrium.p)
-    for a, axle in zip(out["axles"], vehicle.axles):
-        a["index"], a["x_m"] = axle.index, axle.x_m
-    preset = load_config(vehicle.name) if vehicle.name in preset_names() else None
-    out["parameters_reference"] = (f"preset {vehicle.name}" if preset is not None
-                                   else f"no preset named {vehicle.name}: the configuration's own values")
-    out["parameters_changed"] = parameter_differences(vehicle, preset, np.asarray(res.simulation.p))
-    from ..results.damage import run_damage
-
-    out["road_damage"] = run_damage(res)
-    return out
-
-
-def recorded_config(config, res: RunResult) -> tuple[object, dict[str, Path]]:
-    """The configuration to store in the run directory, and the files it references {name in the run directory: source}.
-
-    A profile road is copied into the run directory (``road_profile.<ext>``) and referenced
-    relatively, so the run directory repeats the run on its own.
-    """
-    import dataclasses
-
-    from ..roads import ProfileRoad
-    from ..roads.spec import split_profile_spec
-
-    if not (isinstance(res.road, ProfileRoad) and res.road.source):
-        return config, {}
-    src = Path(res.road.source)
-    name = "road_profile" + src.suffix  # the suffix tells the format (.erd)
-    if isinstance(config.road, dict):
-        table = {**config.road, "file": name}
-    else:
-        _, spacing, channel = split_profile_spec(str(config.road), None)
-        table = {"type": "profile", "file": name, "padding": True}
-        if spacing is not None:
-            table["spacing_m"] = float(spacing)
-        if channel is not None:
-            table["channel"] = channel
-    return dataclasses.replace(config, road=table), {name: src}
-
-
-def write_outputs(vehicle, config, res: RunResult, out_dir: str, summary: dict) -> Path:
-    """Write the run directory; ``config`` should be the run's effective configuration (:func:`effective_config`)."""
-    sim = res.simulation
-    labels = [f"axle_{a.index}" for a in vehicle.axles]
-    conn = [n for n in vehicle.connection_outputs]
-    conn_f = np.array([sim.output(n) for n in conn]) if conn else np.zeros((0, sim.t.size))
-    delays = np.asarray(vehicle.system.tire_x) / res.speed_m_s
-    road = tire_elevations(res.road, sim.t, delays)
-    from ..vehicles import config_text
-
-    record, files = recorded_config(config, res)
-    return write_run_dir(
-        out_dir, t=sim.t, axle_labels=labels, tire_forces=sim.tire_forces, connection_labels=conn,
-        connection_forces=conn_f, road_elevations=road, summary=summary, config_text=config_text(record), files=files,
-    )
-
-
-def write_keeping_earlier(vehicle, config, res: RunResult, out_dir: str, summary: dict) -> Path | None:
-    """Write the run to ``out_dir`` (the default ``runs/<name>``: always the latest run), keeping an earlier run there.
-
-    An earlier run directory at ``out_dir`` is renamed to ``<out_dir>-<N>`` first (N = 1, 2, ...: the
-    first free number, so higher numbers are later runs); returns that path, or None if there was none.
-    If writing the new run fails, the earlier one is put back.
-    """
-    from ..results.run_files import RUN_MARKER
-
-    out = Path(out_dir)
-    if not (out / RUN_MARKER).is_file():
-        write_outputs(vehicle, config, res, out_dir, summary)
-        return None
-    n = 1
-    while Path(f"{out}-{n}").exists():
-        n += 1
-    kept = Path(f"{out}-{n}")
-    try:
-        os.replace(out, kept)
-    except OSError as e:
-        raise InputError("--out", str(out), f"a run directory that can be renamed to {kept} to keep it ({e.strerror}); "
-                         "or give --out DIR") from None
-    try:
-        write_outputs(vehicle, config, res, out_dir, summary)
-    except BaseException:
-        os.replace(kept, out)
-        raise
-    return kept
 
 
 def command(args: argparse.Namespace) -> int:
@@ -229,20 +44,3 @@ def command(args: argparse.Namespace) -> int:
     print(f"total weight {u.force(summary['total_weight_N']):.{2 if u.system == 'si' else 0}f} {u.force.name}; run directory {out_dir}"
           + (f" (the previous run kept as {kept})" if kept else ""))
     return 0
-
-
-def simulate_preset(name: str, *, duration: float = 60.0, road: str = "average", speed: float = 20.0, seed: int = 1, out_dir: str | None = None, verbose: bool = True) -> dict:
-    """Run a preset (or configuration file) and write its run directory; returns the summary.
-
-    The one-call API behind ``crane-sim simulate`` and the example scripts.
-    """
-    config, vehicle = load_vehicle(name)
-    config = effective_config(config, vehicle, road=road, speed=speed, duration=duration, seed=seed)
-    res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=verbose)
-    summary = vehicle_summary(vehicle, res)
-    write_outputs(vehicle, config, res, out_dir or str(Path("runs") / vehicle.name), summary)
-    if verbose:
-        print(res.table())
-        parts = {k: v for k, v in summary["power_share"].items() if k in ("carrier", "dolly", "truck", "trailer")}
-        print("share of road power: " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in parts.items()))
-    return summary

@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..api import load_vehicle, parse_set
 from ..core.errors import InputError
-from .simulate import load_vehicle, parse_set
 
 QUARTER_TRUCK = "quarter-truck:"
 

@@ -29,7 +29,7 @@ def _target(target: str, joints: str | None = None):
         base = case_overrides(system, QuarterTruckCase(susp))
         defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0}
         return f"quarter-truck-{susp}", system, base, ["quarter truck"] * 2, ["front axle", "rear axle"], defaults
-    from .simulate import load_vehicle
+    from ..api import load_vehicle
 
     config, vehicle = load_vehicle(target, joints)
     defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
@@ -39,8 +39,8 @@ def _target(target: str, joints: str | None = None):
 
 
 def command(args: argparse.Namespace) -> int:
+    from ..api import parse_set
     from ..studies.sweep import check_parameter, parse_values, sweep
-    from .simulate import parse_set
 
     name, system, base, groups, sgroups, d = _target(args.target, args.joints)
     if args.list_params:
@@ -73,8 +73,8 @@ def command(args: argparse.Namespace) -> int:
 
 
 def _config_sweep(args: argparse.Namespace) -> int:
+    from ..api import load_vehicle
     from ..studies.sweep import parse_values, sweep_config
-    from .simulate import load_vehicle
 
     if args.target.startswith("quarter-truck:") or args.param:
         raise InputError("--config-param", args.config_param, "a preset or configuration file target, without --param")

@@ -329,7 +329,7 @@ def drop_time_histories(run_dir) -> None:
 
 def run_case(config, out_dir, *, duration: float, figures=RUN_FIGURES, dpi: float | None = None):
     """Simulate ``config`` for ``duration`` s on its road; write the run directory and ``figures``. Returns (vehicle, RunData)."""
-    from ..commands.simulate import simulate_vehicle, vehicle_summary, write_outputs
+    from ..api import simulate_vehicle, vehicle_summary, write_outputs
     from ..plots import write_figures
     from ..results.rundir import load_run
     from ..vehicles import build_vehicle

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sys
 
-from crane_model.commands.simulate import simulate_preset
+from crane_model.api import simulate_preset
 
 PRESET = "telescoping-gmk6250"
 

@@ -104,7 +104,7 @@ def test_set_with_a_unit_of_the_wrong_dimension_is_one_line(tmp_path):
 
 @pytest.mark.parametrize("value, expect", [("600 kN/m", 600e3), ("600000", 600e3), ("3427 lbf/in", 3427 * 4.4482216152605 / 0.0254)])
 def test_parse_set_takes_units_like_the_toml(value, expect):
-    from crane_model.commands.simulate import parse_set
+    from crane_model.api import parse_set
 
     assert parse_set([f"carrier_1.k_s={value}"], _truck_system())["carrier_1.k_s"] == pytest.approx(expect, rel=1e-12)
 

@@ -13,7 +13,7 @@ from crane_model.plots.animation import animate, check_window, draw_frame, movie
 
 @pytest.fixture(scope="module")
 def lattice():
-    from crane_model.commands.simulate import load_vehicle, simulate_vehicle
+    from crane_model.api import load_vehicle, simulate_vehicle
 
     config, vehicle = load_vehicle("lattice-8470")
     return vehicle, simulate_vehicle(vehicle, config, duration=2.2, progress=False)
