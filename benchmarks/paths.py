@@ -55,7 +55,8 @@ class PathRun:
 def run_cvodes(model: CompiledModel, t: np.ndarray, u: np.ndarray, x0: np.ndarray, p: np.ndarray, rtol: float, atol: float, name: str) -> PathRun:
     """Compiled or interpreter path (the backend is the model's)."""
     t0 = time.perf_counter()
-    x, y, stats, _ = integrate(model, t, u, x0, p, rtol=rtol, atol=atol)
+    run = integrate(model, t, u, x0, p, rtol=rtol, atol=atol)
+    x, y, stats = run.x, run.y, run.stats
     wall = time.perf_counter() - t0
     return PathRun(name, y[list(model.system.tire_outputs)], wall, dict(stats), x)
 

@@ -30,6 +30,8 @@ class CompiledModel:
         library: path of the shared library (None for the interpreter).
         from_cache: True when the library came from the cache.
         generate_s, compile_s: seconds spent generating C and compiling it.
+        solver_cache: objects an integration engine built for this model, by engine name
+            (integrators holding a road table, output maps); see :mod:`crane_model.engines`.
     """
 
     system: System
@@ -41,7 +43,7 @@ class CompiledModel:
     from_cache: bool = False
     generate_s: float = 0.0
     compile_s: float = 0.0
-    _integrators: dict = field(default_factory=dict, repr=False)
+    solver_cache: dict = field(default_factory=dict, repr=False)
 
 
 def compile_system(system: System, *, backend: str = "compiled") -> CompiledModel:

@@ -20,6 +20,7 @@ from codegen.model import CompiledModel, compile_system
 from . import __version__
 from .assembly import System
 from .core.errors import InputError
+from .engines import Engine, get_engine
 from .results.power import ForcePSD, force_psd, power_shares
 from .results.statistics import (
     AxleStatistics,
@@ -123,12 +124,15 @@ def run(
     rtol: float = 1e-8,
     atol: float = 1e-10,
     progress: Callable[[float], None] | None = None,
+    engine: str | Engine = "casadi",
 ) -> RunResult:
     """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads.
 
     The wall time is split in ``wall_parts_s``: road (building it), compile (C code
     generation and build, or loading it from the cache; 0 when this process has it),
     equilibrium, integrate (CVODES/IDAS and the outputs), statistics, and their total.
+
+    ``engine`` names the integration engine (:mod:`crane_model.engines`).
 
     Each tire's statistics, PSD and power share cover the samples from when it meets
     the road, ``start_time + system.tire_x[i] / speed``, plus ``settle`` s (>= 0).
@@ -147,7 +151,7 @@ def run(
     t_road = time.perf_counter()
     model = compiled(system, backend)
     t_compile = time.perf_counter()
-    sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol, progress=progress)
+    sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol, progress=progress, engine=engine)
     t_sim = time.perf_counter()
     names = system.tire_names
     groups = groups or ["vehicle"] * len(names)
@@ -161,18 +165,9 @@ def run(
         "integrate": t_sim - t_compile - sim.equilibrium_s, "statistics": t_end - t_sim, "total": t_end - t0,
     }
     return RunResult(system, sim, rd, speed, tuple(names), tuple(groups), tuple(sgroups), tuple(stats), psd, shares, wall["total"],
-                     start_time, settle, wall, rtol, atol, engine(model, sim))
+                     start_time, settle, wall, rtol, atol, engine_description(model, sim))
 
 
-def engine(model: CompiledModel, sim: SimulationResult) -> dict:
-    """What ran: compiled C kernels or CasADi's interpreter, CVODES or IDAS, and the C build (cached or not)."""
-    out = {
-        "kernels": "compiled C" if model.backend == "compiled" else "CasADi interpreter",
-        "integrator": "IDAS" if sim.stats.get("solver", "").startswith("idas") else "CVODES",
-        "solver": sim.stats.get("solver", ""),
-        "joints": "exact" if model.system.joints is not None else "stiff",
-    }
-    if model.backend == "compiled":
-        out.update({"library": str(model.library), "library_from_cache": bool(model.from_cache),
-                    "generate_s": model.generate_s, "build_s": model.compile_s})
-    return out
+def engine_description(model: CompiledModel, sim: SimulationResult) -> dict:
+    """What ran: the engine's own description (kernels, integrator, solver, joints, the C build)."""
+    return get_engine(sim.engine).describe(model, sim.stats)

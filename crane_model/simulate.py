@@ -1,4 +1,4 @@
-"""Time-domain simulation of a compiled system with SUNDIALS CVODES (BDF, Newton).
+"""Time-domain simulation of a compiled system: road tables, time grids, and the call into an engine.
 
 The road enters as the vertical road velocity under each tire. Tire i sees
 the front axle's profile delayed by its distance behind the front axle over
@@ -10,33 +10,27 @@ samples too. A road given as a plain function ``elevation(t)`` is taken
 piecewise linear between the samples (the *interval mean* of its velocity on
 each output interval: the elevation is exact at every sample).
 
-CVODES integrates the compiled right-hand side with its compiled Jacobian in
-road-shifted states (see :func:`integrate`), so the jumps of road velocity are
-not jumps of the right-hand side and CVODES runs on without restarts.
+The integration itself is an engine's (:mod:`crane_model.engines`; the default
+"casadi": CVODES, or IDAS with exact joints, on the compiled right-hand side and
+Jacobian in road-shifted states, so the jumps of road velocity are not jumps of
+the right-hand side and the solver runs on without restarts).
 """
 
 from __future__ import annotations
 
-import contextlib
 import functools
-import io
-import re
-import signal
-import sys
-import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-import casadi as ca
 import numpy as np
 
 from codegen.model import CompiledModel
 
 from .assembly import System
-from .core.errors import InputError, SolverError
+from .core.errors import InputError
+from .engines import Engine, Integration, get_engine
 from .equilibrium import Equilibrium, solve_equilibrium
-from .progress import Interrupted, activity
 from .roads.base import (
     Road,
     interval_mean_velocities,
@@ -61,6 +55,7 @@ class SimulationResult:
         wall_s: wall time of the integration (s).
         backend: "compiled" or "interpreter".
         equilibrium_s: wall time of the static equilibrium (s).
+        engine: the integration engine that ran (:mod:`crane_model.engines`).
     """
 
     system: System
@@ -74,6 +69,7 @@ class SimulationResult:
     wall_s: float = 0.0
     backend: str = "compiled"
     equilibrium_s: float = 0.0
+    engine: str = "casadi"
 
     @property
     def tire_forces(self) -> np.ndarray:
@@ -182,14 +178,6 @@ def time_grid(duration: float, dt: float) -> np.ndarray:
     return np.linspace(0.0, n * dt, n + 1)
 
 
-#: Intervals integrated per call into CasADi (one progress update each).
-CHUNK = 5000
-
-#: Above this share of non-zeros in df/dx, CVODES factorises with dense LAPACK LU instead of
-#: CasADi's sparse QR (GMK6250: stiff joints 10 %, QR faster; exact joints 41 %, LU 1.7x faster).
-DENSE_JACOBIAN = 0.25
-
-
 def road_input_matrix(system: System, x0: np.ndarray, p: np.ndarray) -> np.ndarray:
     """B0 = df/du at (x0, u = 0, p), shape (nx, nu): how the road velocities enter dx/dt.
 
@@ -198,64 +186,6 @@ def road_input_matrix(system: System, x0: np.ndarray, p: np.ndarray) -> np.ndarr
     in :func:`integrate` remove the input jumps.
     """
     return np.asarray(system.road_input_jacobian(x0, np.zeros(system.nu), p))
-
-
-def _chunk_integrator(model: CompiledModel, road: RoadTable, dt: float, m: int, rtol: float, atol: float,
-                      max_step: float | None, B0: np.ndarray, L0: np.ndarray | None) -> ca.Function:
-    """CVODES (or IDAS, with exact joints) over m output intervals of length dt on ``road``, cached on the model.
-
-    Inputs: x0 = z at the chunk start, p = [parameters; chunk start time (s, the time of road.T)];
-    IDAS also z0 = the shifted joint forces mu at the chunk start (see :func:`integrate`).
-    """
-    key = ("chunk", road.key, dt, m, rtol, atol, max_step, hash(B0.tobytes()), None if L0 is None else hash(L0.tobytes()))
-    F = model._integrators.get(key)
-    if F is None:
-        old = [k for k in model._integrators if k[0] == "chunk"]
-        if len(old) >= 4:  # roads of earlier runs (each integrator holds its road table)
-            for k in old:
-                del model._integrators[k]
-        system = model.system
-        z = ca.MX.sym("z", system.nx)
-        pp = ca.MX.sym("p", system.np + 1)
-        tau = ca.MX.sym("t")
-        t_abs = tau + pp[system.np]
-        n_knots = len(road.T)
-        knots = road.T.tolist()
-        elevation = ca.interpolant(f"{system.name}_road", "linear", [knots], np.ascontiguousarray(road.Y.T).ravel().tolist())
-        # Road velocity of the segment holding t (only felt by a tire that is off the ground).
-        index = ca.interpolant(f"{system.name}_knot_index", "linear", [knots], list(range(n_knots)))
-        knot_time = ca.interpolant(f"{system.name}_knot_time", "linear", [list(range(n_knots))], knots)
-        k = ca.fmin(ca.fmax(ca.floor(index(t_abs)), 0), n_knots - 2)
-        t_k, t_k1 = knot_time(k), knot_time(k + 1)
-        u_t = (elevation(t_k1) - elevation(t_k)) / (t_k1 - t_k)
-        B = ca.sparsify(ca.DM(B0))  # only tire-damper and road-state rows are non-zero
-        x = z + ca.mtimes(B, elevation(t_abs))
-        opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 10**7}
-        if max_step:
-            opts["max_step_size"] = max_step
-        grid = list(dt * np.arange(1, m + 1))
-        if L0 is None:
-            ode = model.ode(x, u_t, pp[: system.np]) - ca.mtimes(B, u_t)
-            opts["linear_solver"] = "lapacklu" if system.jacobian_density > DENSE_JACOBIAN else "qr"
-            F = ca.integrator(f"{system.name}_chunk{m}", "cvodes", {"x": z, "p": pp, "t": tau, "ode": ode}, 0.0, grid, opts)
-        else:
-            # Joint forces lam = mu + L0 u: lam jumps with the road velocity, mu does not.
-            mu = ca.MX.sym("mu", L0.shape[0])
-            f, g = model.dae(x, mu + ca.mtimes(ca.sparsify(ca.DM(L0)), u_t), u_t, pp[: system.np])
-            opts.update({"suppress_algebraic": True, "calc_ic": True})  # dx/dt at the start (and checks z0)
-            F = ca.integrator(f"{system.name}_dae_chunk{m}", "idas",
-                              {"x": z, "z": mu, "p": pp, "t": tau, "ode": f - ca.mtimes(B, u_t), "alg": g}, 0.0, grid, opts)
-        model._integrators[key] = F
-    return F
-
-
-def _output_map(model: CompiledModel, m: int) -> ca.Function:
-    """The output kernel over m samples (parameters broadcast), cached on the model."""
-    key = ("out", m)
-    F = model._integrators.get(key)
-    if F is None:
-        F = model._integrators[key] = model.out.map(m)
-    return F
 
 
 def integrate(
@@ -271,158 +201,20 @@ def integrate(
     progress: Callable[[float], None] | None = None,
     road: RoadTable | None = None,
     formulation: str = "dae",
-) -> tuple[np.ndarray, np.ndarray, dict, float]:
-    """Integrate from x0 at t[0] over grid ``t`` with interval inputs ``u``.
+    engine: str | Engine = "casadi",
+) -> Integration:
+    """Integrate from x0 at t[0] over grid ``t`` with interval inputs ``u`` (road velocities, m/s, shape (nu, len(t) - 1)).
 
-    ``road`` (from :func:`road_table`) replaces the interval inputs by the
-    road with its own knots between the samples; outputs at t_k then use the
-    road velocity just after t_k.
-
-    With exact joints (``system.joints``) and ``formulation="dae"`` (default)
-    IDAS integrates the joint forces as algebraic unknowns: its Jacobian stays
-    as sparse as the stiff model's, where the eliminated form (``"ode"``,
-    CVODES on ``System.ode``) is dense. The joint forces are shifted as the
-    states are, lam = mu + L0 u with L0 = d lam / du, so mu does not jump.
-
-    The road velocity u jumps at the grid points, and with it every tire's
-    damper force. Instead of restarting CVODES at every jump, the states are
-    shifted by the road: with Y(t) the road elevation under each tire (the
-    integral of u, piecewise linear and continuous) and B0 = df/du,
-
-        x = z + B0 Y(t),    dz/dt = f(z + B0 Y(t), u(t), p) - B0 u(t),
-
-    an exact change of variables whose right-hand side does not jump while
-    the tires touch the road (f is affine in u with slope B0 there). One
-    CVODES run then covers :data:`CHUNK` intervals, with outputs on the grid
-    from its interpolation. ``progress(fraction)`` is called after every
-    chunk. Returns (x samples, y samples, solver stats, wall seconds).
-
-    ``max_step`` (s) defaults to the output interval dt: after a quiet stretch
-    (the vehicle at rest, a flat road) CVODES's steps grow far beyond dt, and
-    a road feature shorter than one step (a single bump) would be stepped
-    over unseen, the implicit corrector evaluating only the step's far end.
-    On a rough road the steps are far below dt anyway (no cost).
+    ``road`` (from :func:`road_table`) replaces the interval inputs by the road
+    with its own knots between the samples; outputs at t_k then use the road
+    velocity just after t_k. ``engine`` names the integration engine
+    (:mod:`crane_model.engines`; "casadi": CVODES, or IDAS on the exact-joint
+    DAE with ``formulation="dae"``). ``max_step`` (s) defaults to the output
+    interval. Returns an :class:`~crane_model.engines.Integration` (x, y, stats, wall_s).
     """
-    system = model.system
-    n = len(t) - 1
-    dt = float(t[1] - t[0])
-    max_step = dt if max_step is None else max_step
-    if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
-        raise InputError("t", "grid", "an evenly spaced time grid")
-    if formulation not in ("dae", "ode"):
-        raise InputError("formulation", formulation, "'dae' or 'ode'")
-    x0 = np.asarray(x0, dtype=float).ravel()
-    p = np.asarray(p, dtype=float).ravel()
-    B0 = road_input_matrix(system, x0, p)
-    joints = system.joints if model.dae is not None and formulation == "dae" else None
-    if joints is not None:
-        lam_of = system.joint_force_function
-        L0 = np.asarray(system.joint_force_input_jacobian(x0, np.zeros(system.nu), p))
-    else:
-        L0 = None
     table = grid_road_table(t, u) if road is None else road
-    Y = table.at(t)
-    xs = np.empty((system.nx, n + 1))
-    xs[:, 0] = x0
-    solver = ("idas (BDF, Newton), exact joints as algebraic unknowns" if joints is not None else "cvodes (BDF, Newton)")
-    stats = {"intervals": n, "solver": solver + ", road-shifted states, one run per chunk",
-             "nsteps": 0, "nfevals": 0, "nlinsetups": 0, "netfails": 0, "nniters": 0}
-    t0 = time.perf_counter()
-    k = 0
-    z = x0.copy()
-    try:
-        while k < n:
-            m = min(CHUNK, n - k)
-            F = _chunk_integrator(model, table, dt, m, rtol, atol, max_step, B0, L0)
-            args = {"x0": z, "p": np.append(p, t[k])}
-            if joints is not None:  # consistent joint forces at the chunk start
-                u_k = table.slope_after(np.array([t[k]]))[:, 0]
-                args["z0"] = np.asarray(lam_of(xs[:, k], u_k, p)).ravel() - L0 @ u_k
-            try:
-                r = _solve_chunk(F, args, float(t[k]), float(t[k + m]))
-            except RuntimeError as e:
-                raise SolverError(f"{solver.split()[0].upper()} failed on {system.name} after t = {t[k]:.3f} s: {str(e).splitlines()[-1][:300]}") from None
-            zs = np.asarray(r["xf"])
-            xs[:, k + 1 : k + m + 1] = zs + B0 @ Y[:, k + 1 : k + m + 1]
-            z = zs[:, -1]
-            for key, v in F.stats().items():
-                if key in stats and key not in ("intervals", "solver"):
-                    stats[key] += int(v)
-            k += m
-            if progress:
-                progress(k / n)
-    except Interrupted:
-        raise
-    except KeyboardInterrupt:  # Ctrl-C between solver calls (building an integrator, the progress bar)
-        raise Interrupted(f"interrupted at t = {t[k]:.3f} s") from None
-    wall = time.perf_counter() - t0
-    u_out = table.slope_after(t)
-    ys = np.empty((len(system.outputs), n + 1))
-    with activity(f"computing the outputs of {system.name} (integration done, t = {t[-1]:g} s)"):
-        for k in range(0, n + 1, CHUNK):  # in chunks: bounded memory for long runs
-            m = min(CHUNK, n + 1 - k)
-            ys[:, k : k + m] = np.asarray(_output_map(model, m)(xs[:, k : k + m], u_out[:, k : k + m], p))
-    return xs, ys, stats, wall
-
-
-#: SUNDIALS' own message of a failed step, e.g. "At t = 0.880531, the right-hand side routine failed ..."
-_SUNDIALS_TIME = re.compile(r"At t = ([-+0-9.eE]+)")
-
-
-def _solve_chunk(F: ca.Function, args: dict, t_start: float, t_end: float) -> dict:
-    """One CasADi integrator call; Ctrl-C in it becomes ``Interrupted("interrupted at t = ... s")``.
-
-    CasADi checks for Ctrl-C while SUNDIALS evaluates the model: Python's
-    handler raises KeyboardInterrupt inside the right-hand side (residual,
-    Jacobian), CasADi turns it into a failed evaluation, SUNDIALS gives up
-    (CV_RHSFUNC_FAIL, IDA_RES_FAIL), and the call raises a RuntimeError. Two
-    lines land on sys.stderr on the way: "rhs failed: KeyboardInterrupt" and
-    SUNDIALS' "At t = <chunk time>, the right-hand side routine failed ...".
-    So a SIGINT handler (chained to the one in place) notes that Ctrl-C came,
-    sys.stderr is held for the call (and passed on unless interrupted), and the
-    time reached is the chunk start plus SUNDIALS' time (the chunk start
-    alone when SUNDIALS did not say). When SUNDIALS took the failed evaluation
-    as recoverable (a Jacobian: it retries) and finished the chunk, the
-    interruption is raised at the chunk's end ``t_end``.
-    """
-    hit = threading.Event()
-    previous = None
-    if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGINT) not in (signal.SIG_IGN, None):
-        previous = signal.getsignal(signal.SIGINT)
-
-        def on_sigint(signum, frame):
-            try:
-                if callable(previous):
-                    previous(signum, frame)  # Python's default raises KeyboardInterrupt
-                else:
-                    raise KeyboardInterrupt  # SIG_DFL
-            except KeyboardInterrupt:
-                hit.set()
-                raise
-
-        signal.signal(signal.SIGINT, on_sigint)
-    held = io.StringIO()
-    try:
-        with contextlib.redirect_stderr(held):
-            r = F(**args)
-        if hit.is_set():
-            raise Interrupted(f"interrupted at t = {t_end:.3f} s")
-        return r
-    except Interrupted:
-        held.truncate(0)
-        raise
-    except (RuntimeError, KeyboardInterrupt):
-        text = held.getvalue()
-        if hit.is_set() or "KeyboardInterrupt" in text:
-            held.truncate(0)
-            m = _SUNDIALS_TIME.search(text)
-            reached = t_start + (float(m.group(1)) if m else 0.0)
-            raise Interrupted(f"interrupted at t = {reached:.3f} s") from None
-        raise
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
-        sys.stderr.write(held.getvalue())
+    return get_engine(engine).integrate(model, t, x0, p, table, rtol=rtol, atol=atol, max_step=max_step,
+                                        formulation=formulation, progress=progress)
 
 
 def simulate(
@@ -436,6 +228,7 @@ def simulate(
     rtol: float = 1e-8,
     atol: float = 1e-10,
     progress: Callable[[float], None] | None = None,
+    engine: str | Engine = "casadi",
 ) -> SimulationResult:
     """Drive ``model`` at ``speed`` (m/s) for ``duration`` (s) over a road.
 
@@ -450,5 +243,5 @@ def simulate(
     t = time_grid(duration, dt)
     table = road_table(system, road, t, speed)
     u = table.interval_means(t)
-    x, y, stats, wall = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol, progress=progress, road=table)
-    return SimulationResult(system, t, x, y, u, eq.p, eq, stats, wall, model.backend, t_eq)
+    r = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol, progress=progress, road=table, engine=engine)
+    return SimulationResult(system, t, r.x, r.y, u, eq.p, eq, r.stats, r.wall_s, model.backend, t_eq, r.engine)

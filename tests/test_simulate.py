@@ -35,8 +35,8 @@ def test_compiled_cvodes_matches_scipy_radau(make):
     eq = solve_equilibrium(s)
     t = time_grid(1.0, 2e-3)
     u = road_inputs(s, sine(0.005, 3.0), t, speed=20.0)
-    x, y, _, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12)
-    xr, yr = integrate_scipy(s, t, u, eq.x, eq.p, method="Radau", rtol=1e-10, atol=1e-13)
+    y = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12).y
+    _, yr = integrate_scipy(s, t, u, eq.x, eq.p, method="Radau", rtol=1e-10, atol=1e-13)
     idx = list(s.tire_outputs)
     err = np.max(np.abs(y[idx] - yr[idx]), axis=1) / eq.tire_forces
     assert np.all(err < 1e-6), err
@@ -91,12 +91,12 @@ def test_road_breakpoints_between_samples_are_followed_exactly():
     road = make_road("average", speed=20.0, duration=0.6, seed=2, start_time=0.0)
     t = time_grid(0.6, 1e-3)
     t_fine = np.linspace(0.0, 0.6, 1801)
-    _, y_ref, _, _ = integrate(model, t_fine, road_inputs(s, road, t_fine, 20.0), eq.x, eq.p, rtol=1e-10, atol=1e-12)
+    y_ref = integrate(model, t_fine, road_inputs(s, road, t_fine, 20.0), eq.x, eq.p, rtol=1e-10, atol=1e-12).y
     idx = list(s.tire_outputs)
     F_ref = y_ref[idx][:, ::3]
     u = road_inputs(s, road, t, 20.0)
-    _, y_exact, _, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12, road=road_table(s, road, t, 20.0))
-    _, y_mean, _, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12)
+    y_exact = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12, road=road_table(s, road, t, 20.0)).y
+    y_mean = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12).y
     # compare the right limits: the reference's input at t_k is its interval [t_k, t_k + dt/3]
     err_exact = np.max(np.abs(y_exact[idx][:, :-1] - F_ref[:, :-1])) / eq.tire_forces.min()
     err_mean = np.max(np.abs(y_mean[idx][:, :-1] - F_ref[:, :-1])) / eq.tire_forces.min()
@@ -111,8 +111,9 @@ def test_a_run_started_mid_road_continues_the_long_run():
     eq = solve_equilibrium(s)
     t = time_grid(0.5, 1e-3)
     u = road_inputs(s, sine(0.01, 4.0, start=0.05), t, speed=20.0)
-    x, y, _, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12)
+    run = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12)
+    x, y = run.x, run.y
     k = 200
-    _, yw, _, _ = integrate(model, t[k:], u[:, k:], x[:, k], eq.p, rtol=1e-10, atol=1e-12)
+    yw = integrate(model, t[k:], u[:, k:], x[:, k], eq.p, rtol=1e-10, atol=1e-12).y
     idx = list(s.tire_outputs)
     assert np.max(np.abs(yw[idx] - y[idx][:, k:])) < 1e-6 * eq.tire_forces.min()

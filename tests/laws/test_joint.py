@@ -58,7 +58,8 @@ def test_stiff_pin_converges_to_the_exact_pin_on_a_road_and_the_gap_stays_closed
 
     def run(joints, **over):
         s, eq = _qt("walking-beam", joints, **over)
-        x, y, _, _ = integrate(compile_system(s), t, road_inputs(s, road, t, 20.0), eq.x, eq.p, rtol=1e-10, atol=1e-12)
+        sol = integrate(compile_system(s), t, road_inputs(s, road, t, 20.0), eq.x, eq.p, rtol=1e-10, atol=1e-12)
+        x, y = sol.x, sol.y
         return s, x, y[list(s.tire_outputs)] / eq.tire_forces[:, None]
 
     s, x, F_exact = run("exact")
@@ -79,7 +80,7 @@ def test_energy_conserved_with_exact_joints_and_no_damping(suspension):
                                 "sprung.M": 1.2 * float(eq.p[s.parameter_names.index("sprung.M")])})
     x0 = solve_equilibrium(s, heavy).x
     t = time_grid(1.0, 5e-3)
-    x, _, _, _ = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-10, atol=1e-13)
+    x = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-10, atol=1e-13).x
     E = s.energy_function()
     e = np.array([float(E(x[:, k], np.zeros(s.nu), eq.p)) for k in range(0, len(t), 10)])
     swing = e[0] - float(E(eq.x, np.zeros(s.nu), eq.p))
@@ -121,7 +122,8 @@ def test_dae_and_eliminated_forms_of_the_exact_joints_agree_through_lift_off(sus
     table = road_table(s, road, t, 25.0)
     F = {}
     for form in ("ode", "dae"):
-        _, y, stats, _ = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12, road=table, formulation=form)
+        run = integrate(model, t, u, eq.x, eq.p, rtol=1e-10, atol=1e-12, road=table, formulation=form)
+        y, stats = run.y, run.stats
         F[form] = y[list(s.tire_outputs)] / eq.tire_forces[:, None]
         assert stats["solver"].startswith("idas" if form == "dae" else "cvodes")
     assert np.mean(F["dae"] == 0.0) > 0.005  # it did lift off

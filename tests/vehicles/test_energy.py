@@ -31,7 +31,7 @@ def test_energy_conserved_without_damping(name):
     shape = np.real(full * np.conj(full[k]) / abs(full[k]))  # phase: positions at their extreme, velocities ~ 0
     x0 = eq.x + 1e-3 * shape / np.max(np.abs(shape[pos]))  # 1 mm of the first sprung mode
     t = time_grid(0.5, 5e-3)
-    x, _y, _stats, _wall = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-9, atol=1e-12)
+    x = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-9, atol=1e-12).x
     E = s.energy_function()
     e = np.array([float(E(x[:, k], np.zeros(s.nu), eq.p)) for k in range(0, len(t), 20)])
     e_eq = float(E(eq.x, np.zeros(s.nu), eq.p))
@@ -60,7 +60,8 @@ def test_energy_conserved_with_walking_beam_pitch_excited(name):
     for j, b in enumerate(beams):
         x0[s.state_index(f"{b}.theta")] += 2e-3 * (-1) ** j
     t = time_grid(0.3, 1e-3)
-    x, y, _stats, _wall = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-11, atol=1e-13)
+    run = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-11, atol=1e-13)
+    x, y = run.x, run.y
     E = s.energy_function()
     e = np.array([float(E(x[:, k], np.zeros(s.nu), eq.p)) for k in range(0, len(t), 5)])
     excess = e[0] - float(E(eq.x, np.zeros(s.nu), eq.p))
