@@ -105,14 +105,18 @@ def _compiler_version(cc: str) -> str:
         return "unknown"
 
 
-def build(src: GeneratedSource) -> Library:
-    """Return the shared library for ``src``, compiling it only if not cached."""
+def build(src: GeneratedSource, *, flags: tuple[str, ...] = (), libs: tuple[str, ...] = ()) -> Library:
+    """Return the shared library for ``src``, compiling it only if not cached.
+
+    ``flags`` (include paths, defines) and ``libs`` (``-l...``) are added to the
+    command line and to the cache key.
+    """
     import time
 
     cc = find_compiler()
     if cc is None:
         raise CompilerUnavailable("no C compiler found (set $CC or install gcc)")
-    key = hashlib.sha256("\0".join([src.digest, cc, _compiler_version(cc), *CFLAGS]).encode()).hexdigest()[:24]
+    key = hashlib.sha256("\0".join([src.digest, cc, _compiler_version(cc), *CFLAGS, *flags, *libs]).encode()).hexdigest()[:24]
     d = cache_dir()
     lib = d / f"{src.model}_{key}.so"
     if lib.exists():
@@ -122,7 +126,7 @@ def build(src: GeneratedSource) -> Library:
         c_file = Path(tmp) / f"{src.model}.c"
         c_file.write_text(src.source)
         out = Path(tmp) / "lib.so"
-        proc = subprocess.run([cc, *CFLAGS, str(c_file), "-o", str(out), "-lm"], capture_output=True, text=True)
+        proc = subprocess.run([cc, *CFLAGS, *flags, str(c_file), "-o", str(out), *libs, "-lm"], capture_output=True, text=True)
         if proc.returncode != 0:
             raise CompilerUnavailable(f"{cc} failed on {src.model}: {proc.stderr.strip()[:2000]}")
         os.replace(out, lib)

@@ -37,10 +37,15 @@ def c_identifier(name: str) -> str:
 
 
 def kernel_functions(system: System) -> list[ca.Function]:
-    """The functions compiled for ``system``: ODE right-hand side, its Jacobian, outputs.
+    """The functions compiled for ``system``: ODE right-hand side, its Jacobians, outputs.
 
-    With exact joints also the DAE form (x, joint forces z) -> (dx/dt, joint residual)
-    and its Jacobian, which stays sparse (``crane_model.simulate`` integrates it with IDAS).
+    ``<m>_ode``, ``jac_<m>_ode`` (CasADi's own Jacobian, which ``casadi.external`` looks
+    up by that name), ``<m>_out``, and ``<m>_ode_jac``: (x, u, p) -> df/dx alone, sparse
+    (compressed columns) with the diagonal kept structurally, for the C engine and the
+    exported program (a SUNDIALS solver forms I - gamma J in place). With exact joints
+    also the DAE form ``<m>_dae``: (x, joint forces z, u, p) -> (dx/dt, joint residual),
+    its CasADi Jacobian, and ``<m>_dae_jac``: (x, z, u, p) -> d(dx/dt, residual)/d(x, z),
+    sparse with the whole diagonal kept (IDAS integrates it, see :mod:`crane_model.engines`).
     """
     model = c_identifier(system.name)
     x, u, p = system.x, system.u, system.p
@@ -48,11 +53,20 @@ def kernel_functions(system: System) -> list[ca.Function]:
     # CasADi's external() looks for "jac_<name>" to get the Jacobian of an external function.
     jac = ode.jacobian()
     out = ca.Function(f"{model}_out", [x, u, p], [system.y], ["x", "u", "p"], ["y"])
+    ode_jac = ca.Function(f"{model}_ode_jac", [x, u, p], [_with_diagonal(ca.jacobian(system.ode, x))], ["x", "u", "p"], ["jac_ode_x"])
     if system.joints is None:
-        return [ode, jac, out]
+        return [ode, jac, out, ode_jac]
     j = system.joints
     dae = ca.Function(f"{model}_dae", [x, j.forces, u, p], [j.ode, j.residual], ["x", "z", "u", "p"], ["ode", "alg"])
-    return [ode, jac, out, dae, dae.jacobian()]
+    w = ca.vertcat(x, j.forces)
+    dae_jac = ca.Function(f"{model}_dae_jac", [x, j.forces, u, p], [_with_diagonal(ca.jacobian(ca.vertcat(j.ode, j.residual), w))],
+                          ["x", "z", "u", "p"], ["jac"])
+    return [ode, jac, out, ode_jac, dae, dae.jacobian(), dae_jac]
+
+
+def _with_diagonal(J: ca.SX) -> ca.SX:
+    """``J`` with every diagonal entry structurally non-zero (explicit zeros where it had none)."""
+    return ca.project(J, J.sparsity() + ca.Sparsity.diag(J.size1()))
 
 
 def _stamp(system: System, model: str) -> str:

@@ -13,7 +13,7 @@ from crane_model.assembly import System
 from crane_model.progress import activity
 
 from .build import CompilerUnavailable, build
-from .generate import generate, kernel_functions
+from .generate import c_identifier, generate, kernel_functions
 
 
 @dataclass(eq=False)
@@ -68,6 +68,6 @@ def compile_system(system: System, *, backend: str = "compiled") -> CompiledMode
             out = ca.external(f"{src.model}_out", str(lib.path))
             dae = ca.external(f"{src.model}_dae", str(lib.path)) if system.joints is not None else None
             return CompiledModel(system, ode, out, "compiled", lib.path, dae, lib.from_cache, t_gen, lib.compile_s)
-    funcs = kernel_functions(system)
-    dae = funcs[3] if system.joints is not None else None
-    return CompiledModel(system, funcs[0], funcs[2], "interpreter", dae=dae)
+    funcs = {f.name(): f for f in kernel_functions(system)}
+    m = c_identifier(system.name)
+    return CompiledModel(system, funcs[f"{m}_ode"], funcs[f"{m}_out"], "interpreter", dae=funcs.get(f"{m}_dae"))

@@ -2,7 +2,9 @@
 
 Each engine is one module with a class implementing :class:`~crane_model.engines.base.Engine`,
 registered here by name. ``simulate(..., engine=NAME)`` and ``run(..., engine=NAME)`` pick one;
-"casadi" (SUNDIALS CVODES/IDAS through CasADi) is the default and the cross-check.
+"casadi" (SUNDIALS CVODES/IDAS through CasADi) is the cross-check; "c" runs the same
+integration in generated C (:mod:`.c_engine`); "auto" is "c" where it can be built,
+else "casadi" with one warning.
 """
 
 from __future__ import annotations
@@ -44,6 +46,20 @@ def _casadi() -> Engine:
     return CasadiEngine()
 
 
+def _c() -> Engine:
+    from .c_engine import CEngine
+
+    return CEngine()
+
+
+def _auto() -> Engine:
+    from .c_engine import AutoEngine
+
+    return AutoEngine()
+
+
 register("casadi", _casadi)
+register("c", _c)
+register("auto", _auto)
 
 __all__ = ["Engine", "Integration", "engine_names", "get_engine", "register"]

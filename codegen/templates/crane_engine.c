@@ -1,0 +1,487 @@
+/*
+ * crane-sim integration engine (issue 13): one run of a system's generated kernels
+ * under SUNDIALS, with no Python in the step loop.
+ *
+ * Compiled after the CasADi-generated kernels of one system; the including
+ * prelude defines
+ *   K_ODE, K_OUT, K_ODE_JAC           kernels (x, u, p) -> dx/dt, y, df/dx (CSC, diagonal kept)
+ *   K_DAE, K_DAE_JAC (if CRANE_HAS_DAE) (x, lam, u, p) -> (dx/dt, joint residual), its Jacobian in (x, lam)
+ * and their _work / _sparsity_out companions, as CasADi names them.
+ *
+ * Road-shifted states (see crane_model/engines/casadi_sundials.py): with Y(t) the
+ * road elevation under each tire (piecewise linear between the knots T), u(t) its
+ * slope and B0 = df/du,
+ *     x = z + B0 Y(t),   dz/dt = f(z + B0 Y(t), u(t), p) - B0 u(t),
+ * which does not jump at the knots while the tires touch the road. Stiff joints:
+ * CVODES (BDF, Newton) on z. Exact joints: IDAS on (z, mu), the joint forces
+ * lam = mu + L0 u with L0 = d lam / du (mu does not jump either):
+ *     0 = f(x, lam, u, p) - B0 u - dz/dt,   0 = g(x, lam, u, p).
+ * Linear solver: KLU on the generated sparse Jacobian, or SUNDIALS dense LU.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cvodes/cvodes.h>
+#include <idas/idas.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_types.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#define CRANE_ENGINE_ABI 1
+
+/* Above this share of non-zeros the Jacobian is factorised dense (as the CasADi path's rule). */
+#ifndef DENSE_JACOBIAN
+#define DENSE_JACOBIAN 0.25
+#endif
+
+typedef int (*crane_progress_fn)(double fraction);
+
+typedef int (*kernel_fn)(const casadi_real **arg, casadi_real **res, casadi_int *iw, casadi_real *w, int mem);
+typedef int (*work_fn)(casadi_int *sz_arg, casadi_int *sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+typedef const casadi_int *(*sparsity_fn)(casadi_int i);
+
+/* One generated kernel with its work arrays. */
+typedef struct {
+    kernel_fn f;
+    const casadi_real **arg;
+    casadi_real **res;
+    casadi_int *iw;
+    casadi_real *w;
+} Kernel;
+
+static int kernel_init(Kernel *k, kernel_fn f, work_fn wf) {
+    casadi_int na, nr, ni, nw;
+    wf(&na, &nr, &ni, &nw);
+    k->f = f;
+    k->arg = (const casadi_real **)calloc((size_t)na + 1, sizeof(casadi_real *));
+    k->res = (casadi_real **)calloc((size_t)nr + 1, sizeof(casadi_real *));
+    k->iw = (casadi_int *)calloc((size_t)ni + 1, sizeof(casadi_int));
+    k->w = (casadi_real *)calloc((size_t)nw + 1, sizeof(casadi_real));
+    return k->arg && k->res && k->iw && k->w ? 0 : -1;
+}
+
+static void kernel_free(Kernel *k) {
+    free(k->arg); free(k->res); free(k->iw); free(k->w);
+}
+
+/* A kernel output's non-zeros as a dense vector (CasADi writes only the structural non-zeros). */
+typedef struct {
+    casadi_int n, nnz;
+    casadi_int *rows; /* row of each non-zero (column vector outputs) */
+    casadi_real *buf;
+} VectorOut;
+
+static int vector_out_init(VectorOut *v, const casadi_int *sp) {
+    casadi_int nrow = sp[0], ncol = sp[1], k;
+    if (ncol != 1) return -1;
+    v->n = nrow;
+    /* CasADi's compressed sparsity: {nrow, ncol, 1} when dense, else {nrow, ncol, colind[0..ncol], row[...]}
+       (colind[0] = 0, so a third entry of 1 means dense). */
+    if (sp[2] == 1) {
+        v->nnz = nrow;
+        v->rows = NULL;
+    } else {
+        v->nnz = sp[2 + ncol] - sp[2];
+        v->rows = (casadi_int *)malloc(sizeof(casadi_int) * (size_t)(v->nnz + 1));
+        for (k = 0; k < v->nnz; k++) v->rows[k] = sp[2 + ncol + 1 + k];
+    }
+    v->buf = (casadi_real *)calloc((size_t)v->nnz + 1, sizeof(casadi_real));
+    return 0;
+}
+
+static void vector_out_scatter(const VectorOut *v, double *dense) {
+    casadi_int k;
+    if (!v->rows) { memcpy(dense, v->buf, sizeof(double) * (size_t)v->n); return; }
+    memset(dense, 0, sizeof(double) * (size_t)v->n);
+    for (k = 0; k < v->nnz; k++) dense[v->rows[k]] = v->buf[k];
+}
+
+static void vector_out_free(VectorOut *v) { free(v->rows); free(v->buf); }
+
+/* A square sparse Jacobian output (CSC, every diagonal entry structurally present). */
+typedef struct {
+    casadi_int n, nnz;
+    const casadi_int *colind, *row;
+    casadi_int *diag; /* position of (j, j) among the non-zeros */
+    casadi_real *buf;
+} MatrixOut;
+
+static int matrix_out_init(MatrixOut *m, const casadi_int *sp, char *msg, int msg_len) {
+    casadi_int n = sp[0], j, k;
+    if (sp[1] != n) { snprintf(msg, (size_t)msg_len, "Jacobian kernel is not square"); return -1; }
+    m->n = n;
+    m->diag = (casadi_int *)malloc(sizeof(casadi_int) * (size_t)(n + 1));
+    if (sp[2] == 1) { /* dense: {n, n, 1} */
+        m->colind = NULL; m->row = NULL; m->nnz = n * n;
+        for (j = 0; j < n; j++) m->diag[j] = j * n + j;
+    } else {
+        m->colind = sp + 2;
+        m->row = sp + 2 + n + 1;
+        m->nnz = m->colind[n];
+        for (j = 0; j < n; j++) {
+            m->diag[j] = -1;
+            for (k = m->colind[j]; k < m->colind[j + 1]; k++)
+                if (m->row[k] == j) m->diag[j] = k;
+            if (m->diag[j] < 0) { snprintf(msg, (size_t)msg_len, "Jacobian kernel lacks diagonal entry %ld", (long)j); return -1; }
+        }
+    }
+    m->buf = (casadi_real *)calloc((size_t)m->nnz + 1, sizeof(casadi_real));
+    return 0;
+}
+
+static void matrix_out_free(MatrixOut *m) { free(m->diag); free(m->buf); }
+
+/* Copy the kernel's non-zeros into a SUNDIALS matrix (sparse CSC with the same pattern, or dense). */
+static void matrix_out_store(const MatrixOut *m, SUNMatrix J, int dense) {
+    casadi_int j, k, n = m->n;
+    if (dense) {
+        SUNMatZero(J);
+        for (j = 0; j < n; j++) {
+            realtype *col = SUNDenseMatrix_Column(J, (sunindextype)j);
+            if (!m->colind) { memcpy(col, m->buf + j * n, sizeof(double) * (size_t)n); continue; }
+            for (k = m->colind[j]; k < m->colind[j + 1]; k++) col[m->row[k]] = m->buf[k];
+        }
+    } else {
+        sunindextype *ptr = SUNSparseMatrix_IndexPointers(J), *idx = SUNSparseMatrix_IndexValues(J);
+        realtype *data = SUNSparseMatrix_Data(J);
+        if (!m->colind) {
+            for (j = 0; j <= n; j++) ptr[j] = (sunindextype)(j * n);
+            for (j = 0; j < n; j++) for (k = 0; k < n; k++) idx[j * n + k] = (sunindextype)k;
+        } else {
+            for (j = 0; j <= n; j++) ptr[j] = (sunindextype)m->colind[j];
+            for (k = 0; k < m->nnz; k++) idx[k] = (sunindextype)m->row[k];
+        }
+        memcpy(data, m->buf, sizeof(double) * (size_t)m->nnz);
+    }
+}
+
+/* The road under every tire: knots T[0..nk-1], elevations Y[i*nk + j] (tire i at T[j]). */
+typedef struct {
+    int nk, nu;
+    const double *T, *Y;
+    int cursor;
+} Road;
+
+/* Elevations y (m) and slopes u (m/s) at t; the segment starting at t (right limit), clipped to the ends. */
+static void road_at(Road *r, double t, double *y, double *u) {
+    int j = r->cursor, i;
+    while (j < r->nk - 2 && t >= r->T[j + 1]) j++;
+    while (j > 0 && t < r->T[j]) j--;
+    r->cursor = j;
+    {
+        double t0 = r->T[j], h = r->T[j + 1] - t0;
+        for (i = 0; i < r->nu; i++) {
+            const double *Yi = r->Y + (size_t)i * (size_t)r->nk;
+            double s = (Yi[j + 1] - Yi[j]) / h;
+            if (u) u[i] = s;
+            if (y) y[i] = Yi[j] + s * (t - t0);
+        }
+    }
+}
+
+typedef struct {
+    int nx, nu, nz, ny, dense;
+    const double *p, *B0, *L0; /* B0: nx*nu, L0: nz*nu, row-major */
+    Road road;
+    Kernel ode, out, ode_jac;
+    VectorOut ode_v, out_v;
+    MatrixOut ode_jac_m;
+#ifdef CRANE_HAS_DAE
+    Kernel dae, dae_jac;
+    VectorOut dae_f, dae_g;
+    MatrixOut dae_jac_m;
+    double *lam, *f;
+#endif
+    double *x, *u, *yr, *dx;
+    char err[512];
+} Engine;
+
+/* x = z + B0 Y(t), u = road slope at t. */
+static void shifted_state(Engine *e, double t, const double *z) {
+    int i, k;
+    road_at(&e->road, t, e->yr, e->u);
+    for (i = 0; i < e->nx; i++) {
+        double s = z[i];
+        const double *b = e->B0 + (size_t)i * (size_t)e->nu;
+        for (k = 0; k < e->nu; k++) s += b[k] * e->yr[k];
+        e->x[i] = s;
+    }
+}
+
+static double b0u(const Engine *e, int i) {
+    const double *b = e->B0 + (size_t)i * (size_t)e->nu;
+    double s = 0.0;
+    int k;
+    for (k = 0; k < e->nu; k++) s += b[k] * e->u[k];
+    return s;
+}
+
+static int cv_rhs(realtype t, N_Vector zv, N_Vector zdot, void *data) {
+    Engine *e = (Engine *)data;
+    double *dz = N_VGetArrayPointer(zdot);
+    int i;
+    shifted_state(e, t, N_VGetArrayPointer(zv));
+    e->ode.arg[0] = e->x; e->ode.arg[1] = e->u; e->ode.arg[2] = e->p;
+    e->ode.res[0] = e->ode_v.buf;
+    if (e->ode.f(e->ode.arg, e->ode.res, e->ode.iw, e->ode.w, 0)) return -1;
+    vector_out_scatter(&e->ode_v, dz);
+    for (i = 0; i < e->nx; i++) {
+        dz[i] -= b0u(e, i);
+        if (!isfinite(dz[i])) return 1; /* recoverable: CVODES retries with a smaller step */
+    }
+    return 0;
+}
+
+static int cv_jac(realtype t, N_Vector zv, N_Vector fy, SUNMatrix J, void *data, N_Vector t1, N_Vector t2, N_Vector t3) {
+    Engine *e = (Engine *)data;
+    (void)fy; (void)t1; (void)t2; (void)t3;
+    shifted_state(e, t, N_VGetArrayPointer(zv));
+    e->ode_jac.arg[0] = e->x; e->ode_jac.arg[1] = e->u; e->ode_jac.arg[2] = e->p;
+    e->ode_jac.res[0] = e->ode_jac_m.buf;
+    if (e->ode_jac.f(e->ode_jac.arg, e->ode_jac.res, e->ode_jac.iw, e->ode_jac.w, 0)) return -1;
+    matrix_out_store(&e->ode_jac_m, J, e->dense);
+    return 0;
+}
+
+#ifdef CRANE_HAS_DAE
+/* lam = mu + L0 u (after shifted_state). */
+static void joint_forces(Engine *e, const double *mu) {
+    int i, k;
+    for (i = 0; i < e->nz; i++) {
+        const double *l = e->L0 + (size_t)i * (size_t)e->nu;
+        double s = mu[i];
+        for (k = 0; k < e->nu; k++) s += l[k] * e->u[k];
+        e->lam[i] = s;
+    }
+}
+
+static int dae_eval(Engine *e, double t, const double *yy, double *f, double *g) {
+    shifted_state(e, t, yy);
+    joint_forces(e, yy + e->nx);
+    e->dae.arg[0] = e->x; e->dae.arg[1] = e->lam; e->dae.arg[2] = e->u; e->dae.arg[3] = e->p;
+    e->dae.res[0] = e->dae_f.buf; e->dae.res[1] = e->dae_g.buf;
+    if (e->dae.f(e->dae.arg, e->dae.res, e->dae.iw, e->dae.w, 0)) return -1;
+    vector_out_scatter(&e->dae_f, f);
+    vector_out_scatter(&e->dae_g, g);
+    return 0;
+}
+
+static int ida_res(realtype t, N_Vector yyv, N_Vector ypv, N_Vector rrv, void *data) {
+    Engine *e = (Engine *)data;
+    const double *yp = N_VGetArrayPointer(ypv);
+    double *rr = N_VGetArrayPointer(rrv);
+    int i;
+    if (dae_eval(e, t, N_VGetArrayPointer(yyv), rr, rr + e->nx)) return -1;
+    for (i = 0; i < e->nx; i++) rr[i] -= b0u(e, i) + yp[i];
+    for (i = 0; i < e->nx + e->nz; i++)
+        if (!isfinite(rr[i])) return 1;
+    return 0;
+}
+
+static int ida_jac(realtype t, realtype cj, N_Vector yyv, N_Vector ypv, N_Vector rr, SUNMatrix J, void *data,
+                   N_Vector t1, N_Vector t2, N_Vector t3) {
+    Engine *e = (Engine *)data;
+    int j;
+    (void)ypv; (void)rr; (void)t1; (void)t2; (void)t3;
+    shifted_state(e, t, N_VGetArrayPointer(yyv));
+    joint_forces(e, N_VGetArrayPointer(yyv) + e->nx);
+    e->dae_jac.arg[0] = e->x; e->dae_jac.arg[1] = e->lam; e->dae_jac.arg[2] = e->u; e->dae_jac.arg[3] = e->p;
+    e->dae_jac.res[0] = e->dae_jac_m.buf;
+    if (e->dae_jac.f(e->dae_jac.arg, e->dae_jac.res, e->dae_jac.iw, e->dae_jac.w, 0)) return -1;
+    for (j = 0; j < e->nx; j++) e->dae_jac_m.buf[e->dae_jac_m.diag[j]] -= cj;
+    matrix_out_store(&e->dae_jac_m, J, e->dense);
+    return 0;
+}
+#endif
+
+static void on_error(int code, const char *module, const char *function, char *text, void *data) {
+    Engine *e = (Engine *)data;
+    (void)code;
+    snprintf(e->err, sizeof e->err, "%s %s: %s", module, function, text);
+}
+
+/* Outputs y (and the state x) at the grid time t from the solver's z. */
+static int grid_outputs(Engine *e, double t, const double *z, double *x_out, double *y_out) {
+    shifted_state(e, t, z);
+    memcpy(x_out, e->x, sizeof(double) * (size_t)e->nx);
+    e->out.arg[0] = e->x; e->out.arg[1] = e->u; e->out.arg[2] = e->p;
+    e->out.res[0] = e->out_v.buf;
+    if (e->out.f(e->out.arg, e->out.res, e->out.iw, e->out.w, 0)) return -1;
+    vector_out_scatter(&e->out_v, y_out);
+    return 0;
+}
+
+/*
+ * One run. Arrays: p (np), x0 (nx), mu0 (nz, exact joints), T (n_knots), Y (nu x n_knots),
+ * B0 (nx x nu), L0 (nz x nu), t_grid (n_out); x_out (n_out x nx), y_out (n_out x ny), all
+ * row-major. formulation: 0 = ODE (CVODES), 1 = DAE (IDAS, needs the DAE kernels).
+ * stats (9): steps, rhs/residual evaluations, linear-solver setups, error-test failures,
+ * nonlinear iterations, nonlinear convergence failures, Jacobian evaluations, output times reached,
+ * 1 if dense LU ran (dense < 0: dense LU when more than DENSE_JACOBIAN of the Jacobian is non-zero, else KLU).
+ * Returns 0, 1 when progress() asked to stop (msg says where), < 0 on failure (msg says why).
+ */
+CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double *p, const double *x0, const double *mu0,
+                                   int n_knots, const double *T, const double *Y, const double *B0, const double *L0,
+                                   int formulation, int n_out, const double *t_grid, double rtol, double atol,
+                                   double max_step, int dense, int progress_every, crane_progress_fn progress,
+                                   double *x_out, double *y_out, long *stats, char *msg, int msg_len) {
+    Engine e;
+    SUNContext ctx = NULL;
+    void *mem = NULL;
+    N_Vector yy = NULL, yp = NULL, id = NULL;
+    SUNMatrix J = NULL;
+    SUNLinearSolver LS = NULL;
+    MatrixOut *jm;
+    int n, k, flag = 0, status = 0, dae = formulation == 1;
+    realtype tret;
+
+    memset(&e, 0, sizeof e);
+    memset(stats, 0, sizeof(long) * 9);
+    msg[0] = '\0';
+#ifndef CRANE_HAS_DAE
+    if (dae) { snprintf(msg, (size_t)msg_len, "this system has no exact-joint DAE kernels"); return -1; }
+#endif
+    if (n_knots < 2 || n_out < 2) { snprintf(msg, (size_t)msg_len, "need >= 2 road knots and >= 2 output times"); return -1; }
+    e.nx = nx; e.nu = nu; e.nz = dae ? nz : 0; e.ny = ny; e.dense = dense;
+    e.p = p; e.B0 = B0; e.L0 = L0;
+    e.road.nk = n_knots; e.road.nu = nu; e.road.T = T; e.road.Y = Y; e.road.cursor = 0;
+    e.x = (double *)calloc((size_t)nx + 1, sizeof(double));
+    e.dx = (double *)calloc((size_t)nx + 1, sizeof(double));
+    e.u = (double *)calloc((size_t)nu + 1, sizeof(double));
+    e.yr = (double *)calloc((size_t)nu + 1, sizeof(double));
+    kernel_init(&e.ode, K_ODE, K_ODE_work);
+    kernel_init(&e.out, K_OUT, K_OUT_work);
+    kernel_init(&e.ode_jac, K_ODE_JAC, K_ODE_JAC_work);
+    vector_out_init(&e.ode_v, K_ODE_sparsity_out(0));
+    vector_out_init(&e.out_v, K_OUT_sparsity_out(0));
+    if (matrix_out_init(&e.ode_jac_m, K_ODE_JAC_sparsity_out(0), msg, msg_len)) return -1;
+    jm = &e.ode_jac_m;
+#ifdef CRANE_HAS_DAE
+    kernel_init(&e.dae, K_DAE, K_DAE_work);
+    kernel_init(&e.dae_jac, K_DAE_JAC, K_DAE_JAC_work);
+    vector_out_init(&e.dae_f, K_DAE_sparsity_out(0));
+    vector_out_init(&e.dae_g, K_DAE_sparsity_out(1));
+    if (matrix_out_init(&e.dae_jac_m, K_DAE_JAC_sparsity_out(0), msg, msg_len)) return -1;
+    e.lam = (double *)calloc((size_t)nz + 1, sizeof(double));
+    e.f = (double *)calloc((size_t)nx + 1, sizeof(double));
+    if (dae) jm = &e.dae_jac_m;
+#endif
+    n = nx + e.nz;
+    if (dense < 0) dense = (double)jm->nnz > DENSE_JACOBIAN * (double)n * (double)n;
+    e.dense = dense;
+    stats[8] = dense;
+    if (SUNContext_Create(NULL, &ctx)) { snprintf(msg, (size_t)msg_len, "SUNContext_Create failed"); return -1; }
+    yy = N_VNew_Serial(n, ctx);
+    memcpy(N_VGetArrayPointer(yy), x0, sizeof(double) * (size_t)nx);
+    if (dense) J = SUNDenseMatrix(n, n, ctx);
+    else J = SUNSparseMatrix(n, n, (sunindextype)jm->nnz, CSC_MAT, ctx);
+    LS = dense ? SUNLinSol_Dense(yy, J, ctx) : SUNLinSol_KLU(yy, J, ctx);
+    if (!yy || !J || !LS) { snprintf(msg, (size_t)msg_len, "out of memory setting up the linear solver"); status = -1; goto done; }
+
+    if (!dae) {
+        mem = CVodeCreate(CV_BDF, ctx);
+        flag = CVodeSetErrHandlerFn(mem, on_error, &e);
+        flag = flag || CVodeInit(mem, cv_rhs, t_grid[0], yy);
+        flag = flag || CVodeSetUserData(mem, &e);
+        flag = flag || CVodeSStolerances(mem, rtol, atol);
+        flag = flag || CVodeSetLinearSolver(mem, LS, J);
+        flag = flag || CVodeSetJacFn(mem, cv_jac);
+        flag = flag || CVodeSetMaxNumSteps(mem, 10000000L);
+        if (max_step > 0) flag = flag || CVodeSetMaxStep(mem, max_step);
+        if (flag) { snprintf(msg, (size_t)msg_len, "CVODES set-up failed: %s", e.err); status = -1; goto done; }
+    }
+#ifdef CRANE_HAS_DAE
+    else {
+        double *y0 = N_VGetArrayPointer(yy), *p0, *idp;
+        int i;
+        memcpy(y0 + nx, mu0, sizeof(double) * (size_t)e.nz);
+        yp = N_VNew_Serial(n, ctx);
+        id = N_VNew_Serial(n, ctx);
+        p0 = N_VGetArrayPointer(yp); idp = N_VGetArrayPointer(id);
+        if (dae_eval(&e, t_grid[0], y0, p0, e.f)) { snprintf(msg, (size_t)msg_len, "the DAE kernel failed at the start"); status = -1; goto done; }
+        for (i = 0; i < nx; i++) { p0[i] -= b0u(&e, i); idp[i] = 1.0; }
+        for (i = nx; i < n; i++) { p0[i] = 0.0; idp[i] = 0.0; }
+        mem = IDACreate(ctx);
+        flag = IDASetErrHandlerFn(mem, on_error, &e);
+        flag = flag || IDAInit(mem, ida_res, t_grid[0], yy, yp);
+        flag = flag || IDASetUserData(mem, &e);
+        flag = flag || IDASStolerances(mem, rtol, atol);
+        flag = flag || IDASetLinearSolver(mem, LS, J);
+        flag = flag || IDASetJacFn(mem, ida_jac);
+        flag = flag || IDASetMaxNumSteps(mem, 10000000L);
+        flag = flag || IDASetId(mem, id);
+        flag = flag || IDASetSuppressAlg(mem, SUNTRUE);
+        if (max_step > 0) flag = flag || IDASetMaxStep(mem, max_step);
+        if (flag) { snprintf(msg, (size_t)msg_len, "IDAS set-up failed: %s", e.err); status = -1; goto done; }
+        flag = IDACalcIC(mem, IDA_YA_YDP_INIT, t_grid[1]);
+        if (flag < 0) { snprintf(msg, (size_t)msg_len, "IDAS found no consistent start (%s): %s", IDAGetReturnFlagName(flag), e.err); status = -1; goto done; }
+        flag = IDAGetConsistentIC(mem, yy, yp);
+    }
+#endif
+    if (grid_outputs(&e, t_grid[0], N_VGetArrayPointer(yy), x_out, y_out)) { snprintf(msg, (size_t)msg_len, "output kernel failed"); status = -1; goto done; }
+    for (k = 1; k < n_out; k++) {
+        if (!dae) flag = CVode(mem, t_grid[k], yy, &tret, CV_NORMAL);
+#ifdef CRANE_HAS_DAE
+        else flag = IDASolve(mem, t_grid[k], &tret, yy, yp, IDA_NORMAL);
+#endif
+        if (flag < 0) {
+            snprintf(msg, (size_t)msg_len, "%s failed after t = %.6g s (%s): %s", dae ? "IDAS" : "CVODES", t_grid[k - 1],
+                     dae ? IDAGetReturnFlagName(flag) : CVodeGetReturnFlagName(flag), e.err);
+            status = -1;
+            break;
+        }
+        if (grid_outputs(&e, t_grid[k], N_VGetArrayPointer(yy), x_out + (size_t)k * (size_t)nx, y_out + (size_t)k * (size_t)ny)) {
+            snprintf(msg, (size_t)msg_len, "output kernel failed at t = %.6g s", t_grid[k]);
+            status = -1;
+            break;
+        }
+        stats[7] = k;
+        if (progress && progress_every > 0 && (k % progress_every == 0 || k == n_out - 1)) {
+            if (progress((double)k / (double)(n_out - 1))) {
+                snprintf(msg, (size_t)msg_len, "interrupted at t = %.3f s", t_grid[k]);
+                status = 1;
+                break;
+            }
+        }
+    }
+    {
+        long v[7] = {0, 0, 0, 0, 0, 0, 0};
+        if (!dae) {
+            CVodeGetNumSteps(mem, &v[0]); CVodeGetNumRhsEvals(mem, &v[1]); CVodeGetNumLinSolvSetups(mem, &v[2]);
+            CVodeGetNumErrTestFails(mem, &v[3]); CVodeGetNumNonlinSolvIters(mem, &v[4]);
+            CVodeGetNumNonlinSolvConvFails(mem, &v[5]); CVodeGetNumJacEvals(mem, &v[6]);
+        }
+#ifdef CRANE_HAS_DAE
+        else {
+            IDAGetNumSteps(mem, &v[0]); IDAGetNumResEvals(mem, &v[1]); IDAGetNumLinSolvSetups(mem, &v[2]);
+            IDAGetNumErrTestFails(mem, &v[3]); IDAGetNumNonlinSolvIters(mem, &v[4]);
+            IDAGetNumNonlinSolvConvFails(mem, &v[5]); IDAGetNumJacEvals(mem, &v[6]);
+        }
+#endif
+        for (k = 0; k < 7; k++) stats[k] = v[k];
+    }
+done:
+    if (mem) { if (dae) IDAFree(&mem); else CVodeFree(&mem); }
+    if (LS) SUNLinSolFree(LS);
+    if (J) SUNMatDestroy(J);
+    if (yy) N_VDestroy(yy);
+    if (yp) N_VDestroy(yp);
+    if (id) N_VDestroy(id);
+    if (ctx) SUNContext_Free(&ctx);
+    kernel_free(&e.ode); kernel_free(&e.out); kernel_free(&e.ode_jac);
+    vector_out_free(&e.ode_v); vector_out_free(&e.out_v); matrix_out_free(&e.ode_jac_m);
+#ifdef CRANE_HAS_DAE
+    kernel_free(&e.dae); kernel_free(&e.dae_jac);
+    vector_out_free(&e.dae_f); vector_out_free(&e.dae_g); matrix_out_free(&e.dae_jac_m);
+    free(e.lam); free(e.f);
+#endif
+    free(e.x); free(e.dx); free(e.u); free(e.yr);
+    return status;
+}
+
+CASADI_SYMBOL_EXPORT int crane_engine_abi(void) { return CRANE_ENGINE_ABI; }

@@ -1,0 +1,227 @@
+"""The C engine: the system's generated kernels and a SUNDIALS driver in one shared library, called once per run.
+
+CVODES (stiff joints) or IDAS (exact joints as algebraic unknowns) run in C on the
+same road-shifted states as the CasADi engine (:mod:`.casadi_sundials`), with the
+road table in C, KLU on the generated sparse Jacobian (dense LU above
+:data:`~.casadi_sundials.DENSE_JACOBIAN` of non-zeros) and the outputs computed
+on the grid inside the run: no Python and no CasADi virtual machine in the step
+loop. The driver is ``codegen/templates/crane_engine.c`` (see :mod:`codegen.engine`).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import time
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from codegen.build import CompilerUnavailable
+from codegen.engine import build_engine, unavailable
+from codegen.generate import c_identifier
+from codegen.model import CompiledModel
+
+from ..core.errors import InputError, SolverError
+from ..progress import Interrupted
+from .base import Integration
+from .casadi_sundials import DENSE_JACOBIAN
+
+_DOUBLE_P = ctypes.POINTER(ctypes.c_double)
+_PROGRESS = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_double)
+
+#: Progress reports (and Ctrl-C checks) per run.
+PROGRESS_STEPS = 200
+
+
+class EngineUnavailable(RuntimeError):
+    """The C engine cannot be built or loaded here (no SUNDIALS, no compiler, interpreter kernels)."""
+
+
+def _array(a: np.ndarray) -> ctypes.Array:
+    return np.ascontiguousarray(a, dtype=float).ctypes.data_as(_DOUBLE_P)
+
+
+class CEngine:
+    """SUNDIALS CVODES/IDAS driven from generated C (``engine="c"``)."""
+
+    name = "c"
+
+    def library(self, model: CompiledModel) -> ctypes.CDLL:
+        """The engine library of ``model`` (built once, cached on disk by content); :class:`EngineUnavailable` if it cannot be."""
+        cache = model.solver_cache.setdefault("c", {})
+        if "lib" in cache:
+            return cache["lib"]
+        if "unavailable" in cache:
+            raise EngineUnavailable(cache["unavailable"])
+        try:
+            if model.backend != "compiled" or model.library is None:
+                raise EngineUnavailable("the kernels are not compiled (CasADi interpreter)")
+            kernels = Path(model.library).with_suffix(".c")
+            if not kernels.exists():
+                raise EngineUnavailable(f"kernel source {kernels} missing from the cache")
+            try:
+                lib = build_engine(c_identifier(model.system.name), kernels, model.system.joints is not None)
+            except CompilerUnavailable as e:
+                raise EngineUnavailable(str(e)) from None
+            dll = ctypes.CDLL(str(lib.path))
+        except EngineUnavailable as e:
+            cache["unavailable"] = str(e)
+            raise
+        f = dll.crane_run
+        i, d, dp = ctypes.c_int, ctypes.c_double, _DOUBLE_P
+        f.argtypes = [i, i, i, i, dp, dp, dp, i, dp, dp, dp, dp, i, i, dp, d, d, d, i, i, _PROGRESS, dp, dp,
+                      ctypes.POINTER(ctypes.c_long), ctypes.c_char_p, i]
+        f.restype = i
+        cache["lib"] = dll
+        cache["path"] = str(lib.path)
+        cache["from_cache"] = lib.from_cache
+        cache["build_s"] = lib.compile_s
+        return dll
+
+    def integrate(
+        self,
+        model: CompiledModel,
+        t: np.ndarray,
+        x0: np.ndarray,
+        p: np.ndarray,
+        road,
+        *,
+        rtol: float = 1e-8,
+        atol: float = 1e-10,
+        max_step: float | None = None,
+        formulation: str = "dae",
+        progress: Callable[[float], None] | None = None,
+    ) -> Integration:
+        """Integrate from ``x0`` at t[0] over the evenly spaced grid ``t`` (s) on ``road`` (a RoadTable).
+
+        The same road shift and joint-force shift as :meth:`.casadi_sundials.CasadiEngine.integrate`,
+        in one SUNDIALS run over the whole grid (no chunks, no restarts); ``max_step`` (s)
+        defaults to the output interval; outputs at t_k use the road velocity just after t_k.
+        """
+        system = model.system
+        t = np.ascontiguousarray(t, dtype=float)
+        if len(t) < 2:
+            raise InputError("t", len(t), "a time grid of >= 2 samples")
+        dt = float(t[1] - t[0])
+        if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
+            raise InputError("t", "grid", "an evenly spaced time grid")
+        if formulation not in ("dae", "ode"):
+            raise InputError("formulation", formulation, "'dae' or 'ode'")
+        for name, v in (("rtol", rtol), ("atol", atol)):
+            if not (np.isfinite(v) and v > 0):
+                raise InputError(name, v, "a finite tolerance > 0")
+        max_step = dt if max_step is None else float(max_step)
+        x0 = np.asarray(x0, dtype=float).ravel()
+        p = np.asarray(p, dtype=float).ravel()
+        if x0.shape != (system.nx,) or not np.all(np.isfinite(x0)):
+            raise InputError("x0", "shape" if x0.shape != (system.nx,) else "values", f"{system.nx} finite state values")
+        if p.shape != (system.np,):
+            raise InputError("p", p.shape, f"{system.np} parameter values")
+        T = np.ascontiguousarray(road.T, dtype=float)
+        Y = np.ascontiguousarray(road.Y, dtype=float)
+        if Y.shape != (system.nu, len(T)) or len(T) < 2 or np.any(np.diff(T) <= 0):
+            raise InputError("road", "table", f"strictly increasing knots and elevations of shape ({system.nu}, knots)")
+        lib = self.library(model)
+        B0 = np.ascontiguousarray(system.road_input_jacobian(x0, np.zeros(system.nu), p), dtype=float)
+        exact = system.joints is not None and formulation == "dae"
+        if exact:
+            L0 = np.ascontiguousarray(system.joint_force_input_jacobian(x0, np.zeros(system.nu), p), dtype=float)
+            u0 = road.slope_after(np.array([t[0]]))[:, 0]
+            mu0 = np.asarray(system.joint_force_function(x0, u0, p), dtype=float).ravel() - L0 @ u0
+            nz = len(mu0)
+        else:
+            L0, mu0, nz = np.zeros((1, 1)), np.zeros(1), 0
+        n = len(t)
+        ny = len(system.outputs)
+        xs = np.empty((n, system.nx))
+        ys = np.empty((n, ny))
+        stats = (ctypes.c_long * 9)()
+        msg = ctypes.create_string_buffer(1024)
+        stop = []
+
+        def report(fraction: float) -> int:
+            try:
+                if progress:
+                    progress(fraction)
+            except KeyboardInterrupt:
+                stop.append(True)
+                return 1
+            return 0
+
+        callback = _PROGRESS(report)
+        dense = -1  # the driver's rule: dense LU above DENSE_JACOBIAN non-zeros
+        t0 = time.perf_counter()
+        status = lib.crane_run(system.nx, system.nu, nz, ny, _array(p), _array(x0), _array(mu0), len(T), _array(T), _array(Y),
+                               _array(B0), _array(L0), 1 if exact else 0, n, _array(t), float(rtol), float(atol), max_step, dense,
+                               max(1, (n - 1) // PROGRESS_STEPS), callback, xs.ctypes.data_as(_DOUBLE_P), ys.ctypes.data_as(_DOUBLE_P),
+                               stats, msg, len(msg))
+        wall = time.perf_counter() - t0
+        text = msg.value.decode(errors="replace")
+        if status == 1:
+            raise Interrupted(text)
+        if status != 0:
+            raise SolverError(f"{system.name}: {text}")
+        integrator = "idas (BDF, Newton), exact joints as algebraic unknowns" if exact else "cvodes (BDF, Newton)"
+        linsol = "dense LU" if stats[8] else "KLU sparse LU"
+        info = {
+            "intervals": n - 1,
+            "solver": f"{integrator}, road-shifted states, one run in generated C, {linsol}",
+            "nsteps": int(stats[0]), "nfevals": int(stats[1]), "nlinsetups": int(stats[2]), "netfails": int(stats[3]),
+            "nniters": int(stats[4]), "nncfails": int(stats[5]), "njevals": int(stats[6]), "linear_solver": linsol,
+            "rtol": float(rtol), "atol": float(atol), "max_step": max_step,
+        }
+        return Integration(xs.T.copy(), ys.T.copy(), info, wall, self.name)
+
+    def describe(self, model: CompiledModel, stats: dict) -> dict:
+        """Kernels, CVODES or IDAS, the linear solver, the joints, the engine library."""
+        cache = model.solver_cache.get("c", {})
+        return {
+            "name": self.name,
+            "kernels": "compiled C",
+            "integrator": "IDAS" if stats.get("solver", "").startswith("idas") else "CVODES",
+            "solver": stats.get("solver", ""),
+            "linear_solver": stats.get("linear_solver", ""),
+            "joints": "exact" if model.system.joints is not None else "stiff",
+            "library": cache.get("path", ""),
+            "library_from_cache": bool(cache.get("from_cache", False)),
+            "build_s": float(cache.get("build_s", 0.0)),
+            "statistics": {k: stats[k] for k in ("nsteps", "nfevals", "nlinsetups", "netfails", "nniters", "nncfails", "njevals")
+                           if k in stats},
+        }
+
+
+class AutoEngine:
+    """The C engine where it can be built, else the CasADi engine with one warning saying so (``engine="auto"``)."""
+
+    name = "auto"
+
+    def __init__(self) -> None:
+        from . import get_engine
+
+        self._c = get_engine("c")
+        self._casadi = get_engine("casadi")
+        self._warned: set[str] = set()
+
+    def choose(self, model: CompiledModel):
+        """The engine that runs ``model``: the C engine, or CasADi (one warning per reason) when it is unavailable."""
+        try:
+            self._c.library(model)
+            return self._c
+        except EngineUnavailable as e:
+            reason = str(e)
+            if reason not in self._warned:
+                self._warned.add(reason)
+                warnings.warn(f"C engine unavailable ({reason}): running the CasADi engine (slower)", RuntimeWarning, stacklevel=4)
+            return self._casadi
+
+    def integrate(self, model: CompiledModel, t, x0, p, road, **options) -> Integration:
+        """Integrate with :meth:`choose`'s engine; the Integration names the engine that ran."""
+        return self.choose(model).integrate(model, t, x0, p, road, **options)
+
+    def describe(self, model: CompiledModel, stats: dict) -> dict:
+        return self.choose(model).describe(model, stats)
+
+
+__all__ = ["AutoEngine", "CEngine", "EngineUnavailable", "DENSE_JACOBIAN", "unavailable"]
