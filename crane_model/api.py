@@ -98,11 +98,20 @@ def effective_config(config, vehicle=None, *, road=None, speed=None, duration=No
     )
 
 
+def check_tolerance(name: str, value: float | None) -> float | None:
+    """``value`` of an integrator tolerance option ``name`` if it is finite and in (0, 0.1) (None stays None); else InputError."""
+    if value is not None and not (np.isfinite(value) and 0 < value < 0.1):
+        raise InputError(name, value, "a tolerance in (0, 0.1)")
+    return value
+
+
 def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=None, settle=None,
-                     progress=True) -> RunResult:
+                     progress=True, engine: str = "casadi", rtol: float | None = None, atol: float | None = None) -> RunResult:
     """Run a vehicle with the config's road/speed/duration/seed/dt/settling time/tolerances unless given.
 
-    ``overrides``: runtime parameters {full name: SI value} on top of the vehicle's.
+    ``overrides``: runtime parameters {full name: SI value} on top of the vehicle's. ``engine``:
+    the integration engine (:mod:`crane_model.engines`: "auto", "c", "casadi"); ``rtol``/``atol``
+    replace the configuration's integrator tolerances.
     """
     road = config.road if road is None else road
     speed = config.speed_m_s if speed is None else speed
@@ -117,7 +126,7 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
     return run(
         vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, settle=settle, dt=dt,
         groups=[a.group for a in vehicle.axles], suspension_groups=[a.suspension for a in vehicle.axles], progress=bar,
-        rtol=config.rtol, atol=config.atol,
+        rtol=config.rtol if rtol is None else rtol, atol=config.atol if atol is None else atol, engine=engine,
     )
 
 

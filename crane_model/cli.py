@@ -141,6 +141,7 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     sm.add_argument("--units", choices=UNITS, default="si", help=UNITS_HELP)
     sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    add_engine_options(sm)
     sm.set_defaults(func=_lazy("simulate"))
 
     md = sub.add_parser("modes", help="eigenmodes of the linearised vehicle; sprung mode shapes below 5 Hz")
@@ -165,6 +166,21 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
+ENGINE_HELP = ("integration engine: auto (the C engine, SUNDIALS in generated C, where libsundials-dev and libsuitesparse-dev "
+               "are installed, else casadi with a warning), c, or casadi (SUNDIALS through CasADi); default %(default)s; "
+               "docs/performance.md")
+
+
+def add_engine_options(parser) -> None:
+    """--engine, --rtol, --atol (simulate, sweep)."""
+    parser.add_argument("--engine", choices=("auto", "c", "casadi"), default=DEFAULT_ENGINE, help=ENGINE_HELP)
+    parser.add_argument("--rtol", type=float, default=None, help="integrator relative tolerance (default: the configuration's, 1e-8)")
+    parser.add_argument("--atol", type=float, default=None, help="integrator absolute tolerance (default: the configuration's, 1e-10)")
+
+
+#: The engine a run gets unless --engine says otherwise.
+DEFAULT_ENGINE = "casadi"
+
 COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "spectral", "sensitivity", "animate",
                  "quarter-truck", "boom", "export-c", "export-fmu")
 
@@ -235,6 +251,7 @@ def _add_output_commands(sub) -> None:
     sw.add_argument("--svg", action="store_true")
     sw.add_argument("--json", action="store_true", help="print the result as JSON")
     sw.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    add_engine_options(sw)
     sw.set_defaults(func=_lazy("sweep"))
 
     an = sub.add_parser("animate", help="the crane movie: pitch-plane vehicle over a time window, axle forces beside it (GIF/MP4)")

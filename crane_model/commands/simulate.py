@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from ..api import (
+    check_tolerance,
     effective_config,
     load_vehicle,
     parse_set,
@@ -25,7 +26,8 @@ def command(args: argparse.Namespace) -> int:
     config, vehicle = load_vehicle(args.target, args.joints)
     config = effective_config(config, vehicle, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed, dt=args.dt,
                               settle=args.settle, overrides=parse_set(args.set, vehicle.system))
-    res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=not args.json)
+    res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=not args.json, engine=args.engine,
+                           rtol=check_tolerance("--rtol", args.rtol), atol=check_tolerance("--atol", args.atol))
     summary = vehicle_summary(vehicle, res)
     out_dir = args.out or str(Path("runs") / vehicle.name)
     kept = write_keeping_earlier(vehicle, config, res, out_dir, summary) if args.out is None else None
@@ -37,6 +39,8 @@ def command(args: argparse.Namespace) -> int:
         return 0
     print(f"{vehicle.name}: carrier {vehicle.carrier}, dolly {vehicle.dolly}, boom {vehicle.boom}")
     print(f"road {res.road.name}, {res.speed_m_s:g} m/s, {res.simulation.t[-1]:g} s, {vehicle.system.nx} states, {res.wall_text()}")
+    e = summary["engine"]
+    print(f"engine {e.get('name')}: {e.get('solver', '')}, rtol {res.rtol:g}, atol {res.atol:g}")
     print(res.table(u.system))
     ps = summary["power_share"]
     parts = [k for k in ("carrier", "dolly", "truck", "trailer") if k in ps]
