@@ -167,19 +167,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 #: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
 ENGINE_HELP = ("integration engine: auto (the C engine, SUNDIALS in generated C, where libsundials-dev and libsuitesparse-dev "
-               "are installed, else casadi with a warning), c, or casadi (SUNDIALS through CasADi); default %(default)s; "
+               "are installed, else casadi with a warning), c, or casadi (SUNDIALS through CasADi); default "
+               "crane_model.engines.DEFAULT_ENGINE (casadi); "
                "docs/performance.md")
 
 
 def add_engine_options(parser) -> None:
     """--engine, --rtol, --atol (simulate, sweep)."""
-    parser.add_argument("--engine", choices=("auto", "c", "casadi"), default=DEFAULT_ENGINE, help=ENGINE_HELP)
+    parser.add_argument("--engine", choices=("auto", "c", "casadi"), default=None, help=ENGINE_HELP)
     parser.add_argument("--rtol", type=float, default=None, help="integrator relative tolerance (default: the configuration's, 1e-8)")
     parser.add_argument("--atol", type=float, default=None, help="integrator absolute tolerance (default: the configuration's, 1e-10)")
-
-
-#: The engine a run gets unless --engine says otherwise.
-DEFAULT_ENGINE = "casadi"
 
 COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "spectral", "sensitivity", "animate",
                  "quarter-truck", "boom", "export-c", "export-fmu")

@@ -16,6 +16,7 @@ from ..api import (
     write_keeping_earlier,
     write_outputs,
 )
+from ..engines import DEFAULT_ENGINE
 from ..results.run_files import check_run_dir
 from ..results.units_out import json_in_units, output_units
 
@@ -26,7 +27,7 @@ def command(args: argparse.Namespace) -> int:
     config, vehicle = load_vehicle(args.target, args.joints)
     config = effective_config(config, vehicle, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed, dt=args.dt,
                               settle=args.settle, overrides=parse_set(args.set, vehicle.system))
-    res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=not args.json, engine=args.engine,
+    res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=not args.json, engine=args.engine or DEFAULT_ENGINE,
                            rtol=check_tolerance("--rtol", args.rtol), atol=check_tolerance("--atol", args.atol))
     summary = vehicle_summary(vehicle, res)
     out_dir = args.out or str(Path("runs") / vehicle.name)

@@ -12,6 +12,7 @@ import re
 from pathlib import Path
 
 from ..core.errors import InputError
+from ..engines import DEFAULT_ENGINE
 from ..progress import ProgressBar
 
 
@@ -66,7 +67,7 @@ def command(args: argparse.Namespace) -> int:
         system, args.param, values, base=base, road=args.road or d["road"], speed=args.speed or d["speed"],
         duration=args.duration or d["duration"], seed=d["seed"] if args.seed is None else args.seed,
         start_time=d["start_time"], dt=args.dt, groups=groups, suspension_groups=sgroups, name=name, progress=bar,
-        boom=d.get("boom"),
+        boom=d.get("boom"), engine=args.engine or DEFAULT_ENGINE, **_tolerances(args),
     )
     head = f"{name}: {args.param} over {len(values)} values, road {res.road}, {res.speed_m_s:g} m/s, {res.duration_s:g} s, {res.wall_s:.1f} s wall"
     return _report(res, out, args, head)
@@ -78,6 +79,9 @@ def _config_sweep(args: argparse.Namespace) -> int:
 
     if args.target.startswith("quarter-truck:") or args.param:
         raise InputError("--config-param", args.config_param, "a preset or configuration file target, without --param")
+    if args.engine is not None or args.rtol is not None or args.atol is not None:
+        raise InputError("--engine/--rtol/--atol", args.engine, "not given with --config-param (it runs the default engine at the "
+                         "configuration's tolerances)")
     config, _ = load_vehicle(args.target, args.joints)
     values = parse_values(args.values, args.range)
     out = _out_dir(args, f"{config.name}_{args.config_param}")
@@ -86,6 +90,13 @@ def _config_sweep(args: argparse.Namespace) -> int:
                        seed=args.seed, dt=args.dt, progress=bar)
     head = f"{config.name}: {args.config_param} over {len(values)} values (vehicle rebuilt per point), road {res.road}, {res.wall_s:.1f} s wall"
     return _report(res, out, args, head)
+
+
+def _tolerances(args: argparse.Namespace) -> dict[str, float]:
+    """--rtol/--atol given on the command line (checked), as keyword arguments."""
+    from ..api import check_tolerance
+
+    return {k: check_tolerance(f"--{k}", getattr(args, k)) for k in ("rtol", "atol") if getattr(args, k) is not None}
 
 
 def _out_dir(args: argparse.Namespace, default_name: str) -> Path:

@@ -14,6 +14,9 @@ from collections.abc import Callable
 from ..core.errors import InputError
 from .base import Engine, Integration
 
+#: The engine simulate and sweep run unless told otherwise (``--engine``).
+DEFAULT_ENGINE = "casadi"
+
 #: name -> factory of the engine (imported on first use).
 _FACTORIES: dict[str, Callable[[], Engine]] = {}
 _INSTANCES: dict[str, Engine] = {}
@@ -62,4 +65,4 @@ register("casadi", _casadi)
 register("c", _c)
 register("auto", _auto)
 
-__all__ = ["Engine", "Integration", "engine_names", "get_engine", "register"]
+__all__ = ["DEFAULT_ENGINE", "Engine", "Integration", "engine_names", "get_engine", "register"]

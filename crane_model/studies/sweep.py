@@ -165,8 +165,10 @@ def boom_frequency_scales(boom, values_hz) -> tuple[list[float], str]:
 def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray | None = None, road="average",
           speed: float = 20.0, duration: float = 10.0, seed: int | None = 1, start_time: float = 1.0, dt: float = 1e-3,
           groups: list[str] | None = None, suspension_groups: list[str] | None = None, name: str | None = None,
-          progress=None, boom=None) -> SweepResult:
+          progress=None, boom=None, engine: str = "casadi", rtol: float = 1e-8, atol: float = 1e-10) -> SweepResult:
     """Run ``system`` once per value of runtime parameter ``param`` (SI) on one seeded road.
+
+    ``engine``, ``rtol``, ``atol``: the integration engine and its tolerances (as :func:`crane_model.run.run`).
 
     Args:
         param: a runtime parameter name, or a sequence of names that all take the value of the point
@@ -186,7 +188,8 @@ def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray
         values_hz = [float(v) for v in values]
         scales, label = boom_frequency_scales(boom, values_hz)
         r = sweep(system, SCALE_PARAMETER, scales, base=base, road=road, speed=speed, duration=duration, seed=seed,
-                  start_time=start_time, dt=dt, groups=groups, suspension_groups=suspension_groups, name=name, progress=progress)
+                  start_time=start_time, dt=dt, groups=groups, suspension_groups=suspension_groups, name=name, progress=progress,
+                  engine=engine, rtol=rtol, atol=atol)
         return dataclasses.replace(r, param=label, unit="Hz", values=np.array(values_hz))
     from ..run import compiled, run
 
@@ -209,7 +212,7 @@ def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray
     for k, p in enumerate(ps):
         inner = (lambda f, k=k: progress((k + f) / n)) if progress else None
         res = run(system, p, rd, speed=speed, duration=duration, seed=seed, start_time=start_time, dt=dt,
-                  groups=groups, suspension_groups=suspension_groups, progress=inner)
+                  groups=groups, suspension_groups=suspension_groups, progress=inner, engine=engine, rtol=rtol, atol=atol)
         static.append([s.static_N for s in res.statistics])
         mean.append([s.mean_N for s in res.statistics])
         std.append([s.std_N for s in res.statistics])
