@@ -160,13 +160,19 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--force", action="store_true", help="overwrite FILE")
     pr.set_defaults(func=_lazy("presets"))
     _add_output_commands(sub)
+    ui = sub.add_parser("ui", help="the report's screens in the browser: choose, edit, run, summary window, data manager")
+    ui.add_argument("--port", type=int, default=8050, help="TCP port (default 8050; 0: any free port)")
+    ui.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1: this machine only)")
+    ui.add_argument("--runs", default="runs", metavar="DIR", help="runs folder: the data manager's run directories (default ./runs)")
+    ui.add_argument("--no-browser", action="store_true", help="do not open a browser window")
+    ui.set_defaults(func=_lazy("ui"))
     _order_and_describe(sub)
     return ap
 
 
 #: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
 COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "spectral", "sensitivity", "animate",
-                 "quarter-truck", "boom", "export-c", "export-fmu")
+                 "quarter-truck", "boom", "export-c", "export-fmu", "ui")
 
 
 def _order_and_describe(sub: argparse._SubParsersAction) -> None:
@@ -213,6 +219,7 @@ def _add_output_commands(sub) -> None:
     cp.add_argument("--svg", action="store_true", help="also write SVG")
     cp.add_argument("--strict", action="store_true", help="also require the same suspension groups (tandems)")
     cp.add_argument("--units", choices=UNITS, default="si", help="figure units: si (kN; default) or us (lbf); the table stays SI")
+    cp.add_argument("--title", help="text put in every figure title (the data manager's user title)")
     cp.set_defaults(func=_lazy("compare"))
 
     sw = sub.add_parser("sweep", help="parameter study: one runtime parameter over values, same seeded road, one compilation")

@@ -11,7 +11,7 @@ def command(args: argparse.Namespace) -> int:
 
     out = check_output_dir(args.out if args.out else "comparison")
     res = compare_runs(args.run_dirs, args.labels, axles=args.axles, what=args.what, out_dir=out, svg=args.svg,
-                       strict=args.strict, units=args.units)
+                       strict=args.strict, units=args.units, title=getattr(args, "title", None))
     print(f"compared {len(res['runs'])} runs with the same axle layout ({res['runs'][0].n_axles} axles)")
     for note in res["notes"]:
         print(f"note: {note}")

@@ -89,6 +89,7 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
     """Run a vehicle with the config's road/speed/duration/seed/dt/settling time/tolerances unless given.
 
     ``overrides``: runtime parameters {full name: SI value} on top of the vehicle's.
+    ``progress``: True draws a bar on stderr, False none, a callable is called with the fraction done (0..1).
     """
     road = config.road if road is None else road
     speed = config.speed_m_s if speed is None else speed
@@ -99,7 +100,7 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
     if not (np.isfinite(speed) and speed > 0):
         raise InputError("speed", speed, "a finite speed > 0 m/s")
     p = vehicle.system.parameter_vector({**vehicle.parameters, **(overrides or {})})
-    bar = ProgressBar(f"{vehicle.name} {duration:g} s") if progress else None
+    bar = progress if callable(progress) else (ProgressBar(f"{vehicle.name} {duration:g} s") if progress else None)
     return run(
         vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, settle=settle, dt=dt,
         groups=[a.group for a in vehicle.axles], suspension_groups=[a.suspension for a in vehicle.axles], progress=bar,

@@ -220,11 +220,15 @@ def compare_connection_plot(runs, labels, *, title: str | None = None):
 
 
 COMPARE_FIGURES = {
-    "gaussian": lambda runs, labels, axles, units="si": compare_gaussian_plot(runs, labels, axles, units=units),
-    "normalised_gaussian": lambda runs, labels, axles, units="si": compare_gaussian_plot(runs, labels, axles, normalised=True),
+    "gaussian": lambda runs, labels, axles, units="si", title=None: compare_gaussian_plot(runs, labels, axles, units=units, title=title),
+    "normalised_gaussian": lambda runs, labels, axles, units="si", title=None: compare_gaussian_plot(
+        runs, labels, axles, normalised=True, title=title),
     "load": compare_load_plot,
     "dlc": compare_dlc_plot,
 }
+#: what each comparison figure is, for a user title (report 5.4.3: 'Load Plot of "user title"')
+COMPARE_TITLES = {"gaussian": "Gaussian distribution", "normalised_gaussian": "normalised Gaussian distribution",
+                  "load": "load plot", "dlc": "DLC plot"}
 
 
 def comparison_table(runs: list[RunData], labels: list[str], axles=None) -> str:
@@ -252,7 +256,8 @@ def comparison_csv(runs: list[RunData], labels: list[str], axles=None) -> str:
 
 
 def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os.PathLike | None = None,
-                 svg: bool = False, strict: bool = False, dpi: float | None = None, units: str = "si") -> dict:
+                 svg: bool = False, strict: bool = False, dpi: float | None = None, units: str = "si",
+                 title: str | None = None) -> dict:
     """Compare runs: check their layouts, build the figures, optionally write them into ``out_dir``.
 
     Args:
@@ -264,6 +269,7 @@ def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os
         strict: also require the same suspension groups (otherwise a difference is only a note).
         dpi: PNG resolution (default 120).
         units: figure units, "si" (kN) or "us" (lbf); the table and CSV stay SI.
+        title: user text put in every figure title (``load plot of "TITLE"``); default the generic titles.
 
     Returns:
         ``{"runs", "labels", "figures": {name: Figure}, "table": str, "files": [Path], "notes": [str]}``;
@@ -279,7 +285,8 @@ def compare_runs(items, labels=None, *, axles=None, what=None, out_dir: str | os
         bad = [w for w in names if w not in COMPARE_FIGURES]
         if bad:
             raise InputError("--what", bad[0], f"one or more of {', '.join(COMPARE_FIGURES)}")
-    figs = {n: COMPARE_FIGURES[n](runs, labels, axles, units=units) for n in names}
+    figs = {n: COMPARE_FIGURES[n](runs, labels, axles, units=units, title=f"{COMPARE_TITLES[n]} of {title!r}" if title else None)
+            for n in names}
     table = comparison_table(runs, labels, axles)
     files: list[Path] = []
     if out_dir is not None:

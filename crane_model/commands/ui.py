@@ -1,0 +1,34 @@
+"""``crane-sim ui``: the screens in the browser, a local web application over a runs folder."""
+
+from __future__ import annotations
+
+import argparse
+import threading
+import webbrowser
+
+from ..core.errors import InputError
+
+
+def command(args: argparse.Namespace) -> int:
+    from ..ui import create_app
+
+    if not 0 <= args.port <= 65535:
+        raise InputError("--port", args.port, "a TCP port 0..65535 (0: any free port)")
+    from werkzeug.serving import make_server
+
+    app = create_app(args.runs)
+    try:
+        server = make_server(args.host, args.port, app, threaded=True)
+    except OSError as exc:
+        raise InputError("--port", args.port, f"a free port on {args.host} ({exc.strerror})") from None
+    url = f"http://{args.host}:{server.server_port}/"
+    print(f"crane-sim ui: {url} (runs folder {app.extensions['crane_sim']['folder'].root}); Ctrl-C stops it", flush=True)
+    if not args.no_browser:
+        threading.Timer(0.5, webbrowser.open, args=(url,)).start()
+    try:
+        server.serve_forever()
+    except KeyboardInterrupt:
+        print("crane-sim ui: stopped")
+    finally:
+        server.server_close()
+    return 0
