@@ -177,7 +177,8 @@ def create_app(runs_dir: str | Path, *, testing: bool = False) -> Flask:
         finally:
             staging.unlink()
         atomic_write(target, lambda p: p.write_bytes(data), field="road file")
-        return jsonify({"file": str(target), "name": name, "samples": int(len(profile.z)), "kind": profile.kind})
+        return jsonify({"file": str(target), "name": name, "samples": int(len(profile.elevations)), "kind": profile.kind,
+                        "spacing_m": profile.spacing})
 
     @app.post("/api/run")
     def start_run():

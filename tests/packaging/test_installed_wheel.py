@@ -92,15 +92,38 @@ def test_the_venv_runs_the_installed_package_not_the_tree(installed):
 
 
 def test_wheel_holds_every_template_of_the_tree(installed):
-    """Every file under codegen/templates and crane_model/data is in the installed package."""
+    """Every file under codegen/templates, crane_model/data and the screens' templates and static files is in the installed package."""
     site = Path(subprocess.run([str(installed.python), "-c", "import codegen, os; print(os.path.dirname(codegen.__file__))"],
                                cwd=installed.work, capture_output=True, text=True, check=True).stdout.strip()).parent
     assert REPO != site and REPO not in site.parents
-    for folder in ("codegen/templates", "crane_model/data"):
+    for folder in ("codegen/templates", "crane_model/data", "crane_model/ui/templates", "crane_model/ui/static"):
         tree = sorted(p.relative_to(REPO).as_posix() for p in (REPO / folder).rglob("*") if p.is_file())
         assert tree, folder
         missing = [f for f in tree if not (site / f).is_file()]
         assert not missing, f"not in the wheel: {missing}"
+
+
+def test_ui_serves_its_page_and_assets(installed):
+    """``crane-sim ui`` of the installed package serves the page and its script (package data, no CDN)."""
+    import re
+    import urllib.request
+
+    proc = subprocess.Popen([str(installed.script), "ui", "--port", "0", "--no-browser", "--runs", "runs"], cwd=installed.work,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = proc.stdout.readline()
+        m = re.search(r"http://127\.0\.0\.1:(\d+)/", line)
+        assert m, line
+        base = m.group(0)
+        page = urllib.request.urlopen(base, timeout=30).read().decode()
+        assert "Data manager" in page and "/static/app.js" in page
+        assert "http://" not in page and "https://" not in page  # every asset from the package, none from the network
+        script = urllib.request.urlopen(base + "static/app.js", timeout=30).read().decode()
+        assert "async function startRun" in script
+        assert (installed.work / "runs").is_dir()
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
 
 
 def test_presets_json_and_write(installed):

@@ -1,0 +1,225 @@
+"""The screens' routes through Flask's test client: the CLI's messages, the configuration round trip, path refusal.
+
+The configuration the screens produce runs with ``crane-sim simulate`` to bit-identical
+tire forces as the run started from the screens (issue 14); a request for a path outside
+the runs folder is refused; field messages are the CLI's own text.
+"""
+
+from __future__ import annotations
+
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "commands"))
+from cli_helpers import cli, one_error_line  # noqa: E402
+
+from crane_model.ui import create_app  # noqa: E402
+
+K600 = "600 kN/m"
+
+
+@pytest.fixture(scope="module")
+def client(tmp_path_factory):
+    runs = tmp_path_factory.mktemp("ui") / "runs"
+    app = create_app(runs, testing=True)
+    c = app.test_client()
+    c.runs = Path(runs)
+    return c
+
+
+@pytest.fixture(scope="module")
+def lattice_doc(client):
+    doc = client.get("/api/preset/lattice-8470").get_json()["doc"]
+    return {**doc, "duration": "2 s", "parameters": {"dolly_1.k_s": K600}}
+
+
+def _wait(client, job_id: str, timeout: float = 600) -> dict:
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        job = client.get(f"/api/jobs/{job_id}").get_json()
+        if job["state"] in ("done", "failed"):
+            return job
+        assert client.get("/api/runs").status_code == 200  # the application answers during the run
+        time.sleep(0.2)
+    raise AssertionError(f"job {job_id} still running after {timeout} s")
+
+
+@pytest.fixture(scope="module")
+def screen_run(client, lattice_doc):
+    """The lattice crane, dolly spring 1 at 600 kN/m, 2 s of average road, run from the screens and stored."""
+    job = client.post("/api/run", json={"doc": lattice_doc}).get_json()
+    job = _wait(client, job["id"])
+    assert job["state"] == "done", job
+    name = client.post("/api/store", json={"run": job["run"], "name": "lattice-k600"}).get_json()["name"]
+    return client.runs / name
+
+
+def test_configuration_from_the_screens_runs_with_simulate_to_identical_tire_forces(client, lattice_doc, screen_run, tmp_path):
+    toml = client.post("/api/config/toml", json={"doc": lattice_doc}).get_json()["toml"]
+    assert '"dolly_1.k_s" = "600 kN/m"' in toml and "duration = 2.0" in toml
+    path = tmp_path / "from-screens.toml"
+    path.write_text(toml)
+    proc = cli("simulate", str(path), "--out", str(tmp_path / "cli-run"))
+    assert proc.returncode == 0, proc.stderr
+    mine = pq.read_table(screen_run / "tire_forces.parquet")
+    theirs = pq.read_table(tmp_path / "cli-run" / "tire_forces.parquet")
+    assert mine.column_names == theirs.column_names and mine.num_rows == 2001
+    for name in mine.column_names:
+        a, b = mine.column(name).to_numpy(), theirs.column(name).to_numpy()
+        assert a.tobytes() == b.tobytes(), name  # bit-identical
+    assert (screen_run / "tire_forces.csv").read_bytes() == (tmp_path / "cli-run" / "tire_forces.csv").read_bytes()
+    # the field edit reached the run: the summary lists it against the preset
+    import json
+
+    changed = json.loads((screen_run / "summary.json").read_text())["parameters_changed"]
+    assert {"name": "dolly_1.k_s", "run": 6.0e5} in [{"name": c["name"], "run": c["run"]} for c in changed]
+
+
+def test_a_field_message_is_the_one_the_cli_prints(client, lattice_doc, tmp_path):
+    out = client.post("/api/check", json={"doc": lattice_doc, "name": "dolly_1.k_s", "value": "-5 kN/m"}).get_json()
+    assert not out["ok"]
+    toml = client.post("/api/config/toml", json={"doc": {**lattice_doc, "parameters": {}}}).get_json()["toml"]
+    path = tmp_path / "bad.toml"
+    path.write_text(toml.replace("[parameters]", "") + '\n[parameters]\n"dolly_1.k_s" = "-5 kN/m"\n')
+    assert one_error_line(cli("simulate", str(path), "--duration", "2")) == f"error: {out['message']}"
+    ok = client.post("/api/check", json={"doc": lattice_doc, "name": "carrier.M", "value": "95900 lb"}).get_json()
+    assert ok["ok"] and ok["si"] == pytest.approx(95900 * 0.45359237)
+
+
+def test_a_run_field_message_is_the_clis(client, lattice_doc, tmp_path):
+    doc = {**lattice_doc, "duration": "-2 s"}
+    problems = client.post("/api/screens", json={"doc": doc}).get_json()["problems"]
+    assert problems["duration"] == "duration = '-2 s' is invalid: allowed a number > 0 s"
+    refused = client.post("/api/run", json={"doc": doc})
+    assert refused.status_code == 400 and problems["duration"] in refused.get_json()["error"]
+    path = tmp_path / "bad-duration.toml"
+    path.write_text(client.post("/api/config/toml", json={"doc": lattice_doc}).get_json()["toml"].replace("duration = 2.0", 'duration = "-2 s"'))
+    assert problems["duration"] in one_error_line(cli("simulate", str(path)))
+
+
+def test_a_failing_run_says_why_and_leaves_no_run(client, lattice_doc):
+    job = client.post("/api/run", json={"doc": {**lattice_doc, "duration": "1.2 s"}}).get_json()
+    job = _wait(client, job["id"])
+    assert job["state"] == "failed" and job["error"].startswith("error: ") and job["run"] is None
+    assert "duration" in job["error"]
+    assert not (client.runs / ".unsaved" / job["id"]).exists()
+    assert client.get("/api/jobs").get_json()[-1]["error"] == job["error"]  # another tab sees the same
+
+
+OUTSIDE = "the secret outside the runs folder"
+
+
+@pytest.fixture()
+def secret(client):
+    path = client.runs.parent / "secret.txt"
+    path.write_text(OUTSIDE)
+    run = client.runs.parent / "outside-run"
+    run.mkdir(exist_ok=True)
+    (run / "summary.json").write_text('{"axles": []}')
+    (run / "tire_forces.csv").write_text(f"t\n0\n# {OUTSIDE}\n")
+    yield path
+    assert path.read_text() == OUTSIDE and (run / "summary.json").is_file()  # nothing written or deleted
+
+
+@pytest.mark.parametrize("url", [
+    "/files/../secret.txt", "/files/%2e%2e/secret.txt", "/files/..%2Fsecret.txt", "/files/lattice-k600/../../secret.txt",
+    "/files/lattice-k600/%2e%2e/%2e%2e/secret.txt", "/files/.unsaved/../../secret.txt", "/files/.comparisons/../../secret.txt",
+    "/files/.comparisons/x/..", "/api/run-summary?run=../outside-run", "/api/run-summary?run=..%2Foutside-run",
+    "/api/series?run=/tmp", "/download/..%2Foutside-run.zip", "/report/..%2Foutside-run", "/api/preset/..%2F..%2Fsecret",
+])
+def test_get_outside_the_runs_folder_is_refused(client, screen_run, secret, url):
+    r = client.get(url.replace("/tmp", str(secret.parent / "outside-run")))
+    assert r.status_code in (400, 404), (url, r.status_code)
+    assert OUTSIDE.encode() not in r.data
+
+
+def test_posts_outside_the_runs_folder_are_refused(client, screen_run, secret):
+    outside = str(secret.parent / "outside-run")
+    for path, data in [
+        ("/api/delete", {"run": "../outside-run", "confirm": "../outside-run"}),
+        ("/api/delete", {"run": outside, "confirm": outside}),
+        ("/api/store", {"run": ".unsaved/../../outside-run", "name": "x"}),
+        ("/api/store", {"run": "lattice-k600", "name": "../moved"}),
+        ("/api/compare", {"runs": ["lattice-k600", "../outside-run"]}),
+        ("/api/compare", {"runs": [outside]}),
+        ("/api/figures", {"run": "../outside-run"}),
+    ]:
+        r = client.post(path, json=data)
+        assert r.status_code == 400, (path, data, r.get_json())
+        assert r.get_json()["error"].startswith("error: ")
+    assert (screen_run / "summary.json").is_file()
+
+
+def test_delete_needs_the_confirmation(client, screen_run):
+    shutil.copytree(screen_run, client.runs / "to-delete")
+    r = client.post("/api/delete", json={"run": "to-delete"})
+    assert r.status_code == 400 and "to confirm deleting it" in r.get_json()["error"]
+    assert (client.runs / "to-delete").is_dir()
+    assert client.post("/api/delete", json={"run": "to-delete", "confirm": "to-delete"}).status_code == 200
+    assert not (client.runs / "to-delete").exists()
+
+
+def test_compare_checks_the_layouts_as_compare_does(client, screen_run, qt_dir):
+    shutil.copytree(screen_run, client.runs / "lattice-copy", dirs_exist_ok=True)
+    shutil.copytree(qt_dir, client.runs / "quarter-truck", dirs_exist_ok=True)
+    refused = client.post("/api/compare", json={"runs": ["lattice-k600", "quarter-truck"]})
+    assert refused.status_code == 400
+    from crane_model.core.errors import InputError
+    from crane_model.results.compare import compare_runs
+
+    with pytest.raises(InputError) as exc:
+        compare_runs([client.runs / "lattice-k600", client.runs / "quarter-truck"])
+    assert refused.get_json()["error"] == f"error: {exc.value}"
+    out = client.post("/api/compare", json={"runs": ["lattice-k600", "lattice-copy"], "labels": ["k 600", "copy"],
+                                            "axles": "5-7", "what": ["load", "dlc"], "title": "dolly spring"}).get_json()
+    assert out["labels"] == ["k 600", "copy"] and len(out["figures"]) == 2
+    assert all(client.get(u).status_code == 200 for u in out["figures"])
+    assert "k 600" in out["table"] and "axle 5" in out["table"].lower()
+    assert client.get("/api/runs").get_json()["runs"][0]["name"] == "lattice-copy"
+
+
+def test_road_upload_is_checked_like_the_cli_and_size_limited(client, lattice_doc, tmp_path):
+    import io
+
+    from crane_model.core.errors import InputError
+    from crane_model.roads.profile_file import read_profile_file
+    from crane_model.ui.app import MAX_ROAD_FILE_BYTES
+
+    bad = b"distance_m,elevation_m\n0,0\n1,oops\n"
+    r = client.post("/api/road-file", data={"file": (io.BytesIO(bad), "bad.csv")}, content_type="multipart/form-data")
+    assert r.status_code == 400
+    (tmp_path / "bad.csv").write_bytes(bad)
+    with pytest.raises(InputError) as exc:
+        read_profile_file(tmp_path / "bad.csv")
+    assert r.get_json()["error"].split(" is invalid: ")[1] == str(exc.value).split(" is invalid: ")[1]
+    assert not any((client.runs / ".uploads").iterdir())  # nothing kept
+    for size in (MAX_ROAD_FILE_BYTES // 2 + 1, MAX_ROAD_FILE_BYTES):  # just over the limit (the route), far over (the request)
+        big = client.post("/api/road-file", data={"file": (io.BytesIO(b"0\n" * size), "big.txt")}, content_type="multipart/form-data")
+        assert big.status_code in (400, 413) and f"at most {MAX_ROAD_FILE_BYTES} bytes" in big.get_json()["error"]
+    assert not any((client.runs / ".uploads").iterdir())
+    r = client.post("/api/road-file", data={"file": (io.BytesIO(b"x"), "../evil.txt")}, content_type="multipart/form-data")
+    assert r.status_code == 400 or r.get_json()["name"] == "evil.txt"  # the folder part of a file name is dropped
+    rng = np.random.default_rng(1)
+    good = "".join(f"{v:.6f}\n" for v in 0.002 * rng.standard_normal(1200)).encode()
+    ok = client.post("/api/road-file", data={"file": (io.BytesIO(good), "measured.txt")}, content_type="multipart/form-data").get_json()
+    assert ok["samples"] == 1200 and Path(ok["file"]).parent == client.runs.resolve() / ".uploads"
+    doc = {**lattice_doc, "road": {"type": "profile", "file": ok["file"], "spacing_m": 0.064}, "duration": "2 s", "speed": "20 m/s"}
+    problems = client.post("/api/screens", json={"doc": doc}).get_json()["problems"]
+    assert problems == {}
+
+
+def test_gas_screens_of_a_hydro_pneumatic_carrier(client):
+    doc = client.get("/api/preset/telescoping-tm9120-hg").get_json()["doc"]
+    out = client.post("/api/screens", json={"doc": doc}).get_json()
+    by_id = {s["id"]: {f["name"] for f in s["fields"]} for s in out["screens"]}
+    assert {"carrier-gas", "carrier", "dolly", "boom"} <= set(by_id)
+    assert {"carrier_1.V_s", "carrier_1.A_p", "carrier_1.L", "carrier_1.D"} <= by_id["carrier-gas"]
+    assert "carrier_1.k_t" in by_id["carrier"] and "carrier_1.V_s" not in by_id["carrier"]
+    fields = {f["name"]: f for s in out["screens"] for f in s["fields"]}
+    assert fields["carrier_1.V_s"]["unit"] == "m^3" and fields["carrier_1.V_s"]["description"]
