@@ -171,8 +171,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
-COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "spectral", "sensitivity", "animate",
-                 "quarter-truck", "boom", "export-c", "export-fmu", "ui")
+COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "ui", "sweep", "modes", "spectral", "sensitivity", "animate",
+                 "quarter-truck", "boom", "export-c", "export-fmu")
 
 
 def _order_and_describe(sub: argparse._SubParsersAction) -> None:

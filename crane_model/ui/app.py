@@ -158,8 +158,8 @@ def create_app(runs_dir: str | Path, *, testing: bool = False) -> Flask:
 
     @app.post("/api/road-file")
     def road_file():
-        from ..roads.profile_file import read_profile_file
         from ..results.files import atomic_write
+        from ..roads.profile_file import read_profile_file
 
         f = request.files.get("file")
         if f is None:
@@ -177,7 +177,7 @@ def create_app(runs_dir: str | Path, *, testing: bool = False) -> Flask:
         finally:
             staging.unlink()
         atomic_write(target, lambda p: p.write_bytes(data), field="road file")
-        return jsonify({"file": str(target), "name": name, "samples": int(len(profile.elevations)), "kind": profile.kind,
+        return jsonify({"file": str(target), "name": name, "samples": len(profile.elevations), "kind": profile.kind,
                         "spacing_m": profile.spacing})
 
     @app.post("/api/run")

@@ -6,6 +6,12 @@ apply its settings, simulate, summarise, write the run directory.
 
 from __future__ import annotations
 
-from ..commands.simulate import effective_config, load_vehicle, simulate_vehicle, vehicle_summary, write_outputs
+from ..commands.simulate import (
+    effective_config,
+    load_vehicle,
+    simulate_vehicle,
+    vehicle_summary,
+    write_outputs,
+)
 
 __all__ = ["effective_config", "load_vehicle", "simulate_vehicle", "vehicle_summary", "write_outputs"]

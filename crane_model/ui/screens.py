@@ -27,7 +27,14 @@ from collections import OrderedDict
 from ..core.errors import CraneSimError, InputError
 from ..roads.spec import make_road
 from ..suspensions import air_ride, hydro_pneumatic
-from ..vehicles import CARRIERS, DOLLIES, VehicleConfig, build_vehicle, config_from_dict, config_to_toml
+from ..vehicles import (
+    CARRIERS,
+    DOLLIES,
+    VehicleConfig,
+    build_vehicle,
+    config_from_dict,
+    config_to_toml,
+)
 from ..vehicles.config import PRESET_DIR
 from ..vehicles.overrides import parameter_values
 

@@ -9,7 +9,7 @@ from cli_helpers import cli
 
 from crane_model.cli import COMMAND_ORDER, main
 
-COMMANDS = ["simulate", "presets", "plot", "report", "compare", "sweep", "modes", "spectral", "sensitivity", "animate", "quarter-truck", "boom",
+COMMANDS = ["simulate", "presets", "plot", "report", "compare", "ui", "sweep", "modes", "spectral", "sensitivity", "animate", "quarter-truck", "boom",
             "export-c", "export-fmu"]
 
 

@@ -17,9 +17,9 @@ import pyarrow.parquet as pq
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "commands"))
-from cli_helpers import cli, one_error_line  # noqa: E402
+from cli_helpers import cli, one_error_line
 
-from crane_model.ui import create_app  # noqa: E402
+from crane_model.ui import create_app
 
 K600 = "600 kN/m"
 

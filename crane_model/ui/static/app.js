@@ -247,11 +247,16 @@ async function loadRuns() {
   const n = Math.max(0, ...out.runs.map((r) => r.axles?.length || 0));
   $("run-table").innerHTML = `<tr><th>select</th><th>run</th><th>legend label</th><th>model</th><th>axles</th><th></th></tr>` + out.runs.map((r) =>
     `<tr><td><input type="checkbox" data-select="${esc(r.name)}"></td><td>${esc(r.name)}</td><td><input data-label="${esc(r.name)}" value="${esc(r.name)}"></td>`
-    + `<td>${esc(r.carrier)} / ${esc(r.dolly)} / ${esc(r.boom)}</td><td>${(r.axles || []).map((a) => a.group[0]).join("")}</td>`
+    + `<td>${esc(r.carrier)} / ${esc(r.dolly)} / ${esc(r.boom)}</td><td>${esc(axleLayout(r.axles || []))}</td>`
     + `<td><a href="#" data-open="${esc(r.name)}">summary</a></td></tr>`).join("");
   $("run-table").querySelectorAll("a[data-open]").forEach((a) => a.onclick = (ev) => { ev.preventDefault(); openSummary(a.dataset.open); });
   $("compare-choice").innerHTML = "Plots: " + catalogue.compare_figures.map((f) => `<label><input type="checkbox" data-cfig="${f}" checked> ${f}</label>`).join(" ");
   $("manager-msg").textContent = `${out.runs.length} stored runs${n ? `, up to ${n} axles` : ""}`;
+}
+function axleLayout(list) {  // "4 carrier + 3 dolly"
+  const parts = [];
+  list.forEach((a) => { const last = parts[parts.length - 1]; if (last && last[0] === a.group) last[1]++; else parts.push([a.group, 1]); });
+  return parts.map(([g, n]) => `${n} ${g}`).join(" + ");
 }
 const selectedRuns = () => [...document.querySelectorAll("[data-select]")].filter((c) => c.checked).map((c) => c.dataset.select);
 async function compareRuns() {
