@@ -1,4 +1,4 @@
-"""The one place the screens reach the run functions of the public API (crane_model.api when it lands).
+"""The one place the screens reach the run functions of the public API (:mod:`crane_model.api`).
 
 The screens run exactly what ``crane-sim simulate CONFIG`` runs: load the configuration file,
 apply its settings, simulate, summarise, write the run directory.
@@ -6,7 +6,7 @@ apply its settings, simulate, summarise, write the run directory.
 
 from __future__ import annotations
 
-from ..commands.simulate import (
+from ..api import (
     effective_config,
     load_vehicle,
     simulate_vehicle,
