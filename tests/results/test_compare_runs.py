@@ -91,3 +91,16 @@ def test_cli_compare(qt_dir, tmp_path, capsys):
     assert main(["compare", str(qt_dir), str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "not a run directory" in err
+
+
+def test_user_title_in_every_comparison_figure(qt_run, qt_dir, tmp_path, capsys):
+    """The data manager's user title (report 5.4.3: 'Load Plot of "user title"'); the generic titles without it."""
+    res = compare_runs([qt_run, qt_run], ["a", "b"], title="dolly spring 600 kN/m")
+    titles = {n: f._suptitle.get_text() for n, f in res["figures"].items()}
+    assert titles == {"gaussian": "Gaussian distribution of 'dolly spring 600 kN/m'",
+                      "normalised_gaussian": "normalised Gaussian distribution of 'dolly spring 600 kN/m'",
+                      "load": "load plot of 'dolly spring 600 kN/m'", "dlc": "DLC plot of 'dolly spring 600 kN/m'"}
+    plain = compare_runs([qt_run, qt_run], ["a", "b"], what="dlc")
+    assert plain["figures"]["dlc"]._suptitle.get_text() == "comparison of 2 runs: dynamic load coefficient"
+    assert main(["compare", str(qt_dir), str(qt_dir), "--labels", "x,y", "--what", "load", "--title", "T", "--out", str(tmp_path / "c")]) == 0
+    assert (tmp_path / "c" / "compare_load.png").is_file()

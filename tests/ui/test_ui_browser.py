@@ -174,10 +174,14 @@ def test_the_reports_loop_in_the_browser(server, page, tmp_path):
     page.fill("[data-label='lattice-k600']", "lattice, dolly k 600 kN/m")
     page.fill("[data-label='tm9120']", "TM9120")
     page.fill("#user-title", "2 s average road")
+    for axle in (1, 5, 6, 7):
+        page.check(f"[data-axle='{axle}']")
+    assert page.input_value("#compare-axles") == "1,5,6,7"
     page.click("#compare")
     page.locator("#manager-msg").filter(has_text="compared 2 runs").wait_for()
     assert page.locator("#compare-figures img").count() == 4
-    assert "lattice, dolly k 600 kN/m" in page.inner_text("#compare-table")
+    table = page.inner_text("#compare-table")
+    assert "lattice, dolly k 600 kN/m" in table and "axle 7 (dolly)" in table and "axle 2 (carrier)" not in table
     _shot(page, "#screen-manager", "data_manager", tmp_path)
     page.uncheck("[data-select='lattice-k600']")
     page.click("#delete")

@@ -250,6 +250,10 @@ async function loadRuns() {
     + `<td>${esc(r.carrier)} / ${esc(r.dolly)} / ${esc(r.boom)}</td><td>${esc(axleLayout(r.axles || []))}</td>`
     + `<td><a href="#" data-open="${esc(r.name)}">summary</a></td></tr>`).join("");
   $("run-table").querySelectorAll("a[data-open]").forEach((a) => a.onclick = (ev) => { ev.preventDefault(); openSummary(a.dataset.open); });
+  const widest = out.runs.reduce((a, r) => ((r.axles || []).length > (a.axles || []).length ? r : a), {axles: []});
+  $("compare-axle-choice").innerHTML = "Axles: " + widest.axles.map((a) => `<label><input type="checkbox" data-axle="${a.index}"> ${a.index} (${esc(a.group)})</label>`).join(" ");
+  $("compare-axle-choice").querySelectorAll("input").forEach((c) => c.onchange = () => {
+    $("compare-axles").value = [...document.querySelectorAll("[data-axle]")].filter((x) => x.checked).map((x) => x.dataset.axle).join(","); });
   $("compare-choice").innerHTML = "Plots: " + catalogue.compare_figures.map((f) => `<label><input type="checkbox" data-cfig="${f}" checked> ${f}</label>`).join(" ");
   $("manager-msg").textContent = `${out.runs.length} stored runs${n ? `, up to ${n} axles` : ""}`;
 }
