@@ -26,6 +26,7 @@ import json
 import uuid
 import zipfile
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import numpy as np
 from flask import Flask, abort, jsonify, render_template, request, send_file
@@ -71,6 +72,14 @@ def create_app(runs_dir: str | Path, *, testing: bool = False) -> Flask:
     jobs = Jobs(folder)
     cache = scr.VehicleCache()
     app.extensions["crane_sim"] = {"folder": folder, "jobs": jobs, "cache": cache}
+
+    @app.before_request
+    def same_origin_only():
+        """A POST from a page of another origin (a web site open in the same browser) is refused: no cross-site requests."""
+        origin = request.headers.get("Origin")
+        if request.method == "POST" and origin is not None and urlsplit(origin).netloc != request.host:
+            return jsonify({"error": f"error: Origin = {origin!r} is invalid: allowed the screens' own page ({request.host})"}), 403
+        return None
 
     @app.errorhandler(CraneSimError)
     def on_input_error(exc):

@@ -73,7 +73,7 @@ class Jobs:
             t0 = time.perf_counter()
             try:
                 self._run(job, config_toml)
-                job.state, job.phase, job.fraction = "done", "done", 1.0
+                job.state, job.phase = "done", "done"  # fraction: the integrator's last report (1.0)
             except CraneSimError as exc:
                 job.state, job.error = "failed", f"error: {exc}"
             except Exception as exc:  # noqa: BLE001 - any failure is reported on the page, with the traceback in the log

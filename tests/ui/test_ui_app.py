@@ -55,7 +55,7 @@ def screen_run(client, lattice_doc):
     """The lattice crane, dolly spring 1 at 600 kN/m, 2 s of average road, run from the screens and stored."""
     job = client.post("/api/run", json={"doc": lattice_doc}).get_json()
     job = _wait(client, job["id"])
-    assert job["state"] == "done", job
+    assert job["state"] == "done" and job["fraction"] == 1.0, job  # the integrator's progress reached the page's job
     name = client.post("/api/store", json={"run": job["run"], "name": "lattice-k600"}).get_json()["name"]
     return client.runs / name
 
@@ -223,3 +223,10 @@ def test_gas_screens_of_a_hydro_pneumatic_carrier(client):
     assert "carrier_1.k_t" in by_id["carrier"] and "carrier_1.V_s" not in by_id["carrier"]
     fields = {f["name"]: f for s in out["screens"] for f in s["fields"]}
     assert fields["carrier_1.V_s"]["unit"] == "m^3" and fields["carrier_1.V_s"]["description"]
+
+
+def test_posts_from_another_origin_are_refused(client, secret):
+    r = client.post("/api/delete", json={"run": "lattice-k600", "confirm": "lattice-k600"}, headers={"Origin": "http://evil.example"})
+    assert r.status_code == 403 and "Origin" in r.get_json()["error"]
+    same = client.post("/api/check", json={"doc": {}, "name": "x", "value": 1}, headers={"Origin": "http://localhost"})
+    assert same.status_code == 400  # past the origin check: the empty document is refused by the configuration check

@@ -68,7 +68,8 @@ def page():
         _need("playwright is not installed (pip install '.[test]')")
     with sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=exe, headless=True, args=["--no-sandbox", "--disable-gpu"])
-        pg = browser.new_page(viewport={"width": 1100, "height": 760})
+        context = browser.new_context(viewport={"width": 1100, "height": 760})  # one browser: tabs share it
+        pg = context.new_page()
         pg.set_default_timeout(120_000)
         pg.on("dialog", lambda d: d.accept())  # the confirmations (delete)
         yield pg
@@ -154,6 +155,12 @@ def test_the_reports_loop_in_the_browser(server, page, tmp_path):
     page.mouse.up()
     assert page.get_attribute("#history", "data-view") != view  # zoomed in on the time history
     _shot(page, "#screen-summary", "summary", tmp_path)
+    second = page.context.new_page()  # a second tab sees the same runs
+    second.goto(base)
+    second.wait_for_selector("body[data-ready='1']", timeout=RUN_TIMEOUT_MS)
+    second.click("button[data-screen=road]")
+    second.locator("#job-list").filter(has_text="lattice-8470: done").wait_for()
+    second.close()
     page.fill("#store-name", "lattice-k600")
     page.click("#store")
     page.locator("#store-msg").filter(has_text="stored run lattice-k600").wait_for()
