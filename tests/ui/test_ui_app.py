@@ -230,3 +230,33 @@ def test_posts_from_another_origin_are_refused(client, secret):
     assert r.status_code == 403 and "Origin" in r.get_json()["error"]
     same = client.post("/api/check", json={"doc": {}, "name": "x", "value": 1}, headers={"Origin": "http://localhost"})
     assert same.status_code == 400  # past the origin check: the empty document is refused by the configuration check
+
+
+def test_load_and_save_configuration_round_trip(client, lattice_doc):
+    toml = client.post("/api/config/toml", json={"doc": lattice_doc}).get_json()["toml"]
+    doc = client.post("/api/config/parse", json={"text": toml}).get_json()["doc"]
+    assert client.post("/api/config/toml", json={"doc": doc}).get_json()["toml"] == toml  # load then save: the same file
+    bad = client.post("/api/config/parse", json={"text": toml.replace('carrier = "4-AC-WB"', 'carrier = "9-XX"').replace(
+        "seed = 1", "seed = -1")})
+    err = bad.get_json()["error"]
+    assert bad.status_code == 400 and "2 problems" in err and "carrier = '9-XX' is invalid" in err and "seed = -1 is invalid" in err
+    assert client.post("/api/config/parse", json={"text": "kind = ["}).status_code == 400
+
+
+def test_downloads_of_a_run(client, screen_run):
+    import io
+    import zipfile
+
+    r = client.get("/download/lattice-k600.zip")
+    assert r.status_code == 200 and r.mimetype == "application/zip"
+    names = zipfile.ZipFile(io.BytesIO(r.data)).namelist()
+    assert {"lattice-k600/summary.json", "lattice-k600/tire_forces.csv", "lattice-k600/tire_forces.parquet",
+            "lattice-k600/config.toml"} <= set(names)
+    csv = client.get("/files/lattice-k600/tire_forces.csv?download=1")
+    assert csv.data == (screen_run / "tire_forces.csv").read_bytes() and "attachment" in csv.headers["Content-Disposition"]
+    page = client.get("/report/lattice-k600")
+    assert page.status_code == 200 and b"lattice-8470" in page.data and b"<img" in page.data
+    series = client.get("/api/series?run=lattice-k600").get_json()
+    assert len(series["axles"]) == 7 and len(series["t"]) == 2001
+    assert series["forces_kN"][0][0] == pytest.approx(np.loadtxt(screen_run / "tire_forces.csv", delimiter=",", skiprows=1)[0, 1] / 1e3,
+                                                      abs=1e-4)
