@@ -145,7 +145,8 @@ def screens(vehicle, typed: dict | None = None) -> list[dict]:
     typed = typed or {}
     out: dict[str, dict] = {}
     system = vehicle.system
-    for name, par in zip(system.parameter_names, system.parameters):
+    values = vehicle.parameter_vector()  # the configuration's values (SI)
+    for name, par, value in zip(system.parameter_names, system.parameters, values):
         if par.derived:
             continue
         sub = _subsystem(name)
@@ -157,7 +158,7 @@ def screens(vehicle, typed: dict | None = None) -> list[dict]:
         screen = out.setdefault(sid, {"id": sid, "title": title, "fields": []})
         screen["fields"].append({
             "name": name, "description": par.description, "unit": par.unit,
-            "value": float(vehicle.parameters.get(name, par.default)), "typed": typed.get(name),
+            "value": float(value), "typed": typed.get(name),
             "allowed": par.allowed(), "group": kind or "",
         })
     order = [*SUBSYSTEMS, "general"]

@@ -260,3 +260,12 @@ def test_downloads_of_a_run(client, screen_run):
     assert len(series["axles"]) == 7 and len(series["t"]) == 2001
     assert series["forces_kN"][0][0] == pytest.approx(np.loadtxt(screen_run / "tire_forces.csv", delimiter=",", skiprows=1)[0, 1] / 1e3,
                                                       abs=1e-4)
+
+
+def test_input_screens_show_the_configurations_values_and_the_typed_ones(client, lattice_doc):
+    out = client.post("/api/screens", json={"doc": lattice_doc}).get_json()
+    fields = {f["name"]: f for s in out["screens"] for f in s["fields"]}
+    assert fields["carrier.M"]["value"] == 43500.0 and fields["carrier_2.M_b"]["value"] == 2222.0  # Table F.1 via the preset
+    assert fields["dolly_1.k_s"]["value"] == 5.2e5 and fields["dolly_1.k_s"]["typed"] == K600
+    assert fields["dolly_1.k_s"]["unit"] == "N/m" and fields["dolly_1.k_s"]["description"] == "leaf spring stiffness"
+    assert [s["id"] for s in out["screens"]] == ["carrier", "dolly", "boom", "general"] and len(out["axles"]) == 7
