@@ -171,7 +171,6 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-#: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
 ENGINE_HELP = ("integration engine: auto (the C engine, SUNDIALS in generated C, where libsundials-dev and libsuitesparse-dev "
                "are installed, else casadi with a warning), c, or casadi (SUNDIALS through CasADi); default "
                "crane_model.engines.DEFAULT_ENGINE (casadi); "
@@ -185,7 +184,7 @@ def add_engine_options(parser) -> None:
     parser.add_argument("--atol", type=float, default=None, help="integrator absolute tolerance (default: the configuration's, 1e-10)")
 
 
-
+#: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
 COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "ui", "sweep", "modes", "spectral", "sensitivity", "animate",
                  "quarter-truck", "boom", "export-c", "export-fmu")
 
