@@ -52,10 +52,11 @@ class PathRun:
     x: np.ndarray | None = field(default=None, repr=False)  # states on the grid, when kept
 
 
-def run_cvodes(model: CompiledModel, t: np.ndarray, u: np.ndarray, x0: np.ndarray, p: np.ndarray, rtol: float, atol: float, name: str) -> PathRun:
-    """Compiled or interpreter path (the backend is the model's)."""
+def run_cvodes(model: CompiledModel, t: np.ndarray, u: np.ndarray, x0: np.ndarray, p: np.ndarray, rtol: float, atol: float, name: str,
+               engine: str = "casadi") -> PathRun:
+    """Compiled or interpreter path (the backend is the model's); ``engine`` "casadi" or "c" (crane_model.engines)."""
     t0 = time.perf_counter()
-    run = integrate(model, t, u, x0, p, rtol=rtol, atol=atol)
+    run = integrate(model, t, u, x0, p, rtol=rtol, atol=atol, engine=engine)
     x, y, stats = run.x, run.y, run.stats
     wall = time.perf_counter() - t0
     return PathRun(name, y[list(model.system.tire_outputs)], wall, dict(stats), x)

@@ -82,6 +82,17 @@ def targets(results: dict) -> list[dict]:
                 f"{v:.2f}x real time ({b['duration_s']:g} s simulated in {px['wall_s']:.2f} s at rtol {px['rtol']:g}, error {px['max_rel_error']:.1e} of static "
                 f"against the stiff reference, of which the model difference {b['model_difference_exact_vs_stiff']:.1e}; "
                 f"{px['numerical_error_own_reference']:.1e} against its own reference)")
+    for key, name, floor in (("b", "engine", 20.0), ("b", "engine_exact", 100.0), ("a", "engine_exact", 500.0)):
+        r = results.get(key)
+        if r and f"realtime_factor_{name}" in r:
+            v, pe = r[f"realtime_factor_{name}"], r["paths"][name]
+            ratio = r[f"{name}_speedup_vs_casadi"]
+            add(f"({key}) C engine{', exact joints' if name.endswith('exact') else ', stiff joints'} >= {floor:g}x real time", v, floor,
+                v >= floor and pe["max_rel_error"] <= 1e-3,
+                f"{v:.2f}x real time ({r['duration_s']:g} s in {pe['wall_s']:.2f} s at rtol {pe['rtol']:g}, error {pe['max_rel_error']:.1e} of static "
+                f"against the stiff reference; {ratio:.2f}x the CasADi engine in the same run)")
+        elif r and "engine_unavailable" in r:
+            add(f"({key}) C engine ({name})", None, floor, False, f"not run: {r['engine_unavailable']}")
     c = results.get("c")
     if c:
         add("(c) exactly one compilation for the sweep", c["sweep_compiles"], 1, c["sweep_compiles"] == 1,

@@ -155,6 +155,18 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
     paths["scipy"]["window_s"] = [float(t[k_s]), float(t[k_s + n_s])]
     log(f"({key}) scipy BDF (road-shifted, one solve) {paths['scipy']['wall_s']:.2f} s for {n_s * DT:g} s simulated (window {t[k_s]:g}-{t[k_s + n_s]:g} s), error {paths['scipy']['max_rel_error']:.2e}")
 
+    from codegen.engine import unavailable
+
+    engine_missing = unavailable()
+    if engine_missing is None:  # the C engine (issue 13): same problem, same tolerances, against the same reference
+        te = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol["compiled"], "engine", engine="c"), s.repeats)
+        paths["engine"] = _path_entry(te.result, F_ref, static, duration, tol["compiled"], te)
+        res["realtime_factor_engine"] = duration / paths["engine"]["wall_s"]
+        res["engine_speedup_vs_casadi"] = paths["compiled"]["wall_s"] / paths["engine"]["wall_s"]
+        log(f"({key}) C engine {paths['engine']['wall_s']:.2f} s, error {paths['engine']['max_rel_error']:.2e}, "
+            f"{res['engine_speedup_vs_casadi']:.2f}x the CasADi engine")
+    else:
+        res["engine_unavailable"] = engine_missing
     if exact is not None:
         xs, xp = exact
         res_exact = compile_times(xs)
@@ -169,6 +181,15 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
                                         "compile_cold_s": res_exact["compile_cold_s"], "compile_warm_s": res_exact["compile_warm_s"]})
         res["model_difference_exact_vs_stiff"] = max_rel_error(ref_x.tire_forces, F_ref, static)
         res["realtime_factor_exact"] = duration / paths["compiled_exact"]["wall_s"]
+        if engine_missing is None:
+            tex = timed(lambda: run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *tol["compiled_exact"], "engine_exact", engine="c"), s.repeats)
+            paths["engine_exact"] = _path_entry(tex.result, F_ref, static, duration, tol["compiled_exact"], tex)
+            paths["engine_exact"]["numerical_error_own_reference"] = max_rel_error(tex.result.tire_forces, ref_x.tire_forces, eq_x.tire_forces)
+            res["realtime_factor_engine_exact"] = duration / paths["engine_exact"]["wall_s"]
+            res["engine_exact_speedup_vs_casadi"] = paths["compiled_exact"]["wall_s"] / paths["engine_exact"]["wall_s"]
+            log(f"({key}) C engine, exact joints {paths['engine_exact']['wall_s']:.2f} s, error vs the stiff reference "
+                f"{paths['engine_exact']['max_rel_error']:.2e} (vs its own {paths['engine_exact']['numerical_error_own_reference']:.2e}), "
+                f"{res['engine_exact_speedup_vs_casadi']:.2f}x the CasADi engine")
         log(f"({key}) compiled, exact joints {paths['compiled_exact']['wall_s']:.2f} s, error vs the stiff reference {paths['compiled_exact']['max_rel_error']:.2e} "
             f"(vs its own {paths['compiled_exact']['numerical_error_own_reference']:.2e}); "
             f"exact vs stiff model {res['model_difference_exact_vs_stiff']:.2e} of static")
