@@ -3,7 +3,7 @@
 CVODES (stiff joints) or IDAS (exact joints as algebraic unknowns) run in C on the
 same road-shifted states as the CasADi engine (:mod:`.casadi_sundials`), with the
 road table in C, KLU on the generated sparse Jacobian (dense LU above
-:data:`~.casadi_sundials.DENSE_JACOBIAN` of non-zeros) and the outputs computed
+:data:`~.casadi_sundials.DENSE_JACOBIAN` = 25 % of non-zeros, the same rule, in the driver) and the outputs computed
 on the grid inside the run: no Python and no CasADi virtual machine in the step
 loop. The driver is ``codegen/templates/crane_engine.c`` (see :mod:`codegen.engine`).
 """
@@ -19,14 +19,13 @@ from pathlib import Path
 import numpy as np
 
 from codegen.build import CompilerUnavailable
-from codegen.engine import build_engine, unavailable
+from codegen.engine import build_engine
 from codegen.generate import c_identifier
 from codegen.model import CompiledModel
 
 from ..core.errors import InputError, SolverError
 from ..progress import Interrupted
 from .base import Integration
-from .casadi_sundials import DENSE_JACOBIAN
 
 _DOUBLE_P = ctypes.POINTER(ctypes.c_double)
 _PROGRESS = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_double)
@@ -224,4 +223,4 @@ class AutoEngine:
         return self.choose(model).describe(model, stats)
 
 
-__all__ = ["AutoEngine", "CEngine", "EngineUnavailable", "DENSE_JACOBIAN", "unavailable"]
+__all__ = ["AutoEngine", "CEngine", "EngineUnavailable"]

@@ -7,14 +7,15 @@ for every preset and every quarter truck. Skipped where the C engine cannot be b
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 
 from codegen.engine import unavailable
 from crane_model.api import load_vehicle
 from crane_model.core.errors import InputError
-from crane_model.engines import get_engine
-from crane_model.engines import c_engine
+from crane_model.engines import c_engine, get_engine
 from crane_model.roads.spec import make_road
 from crane_model.run import compiled
 from crane_model.simulate import grid_road_table, simulate
@@ -97,6 +98,8 @@ def test_auto_falls_back_with_one_warning(monkeypatch) -> None:
     road = make_road("average", speed=20.0, duration=1.5, seed=1, start_time=1.0)
     with pytest.warns(RuntimeWarning, match="C engine unavailable.*cvodes.h.*CasADi") as record:
         r1 = simulate(model, road, speed=20.0, duration=1.5, engine=auto)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the second run says nothing more
         r2 = simulate(model, road, speed=20.0, duration=1.5, engine=auto)
     assert len([w for w in record if "C engine unavailable" in str(w.message)]) == 1
     assert r1.engine == r2.engine == "casadi"
