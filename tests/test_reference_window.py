@@ -61,7 +61,8 @@ def test_reference_agrees_with_radau_with_every_axle_on_the_road(make, speed, wi
     last_on = max(s.tire_x) / speed
     assert t[k] > last_on + 0.01, (t[k], last_on)  # the rear axle is on the road before the window opens
     assert np.all(np.any(u[:, k : k + n] != 0, axis=1))  # every tire is fed road in the window
-    x, y, _, _ = integrate(compile_system(s), t, u, eq.x, eq.p, rtol=REFERENCE_TOL[0], atol=REFERENCE_TOL[1])
+    sol = integrate(compile_system(s), t, u, eq.x, eq.p, rtol=REFERENCE_TOL[0], atol=REFERENCE_TOL[1])
+    x, y = sol.x, sol.y
     _, yr = integrate_scipy(s, t[k : k + n + 1], u[:, k : k + n], x[:, k], eq.p, method="Radau", rtol=1e-8, atol=1e-11)
     idx = list(s.tire_outputs)
     # the last sample of a window uses the window's last input (the long run uses the next one)
