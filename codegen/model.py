@@ -13,7 +13,7 @@ from crane_model.assembly import System
 from crane_model.progress import activity
 
 from .build import CompilerUnavailable, build
-from .generate import generate, kernel_functions
+from .generate import c_identifier, generate, kernel_functions
 
 
 @dataclass(eq=False)
@@ -69,3 +69,16 @@ def compile_system(system: System, *, backend: str = "compiled") -> CompiledMode
     funcs = kernel_functions(system)
     dae = funcs[3] if system.joints is not None else None
     return CompiledModel(system, funcs[0], funcs[2], "interpreter", dae=dae)
+
+
+def load_library(system: System, library: Path) -> CompiledModel:
+    """``system``'s kernels from a shared library already built for it (e.g. compiled on another machine).
+
+    The caller vouches that ``library`` was built from ``generate(system)`` (a study
+    checks the digest of the generated code before loading it).
+    """
+    model = c_identifier(system.name)
+    ode = ca.external(f"{model}_ode", str(library))
+    out = ca.external(f"{model}_out", str(library))
+    dae = ca.external(f"{model}_dae", str(library)) if system.joints is not None else None
+    return CompiledModel(system, ode, out, "compiled", Path(library), dae, True)

@@ -165,7 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
-COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "spectral", "sensitivity", "animate",
+COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "study", "modes", "spectral", "sensitivity", "animate",
                  "quarter-truck", "boom", "export-c", "export-fmu")
 
 
@@ -236,6 +236,17 @@ def _add_output_commands(sub) -> None:
     sw.add_argument("--json", action="store_true", help="print the result as JSON")
     sw.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     sw.set_defaults(func=_lazy("sweep"))
+
+    st = sub.add_parser("study", help="a study at scale (grid, list, Latin hypercube, Sobol x roads x speeds x seeds) on "
+                        "dask.distributed, into one Parquet dataset; resumable")
+    st.add_argument("file", metavar="STUDY.toml", help="study file (docs/studies.md; examples/studies/)")
+    st.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler tcp://HOST:PORT (default: a local cluster "
+                    "on 127.0.0.1)")
+    st.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes of the local cluster (default: one per core)")
+    st.add_argument("--out", metavar="DIR", help="study folder (default studies/<name>); a rerun into it continues the study")
+    st.add_argument("--max-points", type=int, default=None, metavar="K", help="run at most K of the points not yet done, then stop")
+    st.add_argument("--json", action="store_true", help="print the run summary as JSON")
+    st.set_defaults(func=_lazy("study"))
 
     an = sub.add_parser("animate", help="the crane movie: pitch-plane vehicle over a time window, axle forces beside it (GIF/MP4)")
     an.add_argument("target", metavar="PRESET_OR_FILE")

@@ -123,6 +123,7 @@ def run(
     rtol: float = 1e-8,
     atol: float = 1e-10,
     progress: Callable[[float], None] | None = None,
+    model: CompiledModel | None = None,
 ) -> RunResult:
     """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads.
 
@@ -132,6 +133,9 @@ def run(
 
     Each tire's statistics, PSD and power share cover the samples from when it meets
     the road, ``start_time + system.tire_x[i] / speed``, plus ``settle`` s (>= 0).
+
+    ``model``: ``system``'s kernels when the caller has them (a study worker loading a
+    library shipped to it); default :func:`compiled` (this process's, disk-cached).
     """
     if not (np.isfinite(duration) and duration > start_time):
         raise InputError("duration", duration, f"a finite duration > start time {start_time} s")
@@ -145,7 +149,7 @@ def run(
     rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
     warn_outside_operating_range(rd, speed)
     t_road = time.perf_counter()
-    model = compiled(system, backend)
+    model = compiled(system, backend) if model is None else model
     t_compile = time.perf_counter()
     sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol, progress=progress)
     t_sim = time.perf_counter()

@@ -1,0 +1,49 @@
+"""``crane-sim study FILE [--scheduler ADDRESS] [--workers N] [--out DIR]``: a study on dask.distributed.
+
+Everything is checked before the first file is written: the study file, its
+parameters against the model, the output folder, the scheduler. A rerun into
+the same folder runs only the points not yet there.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+from pathlib import Path
+
+from ..core.errors import InputError
+from ..progress import ProgressBar
+
+
+def command(args: argparse.Namespace) -> int:
+    from ..results.files import atomic_write_json, check_output_dir
+    from ..studies.design import load_study, resolve
+    from ..studies.executor import Executor
+    from ..studies.runner import run_study, study_dataset
+
+    if args.max_points is not None and args.max_points < 1:
+        raise InputError("--max-points", args.max_points, "an integer >= 1")
+    study = load_study(args.file)
+    rs = resolve(study)
+    out = check_output_dir(args.out if args.out else Path("studies") / re.sub(r"[^A-Za-z0-9_.-]+", "_", study.name))
+    study_dataset(rs, out).check_compatible()
+    with Executor(args.scheduler, args.workers) as ex:
+        workers = ex.n_workers
+        bar = ProgressBar(f"study {study.name} ({len(rs.points)} points)", delay_s=0.0)
+        res = run_study(rs, out, ex, progress=bar, max_points=args.max_points)
+    mean_point = sum(res.point_wall_s) / len(res.point_wall_s) if res.point_wall_s else 0.0
+    summary = {"name": study.name, "points": res.n_points, "ran": res.ran, "already_done": res.skipped, "failed": res.failed,
+               "complete": res.complete, "workers": workers, "scheduler": args.scheduler or "local", "wall_s": res.wall_s,
+               "mean_point_wall_s": mean_point, "rows": res.table.num_rows}
+    atomic_write_json(out / "run.json", summary)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    state = "complete" if res.complete else f"{res.table.num_rows and len(set(res.table.column('point_id').to_pylist()))} of {res.n_points} points done: rerun to continue"
+    print(f"{study.name}: {res.n_points} points ({res.ran} run now, {res.skipped} already there, {res.failed} failed), "
+          f"{workers} workers, {res.wall_s:.1f} s wall; {state}")
+    print(f"dataset {out / 'study.parquet'} ({res.table.num_rows} rows: point x axle)")
+    if res.files:
+        print(f"files in {out}: " + ", ".join(str(f.relative_to(out)) for f in res.files))
+    return 0

@@ -1,0 +1,412 @@
+"""The study file: a base target, varied runtime parameters, roads x speeds x seeds, metrics (TOML, validated).
+
+::
+
+    kind = "study"
+    schema_version = 1
+    name = "tm9120-dolly"
+    target = "telescoping-tm9120"     # preset, vehicle TOML (relative to this file) or quarter-truck:SUSPENSION
+    duration_s = 10.0                 # optional: the target's; also dt_s, settle_s, joints
+    roads = ["average"]               # optional: the target's road
+    speeds_m_s = [15.0, 20.0]         # optional: the target's speed
+    seeds = [1, 2]                    # or { first = 1, count = 20 } (Monte Carlo roads)
+    metrics = ["std", "dlc", "damage", "power_share"]   # optional: all
+
+    [design]
+    method = "lhs"                    # grid | list | lhs | sobol
+    points = 16                       # lhs: points; sobol: base samples N (N (D + 2) points)
+    seed = 7                          # lhs / sobol scrambling
+
+    [parameters."dolly_1.k_s"]        # lhs / sobol: low, high; grid: values = [...] or low, high, count
+    low = 3e5
+    high = 9e5
+
+A parameter table may set several runtime parameters together (``names = ["carrier_1.D", "carrier_2.D"]``);
+``boom.frequency_hz`` (Hz) maps onto ``boom.stiffness_scale`` as in ``crane-sim sweep``. Values are SI.
+A ``list`` design gives its points as ``[[design.points]]`` tables {parameter: value}.
+
+Every point (design row x road x speed x seed) has an id: the SHA-256 of everything that decides its result.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .. import __version__
+from ..core.errors import InputError
+from .target import BuiltModel, ModelTarget, build_target, target_from
+
+KIND = "study"
+SCHEMA_VERSION = 1
+METHODS = ("grid", "list", "lhs", "sobol")
+
+#: metric name in a study file -> its columns in the dataset (per axle row; the vehicle-level ones repeat on every row)
+METRICS = {
+    "static": ("static_N",),
+    "mean": ("mean_N",),
+    "std": ("std_N",),
+    "dlc": ("dlc",),
+    "liftoff": ("liftoff_fraction",),
+    "damage": ("relative_damage", "p95_N", "weighted_stress_factor", "aggregate_p95_N"),
+    "power_share": ("axle_power_share", "below_5hz_share", "part_power_share"),
+}
+
+_TOP_KEYS = {"kind", "schema_version", "name", "description", "target", "joints", "duration_s", "dt_s", "settle_s",
+             "roads", "speeds_m_s", "seeds", "metrics", "design", "parameters"}
+
+
+@dataclass(frozen=True)
+class Factor:
+    """A varied input: its column ``label``, the runtime parameters it sets (``names``), bounds or values (SI)."""
+
+    label: str
+    names: tuple[str, ...]
+    low: float | None = None
+    high: float | None = None
+    values: tuple[float, ...] | None = None
+    unit: str = ""
+
+
+@dataclass(frozen=True)
+class StudyPoint:
+    """One run: design row ``design_index`` with ``inputs`` {factor label: value}, on ``road`` at ``speed_m_s`` with ``seed``."""
+
+    index: int
+    design_index: int
+    inputs: dict
+    road: str
+    speed_m_s: float
+    seed: int
+    id: str = ""
+
+
+@dataclass(frozen=True)
+class Study:
+    """A validated study file (not yet checked against the model: see :func:`resolve`)."""
+
+    name: str
+    target: ModelTarget
+    method: str
+    factors: tuple[Factor, ...]
+    design: np.ndarray  # (n_design, n_factors), SI
+    roads: tuple[str, ...]
+    speeds_m_s: tuple[float, ...]
+    seeds: tuple[int, ...]
+    metrics: tuple[str, ...]
+    duration_s: float | None
+    dt_s: float
+    settle_s: float
+    design_seed: int
+    source: str = ""
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """The metric columns of the dataset, in order."""
+        return tuple(c for m in self.metrics for c in METRICS[m])
+
+    @property
+    def n_points(self) -> int:
+        return len(self.design) * len(self.roads) * len(self.speeds_m_s) * len(self.seeds)
+
+
+def _err(field: str, value, allowed: str) -> InputError:
+    return InputError(field, value, allowed)
+
+
+def _number(doc: dict, key: str, field: str, *, positive: bool = False) -> float:
+    v = doc[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or (positive and v <= 0):
+        raise _err(field, v, "a finite number (SI)" + (" > 0" if positive else ""))
+    return float(v)
+
+
+def load_study(path: str | Path) -> Study:
+    """Read and validate a study file (everything that does not need the model)."""
+    path = Path(path)
+    try:
+        with path.open("rb") as fh:
+            doc = tomllib.load(fh)
+    except tomllib.TOMLDecodeError as e:
+        raise _err("study", str(path), f"a valid TOML file ({e})") from None
+    except OSError as e:
+        raise _err("study", str(path), f"a readable file ({e.strerror})") from None
+    return study_from_dict(doc, base_dir=path.parent, source=str(path))
+
+
+def study_from_dict(doc: dict, *, base_dir: str | Path | None = None, source: str = "study") -> Study:
+    """Validate a parsed study file; InputError names the first bad field."""
+    if doc.get("kind") != KIND:
+        raise _err("kind", doc.get("kind"), f"'{KIND}'")
+    if doc.get("schema_version") != SCHEMA_VERSION:
+        raise _err("schema_version", doc.get("schema_version"), str(SCHEMA_VERSION))
+    unknown = sorted(set(doc) - _TOP_KEYS)
+    if unknown:
+        raise _err(unknown[0], doc[unknown[0]], "one of the study keys " + ", ".join(sorted(_TOP_KEYS)))
+    if not isinstance(doc.get("target"), str) or not doc["target"]:
+        raise _err("target", doc.get("target"), "a preset name, a vehicle TOML file or quarter-truck:SUSPENSION")
+    joints = doc.get("joints")
+    if joints is not None and joints not in ("stiff", "exact"):
+        raise _err("joints", joints, "'stiff' or 'exact'")
+    target = target_from(doc["target"], joints, base_dir)
+    name = str(doc.get("name") or Path(source).stem)
+    duration = _number(doc, "duration_s", "duration_s", positive=True) if "duration_s" in doc else None
+    dt = _number(doc, "dt_s", "dt_s", positive=True) if "dt_s" in doc else 1e-3
+    settle = _number(doc, "settle_s", "settle_s") if "settle_s" in doc else 0.0
+    if settle < 0:
+        raise _err("settle_s", settle, ">= 0 s")
+    roads = _str_list(doc, "roads")
+    speeds = _num_list(doc, "speeds_m_s")
+    if speeds is not None and any(v <= 0 for v in speeds):
+        raise _err("speeds_m_s", list(speeds), "speeds > 0 m/s")
+    seeds = _seeds(doc.get("seeds"))
+    metrics = _metrics(doc.get("metrics"))
+    method, factors, design, dseed = _design(doc.get("design"), doc.get("parameters"))
+    study = Study(name, target, method, factors, design, roads or (), speeds or (), seeds or (), metrics, duration, dt,
+                  settle, dseed, source)
+    for field, v in (("roads", roads), ("speeds_m_s", speeds), ("seeds", seeds)):
+        if v is not None and not v:
+            raise _err(field, [], "at least one entry (the study would have zero points)")
+    return study
+
+
+def _str_list(doc: dict, key: str) -> tuple[str, ...] | None:
+    if key not in doc:
+        return None
+    v = doc[key]
+    if not isinstance(v, list) or not all(isinstance(s, str) and s for s in v):
+        raise _err(key, v, "a list of road specs (good, average, poor, iso:C, sine:F,AMP, FILE@SPACING)")
+    return tuple(v)
+
+
+def _num_list(doc: dict, key: str) -> tuple[float, ...] | None:
+    if key not in doc:
+        return None
+    v = doc[key]
+    if not isinstance(v, list) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v):
+        raise _err(key, v, "a list of finite numbers (SI)")
+    return tuple(float(x) for x in v)
+
+
+def _seeds(v) -> tuple[int, ...] | None:
+    if v is None:
+        return None
+    if isinstance(v, dict):
+        if set(v) != {"first", "count"} or not all(isinstance(v[k], int) and not isinstance(v[k], bool) for k in v) or v["count"] < 0:
+            raise _err("seeds", v, "a list of integers or { first = INT, count = INT >= 0 }")
+        return tuple(range(v["first"], v["first"] + v["count"]))
+    if not isinstance(v, list) or not all(isinstance(s, int) and not isinstance(s, bool) for s in v):
+        raise _err("seeds", v, "a list of integers or { first = INT, count = INT >= 0 }")
+    if len(set(v)) < len(v):
+        raise _err("seeds", v, "distinct seeds")
+    return tuple(v)
+
+
+def _metrics(v) -> tuple[str, ...]:
+    if v is None:
+        return tuple(METRICS)
+    if not isinstance(v, list) or not v:
+        raise _err("metrics", v, "a non-empty list of " + ", ".join(METRICS))
+    for m in v:
+        if m not in METRICS:
+            raise _err("metrics", m, "one of " + ", ".join(METRICS))
+    return tuple(dict.fromkeys(v))
+
+
+def _factor(label: str, t) -> Factor:
+    field = f"parameters.{label}"
+    if not isinstance(t, dict):
+        raise _err(field, t, "a table with low, high (lhs, sobol) or values = [...] / low, high, count (grid)")
+    extra = sorted(set(t) - {"names", "low", "high", "values", "count"})
+    if extra:
+        raise _err(f"{field}.{extra[0]}", t[extra[0]], "one of names, low, high, values, count")
+    names = t.get("names", [label])
+    if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names) or len(set(names)) < len(names):
+        raise _err(f"{field}.names", names, "a list of distinct runtime parameter names set together")
+    low = _number(t, "low", f"{field}.low") if "low" in t else None
+    high = _number(t, "high", f"{field}.high") if "high" in t else None
+    if (low is None) != (high is None):
+        raise _err(field, t, "both low and high")
+    if low is not None and not low < high:
+        raise _err(f"{field}.low", low, f"a lower bound < high = {high:g} (LO < HI)")
+    values = None
+    if "values" in t:
+        v = t["values"]
+        if not isinstance(v, list) or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v):
+            raise _err(f"{field}.values", v, "a list of finite numbers (SI)")
+        values = tuple(float(x) for x in v)
+    if "count" in t:
+        c = t["count"]
+        if not isinstance(c, int) or isinstance(c, bool) or low is None or values is not None:
+            raise _err(f"{field}.count", c, "an integer with low and high (grid), without values")
+        if c < 1:
+            raise _err(f"{field}.count", c, "an integer >= 1 (the study would have zero points)")
+        values = tuple(float(x) for x in np.linspace(low, high, c))
+    return Factor(label, tuple(names), low, high, values)
+
+
+def _design(d, params) -> tuple[str, tuple[Factor, ...], np.ndarray, int]:
+    if not isinstance(d, dict):
+        raise _err("design", d, "a [design] table with method = " + " | ".join(METHODS))
+    method = d.get("method")
+    if method not in METHODS:
+        raise _err("design.method", method, " | ".join(METHODS))
+    extra = sorted(set(d) - {"method", "points", "seed"})
+    if extra:
+        raise _err(f"design.{extra[0]}", d[extra[0]], "one of method, points, seed")
+    seed = d.get("seed", 1)
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        raise _err("design.seed", seed, "an integer >= 0")
+    if method == "list":
+        return method, *_list_design(d.get("points"), params), seed
+    if not isinstance(params, dict) or not params:
+        raise _err("parameters", params, "at least one [parameters.NAME] table")
+    factors = tuple(_factor(k, v) for k, v in params.items())
+    if method == "grid":
+        for f in factors:
+            if f.values is None:
+                raise _err(f"parameters.{f.label}", "no values", "values = [...] or low, high, count for a grid")
+            if not f.values:
+                raise _err(f"parameters.{f.label}.values", [], "at least one value (the study would have zero points)")
+        design = np.array(list(itertools.product(*(f.values for f in factors))), dtype=float).reshape(-1, len(factors))
+        return method, factors, design, seed
+    for f in factors:
+        if f.low is None or f.values is not None:
+            raise _err(f"parameters.{f.label}", "values" if f.values is not None else "no bounds", f"low and high (bounds) for {method}")
+    n = d.get("points")
+    if not isinstance(n, int) or isinstance(n, bool):
+        raise _err("design.points", n, "an integer >= 1" + (" (base samples N; a power of 2)" if method == "sobol" else ""))
+    if n < 1:
+        raise _err("design.points", n, "an integer >= 1 (the study would have zero points)")
+    lo = np.array([f.low for f in factors])
+    hi = np.array([f.high for f in factors])
+    if method == "lhs":
+        from scipy.stats import qmc
+
+        unit = qmc.LatinHypercube(d=len(factors), rng=np.random.default_rng(seed)).random(n)
+        return method, factors, lo + unit * (hi - lo), seed
+    if n & (n - 1):
+        raise _err("design.points", n, "a power of 2 for a Sobol design (base samples N; N (D + 2) points)")
+    from SALib.sample import sobol as sobol_sample
+
+    design = sobol_sample.sample(sobol_problem(factors), n, calc_second_order=False, seed=seed)
+    return method, factors, np.asarray(design, dtype=float), seed
+
+
+def sobol_problem(factors) -> dict:
+    """SALib's problem dict of the factors (names, bounds)."""
+    return {"num_vars": len(factors), "names": [f.label for f in factors], "bounds": [[f.low, f.high] for f in factors]}
+
+
+def _list_design(points, params) -> tuple[tuple[Factor, ...], np.ndarray]:
+    if params is not None:
+        raise _err("parameters", "given", "no [parameters] tables for a list design (the points name their parameters)")
+    if not isinstance(points, list) or not points:
+        raise _err("design.points", points, "at least one [[design.points]] table {parameter: value} (the study would have zero points)")
+    labels = list(points[0]) if isinstance(points[0], dict) else []
+    if not labels:
+        raise _err("design.points[0]", points[0], "a table {parameter: value, ...}")
+    rows = []
+    for k, pt in enumerate(points):
+        if not isinstance(pt, dict) or list(pt) != labels:
+            raise _err(f"design.points[{k}]", pt, f"a table with the parameters of the first point, in order: {', '.join(labels)}")
+        row = []
+        for lab in labels:
+            v = pt[lab]
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise _err(f"design.points[{k}].{lab}", v, "a finite number (SI)")
+            row.append(float(v))
+        rows.append(row)
+    return tuple(Factor(lab, (lab,)) for lab in labels), np.array(rows, dtype=float)
+
+
+# ---- against the model -------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ResolvedStudy:
+    """A study checked against its built model: every point with its id and full parameter vector (SI)."""
+
+    study: Study
+    model: BuiltModel
+    duration_s: float
+    start_time_s: float
+    points: tuple[StudyPoint, ...]
+    vectors: tuple[np.ndarray, ...]  # one parameter vector per point (indexed like points)
+
+
+def resolve(study: Study, model: BuiltModel | None = None) -> ResolvedStudy:
+    """Check parameters, units and ranges against the model and expand the points (design x roads x speeds x seeds)."""
+    from ..boom.scaling import FREQUENCY_PARAMETER, SCALE_PARAMETER
+    from .sweep import boom_frequency_scales, check_parameter
+
+    model = model or build_target(study.target)
+    system = model.system
+    factors = []
+    for f in study.factors:
+        field = f"parameters.{f.label}"
+        idx = []
+        for n in f.names:
+            try:
+                idx.append(check_parameter(system, n))
+            except InputError as e:
+                raise _err(field if f.names == (f.label,) else f"{field}.names", n, e.allowed) from None
+            if n == FREQUENCY_PARAMETER and len(f.names) > 1:
+                raise _err(f"{field}.names", list(f.names), f"{FREQUENCY_PARAMETER} alone")
+        units = {system.parameters[i].unit or "" for i in idx}
+        if len(units) > 1:
+            raise _err(f"{field}.names", list(f.names), f"parameters with one unit (these have {', '.join(sorted(units))})")
+        unit = "Hz" if f.names == (FREQUENCY_PARAMETER,) else units.pop()
+        factors.append((f, unit))
+    d = model.defaults
+    duration = study.duration_s if study.duration_s is not None else float(d["duration"])
+    roads = study.roads or (str(d["road"]),)
+    speeds = study.speeds_m_s or (float(d["speed"]),)
+    seeds = study.seeds or ((int(d["seed"]),) if d.get("seed") is not None else (1,))
+    p0 = system.parameter_vector(model.base)
+    vec_of_row = []
+    for r, row in enumerate(study.design):
+        overrides = {}
+        for (f, _unit), v in zip(factors, row):
+            if f.names == (FREQUENCY_PARAMETER,):
+                try:
+                    (scale,), _ = boom_frequency_scales(model.boom, [float(v)])
+                except InputError as e:
+                    raise _err(f"parameters.{f.label}", float(v), e.allowed) from None
+                overrides[SCALE_PARAMETER] = scale
+            else:
+                overrides.update(dict.fromkeys(f.names, float(v)))
+        try:
+            vec_of_row.append(system.parameter_vector(overrides, base=p0))
+        except InputError as e:
+            raise _err(f"parameters ({study.method} point {r + 1})", e.value, f"{e.field} {e.allowed}") from None
+    base = {"target": study.target.key, "duration_s": duration.hex(), "dt_s": study.dt_s.hex(), "settle_s": study.settle_s.hex(),
+            "start_time_s": float(d["start_time"]).hex(), "version": __version__}
+    points, vectors = [], []
+    for k, (r, road, speed, seed) in enumerate(itertools.product(range(len(study.design)), roads, speeds, seeds)):
+        inputs = {f.label: float(v) for (f, _), v in zip(factors, study.design[r])}
+        p = vec_of_row[r]
+        pid = point_id(base, p, road, speed, seed)
+        points.append(StudyPoint(k, r, inputs, road, float(speed), int(seed), pid))
+        vectors.append(p)
+    if not points:
+        raise _err("design", study.method, "a design with at least one point")
+    study = _with_units(study, factors)
+    return ResolvedStudy(study, model, duration, float(d["start_time"]), tuple(points), tuple(vectors))
+
+
+def _with_units(study: Study, factors) -> Study:
+    import dataclasses
+
+    return dataclasses.replace(study, factors=tuple(dataclasses.replace(f, unit=u) for f, u in factors))
+
+
+def point_id(base: dict, p: np.ndarray, road: str, speed: float, seed: int | None) -> str:
+    """Deterministic id of a point: SHA-256 of the model key, run settings and every parameter's bits (20 hex digits)."""
+    doc = {**base, "p": [float(x).hex() for x in np.asarray(p, float)], "road": road, "speed": float(speed).hex(), "seed": seed}
+    return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:20]

@@ -1,0 +1,272 @@
+"""Run study points on dask.distributed: a local cluster of processes on 127.0.0.1, or a scheduler the user names.
+
+Each worker process builds a target's model once (from its TOML text, so a
+worker needs none of the client's files) and keeps it. The client compiles
+the model once and ships the shared library's bytes to every worker (dask
+``scatter``, broadcast): a worker finds it in its own content-hash cache
+(``$CRANE_SIM_CACHE``, shared or not) or writes it there, after checking that
+the C code it would generate has the digest the library was built from. A
+worker of another platform compiles for itself.
+
+A point's task key is its id: a task lost with a killed worker is rerun by
+dask elsewhere, and its result arrives once. A point whose solver fails (any
+:class:`~crane_model.core.errors.CraneSimError` raised by the run) comes back
+as ``status = "failed"`` with the message; anything else is a bug and stops
+the study.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import platform
+import re
+import sys
+import time
+from collections.abc import Callable, Iterable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..core.errors import CraneSimError, InputError
+from .target import BuiltModel, ModelTarget, build_target
+
+#: seconds to wait for a named scheduler before giving up
+CONNECT_TIMEOUT_S = 5.0
+_ADDRESS = re.compile(r"^(tcp|tls|ucx|inproc)://[^\s/]+:\d+$")
+
+
+@dataclass(frozen=True)
+class LibraryBlob:
+    """A compiled model library: cache file name, bytes, their SHA-256, the generated code's digest, the platform."""
+
+    name: str
+    data: bytes
+    sha256: str
+    digest: str
+    platform: str
+
+
+@dataclass(frozen=True)
+class PointTask:
+    """What a worker needs for one point (SI): parameter vector, road, speed, seed and the run settings."""
+
+    id: str
+    p: tuple[float, ...]
+    road: str
+    speed_m_s: float
+    seed: int
+    duration_s: float
+    start_time_s: float
+    settle_s: float
+    dt_s: float
+    metrics: tuple[str, ...]
+
+
+def this_platform() -> str:
+    """E.g. ``linux-x86_64``: where a shared library built here can be loaded."""
+    return f"{sys.platform}-{platform.machine()}"
+
+
+def library_blob(model: BuiltModel) -> LibraryBlob | None:
+    """Compile ``model`` here (once, content-hash cached) and read its library; None without a C compiler."""
+    from codegen.generate import generate
+
+    from ..run import compiled
+
+    m = compiled(model.system)
+    if m.library is None:
+        return None
+    data = Path(m.library).read_bytes()
+    return LibraryBlob(Path(m.library).name, data, hashlib.sha256(data).hexdigest(), generate(model.system).digest, this_platform())
+
+
+# ---- worker side ---------------------------------------------------------------------------------
+_MODELS: dict[str, tuple[BuiltModel, object]] = {}
+
+
+def worker_model(target: ModelTarget, blob: LibraryBlob | None) -> tuple[BuiltModel, object]:
+    """``target``'s built model and compiled kernels in this process, built once."""
+    hit = _MODELS.get(target.key)
+    if hit is not None:
+        return hit
+    built = build_target(target)
+    _MODELS[target.key] = hit = (built, _kernels(built, blob))
+    return hit
+
+
+def _kernels(built: BuiltModel, blob: LibraryBlob | None):
+    """Load the shipped library (installing it into this machine's cache), or compile here when it cannot be used."""
+    from codegen.build import cache_dir
+    from codegen.generate import generate
+    from codegen.model import load_library
+
+    from ..results.files import atomic_write
+    from ..run import compiled
+
+    if blob is None or blob.platform != this_platform():
+        return compiled(built.system)
+    digest = generate(built.system).digest
+    if digest != blob.digest:
+        raise CraneSimError(f"worker built {built.name} with generated-code digest {digest[:12]}, the client {blob.digest[:12]}: "
+                            "the worker runs another crane-sim version")
+    path = cache_dir() / blob.name
+    if not (path.exists() and hashlib.sha256(path.read_bytes()).hexdigest() == blob.sha256):
+        atomic_write(path, lambda p: p.write_bytes(blob.data), field="CRANE_SIM_CACHE")
+        os.chmod(path, 0o755)
+    return load_library(built.system, path)
+
+
+def evaluate_point(target: ModelTarget, blob: LibraryBlob | None, task: PointTask) -> dict:
+    """Run one point on this worker: {"id", "status" ("ok" | "failed"), "message", "metrics" {column: per-axle list}, "wall_s"}."""
+    from ..run import run
+
+    t0 = time.perf_counter()
+    built, kernels = worker_model(target, blob)
+    try:
+        res = run(built.system, np.array(task.p, dtype=float), task.road, speed=task.speed_m_s, duration=task.duration_s,
+                  seed=task.seed, start_time=task.start_time_s, settle=task.settle_s, dt=task.dt_s, groups=list(built.groups),
+                  suspension_groups=list(built.suspension_groups), model=kernels)
+    except CraneSimError as e:
+        return {"id": task.id, "status": "failed", "message": f"{type(e).__name__}: {e}", "metrics": {},
+                "wall_s": time.perf_counter() - t0}
+    return {"id": task.id, "status": "ok", "message": "", "metrics": point_metrics(res, task.metrics),
+            "wall_s": time.perf_counter() - t0}
+
+
+def point_metrics(res, metrics: Iterable[str]) -> dict[str, list[float]]:
+    """Per-axle metric columns of a :class:`~crane_model.run.RunResult` (vehicle-level values repeated per axle)."""
+    n = len(res.statistics)
+    out: dict[str, list[float]] = {}
+    metrics = set(metrics)
+    st = res.statistics
+    for m, col, attr in (("static", "static_N", "static_N"), ("mean", "mean_N", "mean_N"), ("std", "std_N", "std_N"),
+                         ("dlc", "dlc", "dlc"), ("liftoff", "liftoff_fraction", "liftoff_fraction")):
+        if m in metrics:
+            out[col] = [float(getattr(s, attr)) for s in st]
+    if "damage" in metrics:
+        from ..results.damage import run_damage
+
+        d = run_damage(res)
+        if "unavailable" in d:
+            raise CraneSimError(d["unavailable"])
+        out["relative_damage"] = [float(a["relative_damage"]) for a in d["axles"]]
+        out["p95_N"] = [float(a["p95_N"]) for a in d["axles"]]
+        out["weighted_stress_factor"] = [float(d["vehicle"]["weighted_stress_factor"])] * n
+        out["aggregate_p95_N"] = [float(d["vehicle"]["aggregate_p95_N"])] * n
+    if "power_share" in metrics:
+        ps = res.power_share
+        out["axle_power_share"] = [float(v) for v in ps["axles"]]
+        out["below_5hz_share"] = [float(v) for v in ps["below_5hz"]]
+        out["part_power_share"] = [float(ps[g]) for g in res.groups]
+    return out
+
+
+# ---- client side ---------------------------------------------------------------------------------
+def default_workers() -> int:
+    """Worker processes of the default local cluster: one per core this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:
+        return max(1, os.cpu_count() or 1)
+
+
+def check_scheduler_address(address: str) -> str:
+    """``tcp://HOST:PORT`` (or tls://, ucx://); InputError otherwise."""
+    if not _ADDRESS.match(address):
+        raise InputError("--scheduler", address, "a dask scheduler address tcp://HOST:PORT")
+    return address
+
+
+class Executor:
+    """A dask client on a local cluster (``scheduler=None``) or on the scheduler at ``scheduler``; a context manager."""
+
+    def __init__(self, scheduler: str | None = None, workers: int | None = None, *, connect_timeout_s: float = CONNECT_TIMEOUT_S,
+                 client=None):
+        if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+            raise InputError("--workers", workers, "an integer >= 1")
+        if scheduler is not None and workers is not None:
+            raise InputError("--workers", workers, "no --workers with --scheduler (the cluster has its own workers)")
+        self.scheduler = check_scheduler_address(scheduler) if scheduler is not None else None
+        self.workers = workers
+        self.connect_timeout_s = connect_timeout_s
+        self.client = client
+        self.cluster = None
+        self._own = client is None
+
+    def __enter__(self) -> Executor:
+        if self.client is not None:
+            return self
+        import logging
+
+        from distributed import Client, LocalCluster
+
+        if self.scheduler is None:
+            self.cluster = LocalCluster(n_workers=self.workers or default_workers(), threads_per_worker=1, processes=True,
+                                        host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
+            self.client = Client(self.cluster)
+            return self
+        try:
+            self.client = Client(self.scheduler, timeout=f"{self.connect_timeout_s}s")
+        except (OSError, TimeoutError) as e:
+            raise InputError("--scheduler", self.scheduler, f"a reachable dask scheduler (no answer within {self.connect_timeout_s:g} s: "
+                             f"{str(e).splitlines()[0][:160] if str(e) else type(e).__name__})") from None
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if not self._own:
+            return
+        if self.client is not None:
+            self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+    @property
+    def n_workers(self) -> int:
+        return len(self.client.scheduler_info(n_workers=-1)["workers"]) if self.client is not None else 0
+
+    def run(self, target: ModelTarget, blob: LibraryBlob | None, tasks: list[PointTask], *,
+            window: int | None = None) -> Iterator[dict]:
+        """Yield each task's outcome (:func:`evaluate_point`) as it finishes; at most ``window`` tasks queued at once."""
+        from distributed import as_completed
+
+        if not tasks:
+            return
+        client = self.client
+        [target_f] = client.scatter([target], broadcast=True, hash=False)
+        blob_f = client.scatter([blob], broadcast=True, hash=False)[0] if blob is not None else None
+        window = window or max(64, 8 * max(1, self.n_workers))
+        todo = iter(tasks)
+
+        def submit(task: PointTask):
+            return client.submit(evaluate_point, target_f, blob_f, task, key=f"crane-sim-point-{task.id}", pure=False, retries=0)
+
+        live = as_completed([submit(t) for t in _take(todo, window)])
+        try:
+            for fut in live:
+                out = fut.result()
+                nxt = next(todo, None)
+                if nxt is not None:
+                    live.add(submit(nxt))
+                fut.release()
+                yield out
+        finally:
+            live.clear()
+
+
+def _take(it: Iterator, n: int) -> list:
+    out = []
+    for _ in range(n):
+        try:
+            out.append(next(it))
+        except StopIteration:
+            break
+    return out
+
+
+def run_tasks(executor: Executor, target: ModelTarget, blob: LibraryBlob | None, tasks: list[PointTask],
+              on_result: Callable[[dict], None]) -> None:
+    """Run every task, calling ``on_result(outcome)`` in the client as each finishes."""
+    for out in executor.run(target, blob, tasks):
+        on_result(out)

@@ -1,0 +1,92 @@
+"""The model a study or sweep runs, as plain data a worker on another machine can rebuild.
+
+A :class:`ModelTarget` holds the vehicle configuration as TOML text (or the
+quarter-truck suspension name), never a file path: a worker that does not
+see the client's files rebuilds the very same system from it. Its ``key``
+(SHA-256 of kind, text and joint mode) names the model in per-process caches.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..core.errors import InputError
+
+QUARTER_TRUCK = "quarter-truck:"
+
+
+@dataclass(frozen=True)
+class ModelTarget:
+    """A buildable model: ``kind`` "config" (``text`` = vehicle TOML) or "quarter-truck" (``text`` = suspension)."""
+
+    kind: str
+    text: str
+    joints: str | None = None
+    label: str = ""
+
+    @property
+    def key(self) -> str:
+        return hashlib.sha256("\0".join([self.kind, self.text, self.joints or ""]).encode()).hexdigest()[:20]
+
+
+@dataclass(frozen=True)
+class BuiltModel:
+    """A target built in this process: system, per-axle part and suspension groups, base parameters (SI)."""
+
+    name: str
+    system: object
+    groups: tuple[str, ...]
+    suspension_groups: tuple[str, ...]
+    base: dict
+    defaults: dict = field(default_factory=dict)
+    boom: object = None  # the vehicle's ModalBoom (None: quarter truck)
+
+
+def target_from(spec: str, joints: str | None = None, base_dir: str | Path | None = None) -> ModelTarget:
+    """The target of a preset name, a configuration TOML (relative to ``base_dir``) or ``quarter-truck:SUSPENSION``."""
+    from ..vehicles import config_to_toml, load_config
+
+    if spec.startswith(QUARTER_TRUCK):
+        return ModelTarget("quarter-truck", spec[len(QUARTER_TRUCK):], joints, spec)
+    path = Path(spec)
+    if base_dir is not None and not path.is_absolute() and (Path(base_dir) / path).exists():
+        spec = str(Path(base_dir) / path)
+    config = load_config(spec)
+    return ModelTarget("config", config_to_toml(config), joints, spec)
+
+
+def config_target(config, joints: str | None = None, label: str = "") -> ModelTarget:
+    """The target of a :class:`~crane_model.vehicles.VehicleConfig` (e.g. one point of a configuration sweep)."""
+    from ..vehicles import config_to_toml
+
+    return ModelTarget("config", config_to_toml(config), joints, label or config.name)
+
+
+def build_target(target: ModelTarget) -> BuiltModel:
+    """Build ``target``'s system (the same on every machine: the generated C code's digest shows it)."""
+    import dataclasses
+    import tomllib
+
+    if target.kind == "quarter-truck":
+        from .quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+
+        system = build_quarter_truck(target.text, target.joints or "stiff")
+        base = case_overrides(system, QuarterTruckCase(target.text))
+        defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0}
+        return BuiltModel(f"quarter-truck-{target.text}", system, ("quarter truck",) * 2, ("front axle", "rear axle"),
+                          base, defaults)
+    if target.kind != "config":
+        raise InputError("target", target.kind, "'config' or 'quarter-truck'")
+    from ..laws.joint import check_joints
+    from ..vehicles import build_vehicle, config_from_dict
+
+    config = config_from_dict(tomllib.loads(target.text), source=target.label or "study target")
+    if target.joints is not None:
+        config = dataclasses.replace(config, joints=check_joints(target.joints, "joints"))
+    vehicle = build_vehicle(config)
+    defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
+                "start_time": config.start_time_s}
+    return BuiltModel(vehicle.name, vehicle.system, tuple(a.group for a in vehicle.axles),
+                      tuple(a.suspension for a in vehicle.axles), dict(vehicle.parameters), defaults, vehicle.modal)
