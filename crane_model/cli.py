@@ -235,6 +235,9 @@ def _add_output_commands(sub) -> None:
     sw.add_argument("--svg", action="store_true")
     sw.add_argument("--json", action="store_true", help="print the result as JSON")
     sw.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    sw.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes of the local dask cluster "
+                    "running the points (default: one per core)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="run the points on an existing dask scheduler tcp://HOST:PORT")
     sw.set_defaults(func=_lazy("sweep"))
 
     st = sub.add_parser("study", help="a study at scale (grid, list, Latin hypercube, Sobol x roads x speeds x seeds) on "

@@ -16,7 +16,12 @@ from ..progress import ProgressBar
 
 
 def _target(target: str, joints: str | None = None):
-    """(name, system, base parameters, groups, suspension groups, run defaults) of a sweep target."""
+    """(name, system, base parameters, groups, suspension groups, run defaults) of a sweep target.
+
+    The run defaults hold ``model``: the :class:`~crane_model.studies.target.ModelTarget` the workers build.
+    """
+    from ..studies.target import ModelTarget, config_target
+
     if target.startswith("quarter-truck:"):
         from ..studies.quarter_truck import (
             QuarterTruckCase,
@@ -27,19 +32,22 @@ def _target(target: str, joints: str | None = None):
         susp = target.split(":", 1)[1]
         system = build_quarter_truck(susp, joints or "stiff")
         base = case_overrides(system, QuarterTruckCase(susp))
-        defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0}
+        defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0,
+                    "model": ModelTarget("quarter-truck", susp, joints, target)}
         return f"quarter-truck-{susp}", system, base, ["quarter truck"] * 2, ["front axle", "rear axle"], defaults
     from .simulate import load_vehicle
 
     config, vehicle = load_vehicle(target, joints)
     defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
-                "start_time": config.start_time_s, "boom": vehicle.modal}
+                "start_time": config.start_time_s, "boom": vehicle.modal, "model": config_target(config, joints, target)}
     return (vehicle.name, vehicle.system, dict(vehicle.parameters), [a.group for a in vehicle.axles],
             [a.suspension for a in vehicle.axles], defaults)
 
 
 def command(args: argparse.Namespace) -> int:
-    from ..studies.sweep import check_parameter, parse_values, sweep
+    from ..studies.executor import Executor
+    from ..studies.sweep import check_parameter, parse_values, sweep_distributed
+    from ..studies.target import BuiltModel
     from .simulate import parse_set
 
     name, system, base, groups, sgroups, d = _target(args.target, args.joints)
@@ -61,13 +69,14 @@ def command(args: argparse.Namespace) -> int:
     values = parse_values(args.values, args.range)
     base = {**base, **parse_set(args.set)}
     out = _out_dir(args, f"{name}_{args.param}")
-    bar = None if args.json else ProgressBar(f"sweep {args.param} ({len(values)} points)", delay_s=0.0)
-    res = sweep(
-        system, args.param, values, base=base, road=args.road or d["road"], speed=args.speed or d["speed"],
-        duration=args.duration or d["duration"], seed=d["seed"] if args.seed is None else args.seed,
-        start_time=d["start_time"], dt=args.dt, groups=groups, suspension_groups=sgroups, name=name, progress=bar,
-        boom=d.get("boom"),
-    )
+    built = BuiltModel(name, system, tuple(groups), tuple(sgroups), base, d, d.get("boom"))
+    with Executor(args.scheduler, args.workers) as ex:
+        bar = None if args.json else ProgressBar(f"sweep {args.param} ({len(values)} points)", delay_s=0.0)
+        res = sweep_distributed(
+            ex, d["model"], args.param, values, built=built, road=args.road or d["road"], speed=args.speed or d["speed"],
+            duration=args.duration or d["duration"], seed=d["seed"] if args.seed is None else args.seed,
+            start_time=d["start_time"], dt=args.dt, name=name, progress=bar,
+        )
     head = f"{name}: {args.param} over {len(values)} values, road {res.road}, {res.speed_m_s:g} m/s, {res.duration_s:g} s, {res.wall_s:.1f} s wall"
     return _report(res, out, args, head)
 

@@ -112,10 +112,6 @@ class Study:
         """The metric columns of the dataset, in order."""
         return tuple(c for m in self.metrics for c in METRICS[m])
 
-    @property
-    def n_points(self) -> int:
-        return len(self.design) * len(self.roads) * len(self.speeds_m_s) * len(self.seeds)
-
 
 def _err(field: str, value, allowed: str) -> InputError:
     return InputError(field, value, allowed)
@@ -368,6 +364,11 @@ def resolve(study: Study, model: BuiltModel | None = None) -> ResolvedStudy:
     roads = study.roads or (str(d["road"]),)
     speeds = study.speeds_m_s or (float(d["speed"]),)
     seeds = study.seeds or ((int(d["seed"]),) if d.get("seed") is not None else (1,))
+    last_x = float(max(system.tire_x))
+    for v in speeds:
+        if not duration > float(d["start_time"]) + last_x / v + study.settle_s + study.dt_s:
+            raise _err("duration_s", duration, f"> {float(d['start_time']) + last_x / v + study.settle_s:g} s, when the last "
+                       f"tire has met the road at {v:g} m/s" + (f" and settled {study.settle_s:g} s" if study.settle_s else ""))
     p0 = system.parameter_vector(model.base)
     vec_of_row = []
     for r, row in enumerate(study.design):
@@ -396,6 +397,13 @@ def resolve(study: Study, model: BuiltModel | None = None) -> ResolvedStudy:
         vectors.append(p)
     if not points:
         raise _err("design", study.method, "a design with at least one point")
+    seen: dict[str, StudyPoint] = {}
+    for pt in points:
+        if pt.id in seen:
+            q = seen[pt.id]
+            raise _err(f"design point {pt.design_index + 1}", pt.inputs, f"points that differ (it repeats point {q.design_index + 1} "
+                       f"on road {q.road}, {q.speed_m_s:g} m/s, seed {q.seed})")
+        seen[pt.id] = pt
     study = _with_units(study, factors)
     return ResolvedStudy(study, model, duration, float(d["start_time"]), tuple(points), tuple(vectors))
 

@@ -228,6 +228,74 @@ def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray
     )
 
 
+def sweep_distributed(executor, target, param: str | Sequence[str], values, *, built=None, base: dict | None = None,
+                      road: str = "average", speed: float = 20.0, duration: float = 10.0, seed: int | None = 1,
+                      start_time: float = 1.0, dt: float = 1e-3, name: str | None = None, progress=None) -> SweepResult:
+    """:func:`sweep` with the points run on ``executor`` (:class:`crane_model.studies.executor.Executor`).
+
+    ``target`` is the :class:`~crane_model.studies.target.ModelTarget` the workers build (``built``: it, built here;
+    default built from ``target``); ``road`` a road spec the workers build. The result is the one :func:`sweep` gives
+    (same parameter vectors, same runs), bit for bit; a failed point raises its error.
+    """
+    import dataclasses
+    import time
+
+    from ..boom.scaling import FREQUENCY_PARAMETER, SCALE_PARAMETER
+    from .design import point_id
+    from .executor import PointTask, library_blob
+    from .target import build_target
+
+    built = built or build_target(target)
+    system = built.system
+    label, unit_override, values_out = None, None, [float(v) for v in values]
+    if isinstance(param, str) and param == FREQUENCY_PARAMETER:
+        scales, label = boom_frequency_scales(built.boom, values_out)
+        param, values, unit_override = SCALE_PARAMETER, scales, "Hz"
+    names = tied_names(param)
+    idx = [check_parameter(system, n) for n in names]
+    units = {getattr(system.parameters[k], "unit", "") or "" for k in idx}
+    if len(units) > 1:
+        raise InputError("--param", " = ".join(names), f"parameters with one unit (these have {', '.join(sorted(units))})")
+    values = [float(v) for v in values]
+    if not values:
+        raise InputError("--values", values, "at least one value")
+    if not isinstance(road, str):
+        raise InputError("road", road, "a road spec (text) for a sweep on workers")
+    p0 = system.parameter_vector({**built.base, **(base or {})})
+    ps = [system.parameter_vector(dict.fromkeys(names, v), base=p0) for v in values]
+    key = {"target": target.key, "duration_s": float(duration).hex(), "dt_s": float(dt).hex(), "settle_s": 0.0.hex(),
+           "start_time_s": float(start_time).hex()}
+    ids = [point_id(key, p, road, speed, seed) for p in ps]
+    tasks = list({i: PointTask(i, tuple(float(x) for x in p), road, float(speed), seed, float(duration), float(start_time), 0.0,
+                               float(dt), ("static", "mean", "std", "power_share")) for i, p in zip(ids, ps)}.values())
+    t0 = time.perf_counter()
+    rd = make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)  # checks the spec here; its name
+    blob = library_blob(built)
+    outcome = {}
+    for k, out in enumerate(executor.run(target, blob, tasks)):
+        if out["status"] != "ok":
+            from ..core.errors import SolverError
+
+            raise SolverError(f"sweep point {param} = {values[ids.index(out['id'])]:g}: {out['message']}")
+        outcome[out["id"]] = out["metrics"]
+        if progress:
+            progress((k + 1) / len(tasks))
+    gr = tuple(built.groups)
+    parts = list(dict.fromkeys(gr))
+    m = [outcome[i] for i in ids]
+    share = {pt: [float(o["part_power_share"][gr.index(pt)]) for o in m] for pt in parts}
+    res = SweepResult(
+        name=name or built.name, param=" = ".join(names), unit=getattr(system.parameters[idx[0]], "unit", "") or "",
+        values=np.array(values), axle_labels=tuple(f"axle {k + 1} ({g})" for k, g in enumerate(gr)), groups=gr,
+        static_N=np.array([o["static_N"] for o in m]), mean_N=np.array([o["mean_N"] for o in m]),
+        std_N=np.array([o["std_N"] for o in m]), part_share=share, road=rd.name, speed_m_s=speed, duration_s=duration,
+        wall_s=time.perf_counter() - t0, library=(blob.name if blob else "",),
+    )
+    if label is not None:
+        res = dataclasses.replace(res, param=label, unit=unit_override, values=np.array(values_out))
+    return res
+
+
 class _Monotonic:
     """Forward only increasing fractions (a point's end and the next point's start coincide)."""
 
