@@ -183,7 +183,9 @@ class Executor:
     """A dask client on a local cluster (``scheduler=None``) or on the scheduler at ``scheduler``; a context manager."""
 
     def __init__(self, scheduler: str | None = None, workers: int | None = None, *, connect_timeout_s: float = CONNECT_TIMEOUT_S,
-                 client=None):
+                 client=None, worker_env: dict | None = None):
+        """``client``: an existing dask Client to use (not closed at exit); ``worker_env``: environment variables of the
+        local cluster's worker processes (e.g. their own ``CRANE_SIM_CACHE``)."""
         if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
             raise InputError("--workers", workers, "an integer >= 1")
         if scheduler is not None and workers is not None:
@@ -194,6 +196,7 @@ class Executor:
         self.client = client
         self.cluster = None
         self._own = client is None
+        self.worker_env = dict(worker_env or {})
 
     def __enter__(self) -> Executor:
         if self.client is not None:
@@ -204,7 +207,8 @@ class Executor:
 
         if self.scheduler is None:
             self.cluster = LocalCluster(n_workers=self.workers or default_workers(), threads_per_worker=1, processes=True,
-                                        host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR)
+                                        host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR,
+                                        env=self.worker_env)
             self.client = Client(self.cluster)
             return self
         try:
@@ -264,9 +268,3 @@ def _take(it: Iterator, n: int) -> list:
             break
     return out
 
-
-def run_tasks(executor: Executor, target: ModelTarget, blob: LibraryBlob | None, tasks: list[PointTask],
-              on_result: Callable[[dict], None]) -> None:
-    """Run every task, calling ``on_result(outcome)`` in the client as each finishes."""
-    for out in executor.run(target, blob, tasks):
-        on_result(out)
