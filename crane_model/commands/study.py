@@ -20,7 +20,7 @@ def command(args: argparse.Namespace) -> int:
     from ..results.files import atomic_write_json, check_output_dir
     from ..studies.design import load_study, resolve
     from ..studies.executor import Executor
-    from ..studies.runner import run_study, study_dataset
+    from ..studies.runner import pending_points, run_study, study_dataset
 
     if args.max_points is not None and args.max_points < 1:
         raise InputError("--max-points", args.max_points, "an integer >= 1")
@@ -28,10 +28,15 @@ def command(args: argparse.Namespace) -> int:
     rs = resolve(study)
     out = check_output_dir(args.out if args.out else Path("studies") / re.sub(r"[^A-Za-z0-9_.-]+", "_", study.name))
     study_dataset(rs, out).check_compatible()
-    with Executor(args.scheduler, args.workers) as ex:
-        workers = ex.n_workers
-        bar = ProgressBar(f"study {study.name} ({len(rs.points)} points)", delay_s=0.0)
-        res = run_study(rs, out, ex, progress=bar, max_points=args.max_points)
+    executor = Executor(args.scheduler, args.workers)  # checks --scheduler / --workers before anything starts
+    if pending_points(rs, out) == 0:  # all done: no cluster needed
+        workers = 0
+        res = run_study(rs, out, None)
+    else:
+        with executor as ex:
+            workers = ex.n_workers
+            bar = ProgressBar(f"study {study.name} ({len(rs.points)} points)", delay_s=0.0)
+            res = run_study(rs, out, ex, progress=bar, max_points=args.max_points)
     mean_point = sum(res.point_wall_s) / len(res.point_wall_s) if res.point_wall_s else 0.0
     summary = {"name": study.name, "points": res.n_points, "ran": res.ran, "already_done": res.skipped, "failed": res.failed,
                "complete": res.complete, "workers": workers, "scheduler": args.scheduler or "local", "wall_s": res.wall_s,

@@ -58,13 +58,20 @@ def point_rows(rs: ResolvedStudy, index: int, outcome: dict) -> list[dict]:
     return rows
 
 
-def run_study(rs: ResolvedStudy, out_dir: str | Path, executor: Executor, *, progress: Callable[[float], None] | None = None,
+def pending_points(rs: ResolvedStudy, out_dir: str | Path) -> int:
+    """How many points of ``rs`` are not yet in ``out_dir``."""
+    done = study_dataset(rs, out_dir).done_ids()
+    return sum(pt.id not in done for pt in rs.points)
+
+
+def run_study(rs: ResolvedStudy, out_dir: str | Path, executor: Executor | None, *, progress: Callable[[float], None] | None = None,
               max_points: int | None = None, flush_s: float = 5.0, analyse: bool = True) -> StudyOutcome:
     """Run the points of ``rs`` not yet in ``out_dir`` (at most ``max_points`` of them) and consolidate the dataset.
 
     Each finished point is buffered and written into a part file within ``flush_s``
     seconds (atomically); a complete study also gets its figures and, for a Sobol
-    design, sensitivity indices (``analyse``).
+    design, sensitivity indices (``analyse``; redrawn only when points ran or none are there).
+    ``executor`` may be None when no point is left to run.
     """
     t0 = time.perf_counter()
     ds = study_dataset(rs, out_dir, flush_s=flush_s)
@@ -77,11 +84,13 @@ def run_study(rs: ResolvedStudy, out_dir: str | Path, executor: Executor, *, pro
     s = rs.study
     tasks = [PointTask(pt.id, tuple(float(x) for x in rs.vectors[pt.index]), pt.road, pt.speed_m_s, pt.seed, rs.duration_s,
                        rs.start_time_s, s.settle_s, s.dt_s, s.metrics) for pt in todo]
+    if tasks and executor is None:
+        raise ValueError(f"{len(tasks)} points to run and no executor")
     blob = library_blob(rs.model) if tasks else None
     ds.start()
     walls = []
     try:
-        for k, out in enumerate(executor.run(s.target, blob, tasks)):
+        for k, out in enumerate(executor.run(s.target, blob, tasks) if tasks else ()):
             ds.add_point(point_rows(rs, order[out["id"]], out))
             walls.append(out["wall_s"])
             if progress:
@@ -94,7 +103,7 @@ def run_study(rs: ResolvedStudy, out_dir: str | Path, executor: Executor, *, pro
     failed = len(set(np.array(table.column("point_id").to_pylist())[np.array(table.column("status").to_pylist()) == "failed"]))
     outcome = StudyOutcome(Path(out_dir), len(rs.points), len(tasks), len(done & set(order)), failed, complete,
                            time.perf_counter() - t0, walls, table)
-    if complete and analyse:
+    if complete and analyse and (tasks or not (Path(out_dir) / "figures").exists()):
         from .analysis import write_analysis
 
         outcome.files = write_analysis(rs, table, Path(out_dir))
