@@ -87,6 +87,9 @@ def _config_sweep(args: argparse.Namespace) -> int:
 
     if args.target.startswith("quarter-truck:") or args.param:
         raise InputError("--config-param", args.config_param, "a preset or configuration file target, without --param")
+    for opt, v in (("--workers", args.workers), ("--scheduler", args.scheduler)):
+        if v is not None:
+            raise InputError(opt, v, "no executor option with --config-param (a configuration sweep runs in this process)")
     config, _ = load_vehicle(args.target, args.joints)
     values = parse_values(args.values, args.range)
     out = _out_dir(args, f"{config.name}_{args.config_param}")

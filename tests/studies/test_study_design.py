@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from study_helpers import QT_LHS, write_study
@@ -96,3 +98,32 @@ def test_bad_study_names_the_field(change, field):
     with pytest.raises(InputError) as e:
         resolve(study_from_dict(doc))
     assert str(e.value).startswith(field), str(e.value)
+
+
+@pytest.mark.parametrize("path", sorted((Path(__file__).resolve().parents[2] / "examples" / "studies").glob("*.toml")),
+                         ids=lambda p: p.name)
+def test_example_studies_resolve(path):
+    rs = resolve(load_study(path))
+    assert len(rs.points) == {"tm9120-dolly.toml": 32 * 3, "quarter-truck-sobol.toml": 64 * 5}[path.name]
+
+
+def test_sobol_indices_of_an_additive_metric_match_the_variance_shares():
+    """y = a x1 + b x2 on a Saltelli sample: S1_i = ST_i = a_i^2 var(x_i) / sum_j a_j^2 var(x_j)."""
+    import pyarrow as pa
+
+    from crane_model.studies.analysis import sobol_indices
+
+    lo, hi = np.array([6000.0, 3e5]), np.array([10000.0, 8e5])
+    s = study({"method": "sobol", "points": 512, "seed": 4}, {"sprung.M": {"low": lo[0], "high": hi[0]},
+                                                              "axle_1.k_s": {"low": lo[1], "high": hi[1]}})
+    rs = resolve(s)
+    coef = {1: np.array([1.0, 0.004]), 2: np.array([1.0, 0.0])}  # axle 2: only the sprung mass matters
+    rows = [{"road": pt.road, "speed_m_s": pt.speed_m_s, "seed": pt.seed, "axle": a, "design_index": pt.design_index,
+             "std_N": float(coef[a] @ [pt.inputs["sprung.M"], pt.inputs["axle_1.k_s"]])} for pt in rs.points for a in (1, 2)]
+    r = sobol_indices(rs, pa.Table.from_pylist(rows), "std_N")
+    var = (hi - lo) ** 2 / 12
+    for a in (1, 2):
+        share = coef[a] ** 2 * var / np.sum(coef[a] ** 2 * var)
+        [ix] = r["indices"][f"axle {a}"].values()
+        assert np.allclose(ix["S1"], share, atol=0.03) and np.allclose(ix["ST"], share, atol=0.03), (a, ix, share)
+    assert r["inputs"] == ["sprung.M", "axle_1.k_s"]
