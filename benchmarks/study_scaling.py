@@ -94,7 +94,7 @@ def main(argv=None) -> int:
             ok &= same and ratio >= TARGET_RATIO
         if args.overhead_points:
             rs = overhead_study(args.overhead_points)
-            t, s, r = timed_run(rs, 1, tmp / "overhead")
+            t, _start, r = timed_run(rs, 1, tmp / "overhead")
             inside = sum(r.point_wall_s) / len(r.point_wall_s)
             per = t / len(rs.points)
             over = per - inside

@@ -36,7 +36,7 @@ def main_effects(inputs: Mapping[str, np.ndarray], metric: np.ndarray, axle: np.
     """One panel per input: the mean of ``metric`` against it, one line per axle; written atomically (PNG/SVG)."""
     plt = pyplot()
     names = list(inputs)
-    axles = sorted(set(int(a) for a in axle))
+    axles = sorted({int(a) for a in axle})
     cs = colours(len(axles))
     fig, axs = plt.subplots(1, len(names), figsize=(3.6 * len(names) + 1.2, 3.4), squeeze=False, sharey=True)
     for ax, name in zip(axs[0], names):
@@ -59,7 +59,7 @@ def scatter_matrix(inputs: Mapping[str, np.ndarray], metrics: Mapping[str, np.nd
                    title: str = "") -> Path:
     """Rows: metrics; columns: inputs; every point x axle as a dot coloured by axle; written atomically (PNG/SVG)."""
     plt = pyplot()
-    axles = sorted(set(int(a) for a in axle))
+    axles = sorted({int(a) for a in axle})
     cs = dict(zip(axles, colours(len(axles))))
     fig, axs = plt.subplots(len(metrics), len(inputs), figsize=(2.8 * len(inputs) + 1.0, 2.4 * len(metrics) + 0.8),
                             squeeze=False, sharex="col", sharey="row")

@@ -23,9 +23,10 @@ import platform
 import re
 import sys
 import time
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Self
 
 import numpy as np
 
@@ -198,7 +199,7 @@ class Executor:
         self._own = client is None
         self.worker_env = dict(worker_env or {})
 
-    def __enter__(self) -> Executor:
+    def __enter__(self) -> Self:
         if self.client is not None:
             return self
         import logging

@@ -46,7 +46,7 @@ def test_unreachable_scheduler_is_one_line_exit_2_and_no_dataset(tmp_path):
     address = f"tcp://127.0.0.1:{free_port()}"
     proc = subprocess.run([sys.executable, "-m", "crane_model.cli", "study", str(path), "--scheduler", address, "--out", str(out)],
                           capture_output=True, text=True, timeout=300, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin",
-                                                                            "HOME": str(tmp_path)})
+                                                                            "HOME": str(tmp_path)}, check=False)
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"error: --scheduler = '{address}' is invalid: allowed a reachable"), proc.stderr

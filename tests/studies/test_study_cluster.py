@@ -125,7 +125,7 @@ def test_sweep_on_the_executor_equals_the_serial_sweep(two):
     target = ModelTarget("quarter-truck", "leaf-spring")
     built = build_target(target)
     values = [6000.0, 8000.0, 6000.0]  # a repeated value runs once and fills both places
-    kw = dict(base=built.base, road="average", speed=20.0, duration=2.0, seed=4, start_time=1.0)
+    kw = {"base": built.base, "road": "average", "speed": 20.0, "duration": 2.0, "seed": 4, "start_time": 1.0}
     serial = sweep(built.system, "sprung.M", values, groups=list(built.groups), suspension_groups=list(built.suspension_groups), **kw)
     dist = sweep_distributed(two, target, "sprung.M", values, built=built, **kw)
     assert dist.table() == serial.table() and dist.to_csv() == serial.to_csv()

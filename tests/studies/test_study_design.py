@@ -71,7 +71,10 @@ def test_ids_depend_on_what_decides_the_result_only(tmp_path):
 
 
 def test_list_design_and_boom_frequency_maps_onto_the_stiffness_scale():
-    from crane_model.boom.scaling import boom_frequency_hz, stiffness_scale_for_frequency
+    from crane_model.boom.scaling import (
+        boom_frequency_hz,
+        stiffness_scale_for_frequency,
+    )
 
     s = study_from_dict({**BASE, "target": "telescoping-tm9120", "duration_s": 3.0,
                          "design": {"method": "list", "points": [{"boom.frequency_hz": 2.0}, {"boom.frequency_hz": 3.0}]}})
