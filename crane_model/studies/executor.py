@@ -1,12 +1,16 @@
 """Run study points on dask.distributed: a local cluster of processes on 127.0.0.1, or a scheduler the user names.
 
-Each worker process builds a target's model once (from its TOML text, so a
-worker needs none of the client's files) and keeps it. The client compiles
-the model once and ships the shared library's bytes to every worker (dask
-``scatter``, broadcast): a worker finds it in its own content-hash cache
-(``$CRANE_SIM_CACHE``, shared or not) or writes it there, after checking that
-the C code it would generate has the digest the library was built from. A
-worker of another platform compiles for itself.
+The client builds the model and compiles it once, then ships both to every
+worker (dask ``scatter``, broadcast): the built model pickled (CasADi's pickle
+context), so every worker runs the client's very system, bit for bit (a
+vehicle's boom comes out of an eigen-decomposition whose last bits depend on
+the BLAS threads and CPU: rebuilding it on a worker would give another model),
+and the shared library's bytes, which a worker finds in its own content-hash
+cache (``$CRANE_SIM_CACHE``, shared or not) or writes there, after checking
+that the system's C code has the digest the library was built from. A worker
+of another platform compiles the system for itself; one of another crane-sim
+version refuses. Without a blob (no C compiler on the client) a worker builds
+the target from its TOML text and compiles it.
 
 A point's task key is its id: a task lost with a killed worker is rerun by
 dask elsewhere, and its result arrives once. A point whose solver fails (any
@@ -39,14 +43,17 @@ _ADDRESS = re.compile(r"^(tcp|tls|ucx|inproc)://[^\s/]+:\d+$")
 
 
 @dataclass(frozen=True)
-class LibraryBlob:
-    """A compiled model library: cache file name, bytes, their SHA-256, the generated code's digest, the platform."""
+class ModelBlob:
+    """A built model for the workers: pickled :class:`BuiltModel`, its library (cache file name, bytes, their SHA-256),
+    the generated code's digest, the platform and the crane-sim version it was made with."""
 
+    model: bytes
     name: str
     data: bytes
     sha256: str
     digest: str
     platform: str
+    version: str
 
 
 @dataclass(frozen=True)
@@ -70,34 +77,55 @@ def this_platform() -> str:
     return f"{sys.platform}-{platform.machine()}"
 
 
-def library_blob(model: BuiltModel) -> LibraryBlob | None:
-    """Compile ``model`` here (once, content-hash cached) and read its library; None without a C compiler."""
+def model_blob(model: BuiltModel) -> ModelBlob | None:
+    """Compile ``model`` here (once, content-hash cached), pickle it and read its library; None without a C compiler."""
+    import pickle
+
+    import casadi as ca
+
     from codegen.generate import generate
 
+    from .. import __version__
     from ..run import compiled
 
     m = compiled(model.system)
     if m.library is None:
         return None
+    with ca.global_pickle_context():
+        pickled = pickle.dumps(model, protocol=pickle.HIGHEST_PROTOCOL)
     data = Path(m.library).read_bytes()
-    return LibraryBlob(Path(m.library).name, data, hashlib.sha256(data).hexdigest(), generate(model.system).digest, this_platform())
+    return ModelBlob(pickled, Path(m.library).name, data, hashlib.sha256(data).hexdigest(), generate(model.system).digest,
+                     this_platform(), __version__)
 
 
 # ---- worker side ---------------------------------------------------------------------------------
 _MODELS: dict[str, tuple[BuiltModel, object]] = {}
 
 
-def worker_model(target: ModelTarget, blob: LibraryBlob | None) -> tuple[BuiltModel, object]:
-    """``target``'s built model and compiled kernels in this process, built once."""
-    hit = _MODELS.get(target.key)
+def worker_model(target: ModelTarget, blob: ModelBlob | None) -> tuple[BuiltModel, object]:
+    """``target``'s built model (the client's, unpickled from ``blob``) and compiled kernels in this process, made once."""
+    key = f"{target.key}-{blob.sha256 if blob is not None else 'built here'}"
+    hit = _MODELS.get(key)
     if hit is not None:
         return hit
-    built = build_target(target)
-    _MODELS[target.key] = hit = (built, _kernels(built, blob))
+    if blob is None:
+        built = build_target(target)
+    else:
+        import pickle
+
+        import casadi as ca
+
+        from .. import __version__
+
+        if blob.version != __version__:
+            raise CraneSimError(f"worker runs crane-sim {__version__}, the client {blob.version}: install the same version")
+        with ca.global_unpickle_context():
+            built = pickle.loads(blob.model)
+    _MODELS[key] = hit = (built, _kernels(built, blob))
     return hit
 
 
-def _kernels(built: BuiltModel, blob: LibraryBlob | None):
+def _kernels(built: BuiltModel, blob: ModelBlob | None):
     """Load the shipped library (installing it into this machine's cache), or compile here when it cannot be used."""
     from codegen.build import cache_dir
     from codegen.generate import generate
@@ -110,8 +138,8 @@ def _kernels(built: BuiltModel, blob: LibraryBlob | None):
         return compiled(built.system)
     digest = generate(built.system).digest
     if digest != blob.digest:
-        raise CraneSimError(f"worker built {built.name} with generated-code digest {digest[:12]}, the client {blob.digest[:12]}: "
-                            "the worker runs another crane-sim version")
+        raise CraneSimError(f"worker's copy of {built.name} generates C code of digest {digest[:12]}, the client's library "
+                            f"{blob.digest[:12]}: the worker runs another crane-sim or CasADi version")
     path = cache_dir() / blob.name
     if not (path.exists() and hashlib.sha256(path.read_bytes()).hexdigest() == blob.sha256):
         atomic_write(path, lambda p: p.write_bytes(blob.data), field="CRANE_SIM_CACHE")
@@ -119,7 +147,7 @@ def _kernels(built: BuiltModel, blob: LibraryBlob | None):
     return load_library(built.system, path)
 
 
-def evaluate_point(target: ModelTarget, blob: LibraryBlob | None, task: PointTask) -> dict:
+def evaluate_point(target: ModelTarget, blob: ModelBlob | None, task: PointTask) -> dict:
     """Run one point on this worker: {"id", "status" ("ok" | "failed"), "message", "metrics" {column: per-axle list}, "wall_s"}."""
     from ..run import run
 
@@ -231,7 +259,7 @@ class Executor:
     def n_workers(self) -> int:
         return len(self.client.scheduler_info(n_workers=-1)["workers"]) if self.client is not None else 0
 
-    def run(self, target: ModelTarget, blob: LibraryBlob | None, tasks: list[PointTask], *,
+    def run(self, target: ModelTarget, blob: ModelBlob | None, tasks: list[PointTask], *,
             window: int | None = None) -> Iterator[dict]:
         """Yield each task's outcome (:func:`evaluate_point`) as it finishes; at most ``window`` tasks queued at once."""
         from distributed import as_completed

@@ -11,7 +11,7 @@ import numpy as np
 
 from .dataset import StudyDataset, dataset_schema
 from .design import ResolvedStudy
-from .executor import Executor, PointTask, library_blob
+from .executor import Executor, PointTask, model_blob
 
 
 @dataclass
@@ -86,7 +86,7 @@ def run_study(rs: ResolvedStudy, out_dir: str | Path, executor: Executor | None,
                        rs.start_time_s, s.settle_s, s.dt_s, s.metrics) for pt in todo]
     if tasks and executor is None:
         raise ValueError(f"{len(tasks)} points to run and no executor")
-    blob = library_blob(rs.model) if tasks else None
+    blob = model_blob(rs.model) if tasks else None
     ds.start()
     walls = []
     try:

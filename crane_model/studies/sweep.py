@@ -242,7 +242,7 @@ def sweep_distributed(executor, target, param: str | Sequence[str], values, *, b
 
     from ..boom.scaling import FREQUENCY_PARAMETER, SCALE_PARAMETER
     from .design import point_id
-    from .executor import PointTask, library_blob
+    from .executor import PointTask, model_blob
     from .target import build_target
 
     built = built or build_target(target)
@@ -270,7 +270,7 @@ def sweep_distributed(executor, target, param: str | Sequence[str], values, *, b
                                float(dt), ("static", "mean", "std", "power_share")) for i, p in zip(ids, ps)}.values())
     t0 = time.perf_counter()
     rd = make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)  # checks the spec here; its name
-    blob = library_blob(built)
+    blob = model_blob(built)
     outcome = {}
     for k, out in enumerate(executor.run(target, blob, tasks)):
         if out["status"] != "ok":
