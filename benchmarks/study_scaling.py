@@ -11,8 +11,9 @@ Wall times exclude starting the cluster; the ratio t(1) / t(2) has the target
 
 Part 2: near-empty points (the quarter truck, just past the last tire's road
 arrival, 10 ms output samples, one metric) on 1 worker: overhead per point =
-the time between two results arriving at the client - the mean time the worker
-spent inside a point; target < 50 ms. The once-per-study costs (model broadcast,
+the worker's time from its first point's start to its last point's end, per
+point, minus the mean time inside a point (the scheduler's round trip between
+two tasks, with a queue of tasks waiting); target < 50 ms. The once-per-study costs (model broadcast,
 consolidation) are printed apart.
 """
 
@@ -54,8 +55,8 @@ def overhead_study(points: int):
     return resolve(study_from_dict(doc))
 
 
-def timed_run(rs, workers: int, out: Path, arrivals: list | None = None):
-    """(study wall s excluding cluster start, cluster start s, outcome); ``arrivals`` gets each result's arrival time."""
+def timed_run(rs, workers: int, out: Path):
+    """(study wall s excluding cluster start, cluster start s, outcome)."""
     from crane_model.studies.executor import Executor
     from crane_model.studies.runner import run_study
 
@@ -63,7 +64,7 @@ def timed_run(rs, workers: int, out: Path, arrivals: list | None = None):
     with Executor(workers=workers) as ex:
         ex.client.wait_for_workers(workers)
         t1 = time.perf_counter()
-        res = run_study(rs, out, ex, analyse=False, progress=(lambda f: arrivals.append(time.perf_counter())) if arrivals is not None else None)
+        res = run_study(rs, out, ex, analyse=False)
         t2 = time.perf_counter()
     assert res.complete and res.failed == 0, (res.complete, res.failed)
     return t2 - t1, t1 - t0, res
@@ -96,16 +97,16 @@ def main(argv=None) -> int:
             ok &= same and ratio >= TARGET_RATIO
         if args.overhead_points:
             rs = overhead_study(args.overhead_points)
-            arrivals: list[float] = []
-            t, _start, r = timed_run(rs, 1, tmp / "overhead", arrivals)
-            inside = sum(r.point_wall_s[1:]) / (len(r.point_wall_s) - 1)  # the first point also loads the model
-            steady = (arrivals[-1] - arrivals[0]) / (len(arrivals) - 1)  # one worker: results arrive one point apart
-            over = steady - inside
-            fixed = t - (arrivals[-1] - arrivals[0]) - r.point_wall_s[0]
-            print(f"overhead: {len(rs.points)} near-empty points on 1 worker: {steady * 1e3:.1f} ms between results, of which "
-                  f"{inside * 1e3:.1f} ms inside the point: overhead {over * 1e3:.1f} ms per point "
+            t, _start, r = timed_run(rs, 1, tmp / "overhead")
+            spans = sorted(r.point_spans)[1:]  # the first point also loads the model
+            inside = sum(e - b for b, e in spans) / len(spans)
+            per = (spans[-1][1] - spans[0][0]) / len(spans)  # one worker: its points one after the other
+            over = per - inside
+            fixed = t - (spans[-1][1] - spans[0][0])
+            print(f"overhead: {len(rs.points)} near-empty points on 1 worker: {per * 1e3:.1f} ms per point on the worker's clock, "
+                  f"of which {inside * 1e3:.1f} ms inside the point: overhead {over * 1e3:.1f} ms per point "
                   f"(target < {TARGET_OVERHEAD_S * 1e3:.0f} ms): {'met' if over < TARGET_OVERHEAD_S else 'NOT met'}")
-            print(f"  once per study: {fixed:.2f} s (compile/pickle and broadcast the model, write the manifest, consolidate); "
+            print(f"  once per study: {fixed:.2f} s (compile/pickle and broadcast the model, first point, manifest, consolidation); "
                   f"all in: {t / len(rs.points) * 1e3:.1f} ms per point")
             ok &= over < TARGET_OVERHEAD_S
     return 0 if ok else 1

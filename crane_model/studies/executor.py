@@ -148,9 +148,11 @@ def _kernels(built: BuiltModel, blob: ModelBlob | None):
 
 
 def evaluate_point(target: ModelTarget, blob: ModelBlob | None, task: PointTask) -> dict:
-    """Run one point on this worker: {"id", "status" ("ok" | "failed"), "message", "metrics" {column: per-axle list}, "wall_s"}."""
+    """Run one point on this worker: {"id", "status" ("ok" | "failed"), "message", "metrics" {column: per-axle list}, "wall_s",
+    "span" (start and end, s since the epoch, of the task on the worker)}."""
     from ..run import run
 
+    started = time.time()
     t0 = time.perf_counter()
     built, kernels = worker_model(target, blob)
     try:
@@ -159,9 +161,10 @@ def evaluate_point(target: ModelTarget, blob: ModelBlob | None, task: PointTask)
                   suspension_groups=list(built.suspension_groups), model=kernels)
     except CraneSimError as e:
         return {"id": task.id, "status": "failed", "message": f"{type(e).__name__}: {e}", "metrics": {},
-                "wall_s": time.perf_counter() - t0}
-    return {"id": task.id, "status": "ok", "message": "", "metrics": point_metrics(res, task.metrics),
-            "wall_s": time.perf_counter() - t0}
+                "wall_s": time.perf_counter() - t0, "span": (started, time.time())}
+    metrics = point_metrics(res, task.metrics)
+    return {"id": task.id, "status": "ok", "message": "", "metrics": metrics, "wall_s": time.perf_counter() - t0,
+            "span": (started, time.time())}
 
 
 def point_metrics(res, metrics: Iterable[str]) -> dict[str, list[float]]:

@@ -26,6 +26,7 @@ class StudyOutcome:
     complete: bool
     wall_s: float
     point_wall_s: list = field(default_factory=list)
+    point_spans: list = field(default_factory=list)  # (start, end) of each point's task on its worker, s since the epoch
     table: object = None
     files: list = field(default_factory=list)
 
@@ -88,11 +89,12 @@ def run_study(rs: ResolvedStudy, out_dir: str | Path, executor: Executor | None,
         raise ValueError(f"{len(tasks)} points to run and no executor")
     blob = model_blob(rs.model) if tasks else None
     ds.start()
-    walls = []
+    walls, spans = [], []
     try:
         for k, out in enumerate(executor.run(s.target, blob, tasks) if tasks else ()):
             ds.add_point(point_rows(rs, order[out["id"]], out))
             walls.append(out["wall_s"])
+            spans.append(out["span"])
             if progress:
                 progress((k + 1) / len(tasks))
     finally:
@@ -102,7 +104,7 @@ def run_study(rs: ResolvedStudy, out_dir: str | Path, executor: Executor | None,
     complete = len(ids) == len(rs.points)
     failed = len(set(np.array(table.column("point_id").to_pylist())[np.array(table.column("status").to_pylist()) == "failed"]))
     outcome = StudyOutcome(Path(out_dir), len(rs.points), len(tasks), len(done & set(order)), failed, complete,
-                           time.perf_counter() - t0, walls, table)
+                           time.perf_counter() - t0, walls, spans, table)
     if complete and analyse and (tasks or not (Path(out_dir) / "figures").exists()):
         from .analysis import write_analysis
 
