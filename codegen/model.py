@@ -71,3 +71,16 @@ def compile_system(system: System, *, backend: str = "compiled") -> CompiledMode
     funcs = {f.name(): f for f in kernel_functions(system)}
     m = c_identifier(system.name)
     return CompiledModel(system, funcs[f"{m}_ode"], funcs[f"{m}_out"], "interpreter", dae=funcs.get(f"{m}_dae"))
+
+
+def load_library(system: System, library: Path) -> CompiledModel:
+    """``system``'s kernels from a shared library already built for it (e.g. compiled on another machine).
+
+    The caller vouches that ``library`` was built from ``generate(system)`` (a study
+    checks the digest of the generated code before loading it).
+    """
+    model = c_identifier(system.name)
+    ode = ca.external(f"{model}_ode", str(library))
+    out = ca.external(f"{model}_out", str(library))
+    dae = ca.external(f"{model}_dae", str(library)) if system.joints is not None else None
+    return CompiledModel(system, ode, out, "compiled", Path(library), dae, True)
