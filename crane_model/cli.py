@@ -152,6 +152,7 @@ def build_parser() -> argparse.ArgumentParser:
     md.set_defaults(func=_lazy("modes"))
 
     _add_spectral_commands(sub)
+    _add_optimize_command(sub)
 
     pr = sub.add_parser("presets", help="list the shipped configurations, or write one out as a file to edit")
     pr.add_argument("--json", action="store_true", help="print the list as JSON (name, carrier, dolly, boom, description per preset)")
@@ -165,7 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: the order of ``crane-sim --help``: the main job first, then what works on its results, then the studies and tools
-COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "spectral", "sensitivity", "animate",
+COMMAND_ORDER = ("simulate", "presets", "plot", "report", "compare", "sweep", "modes", "spectral", "sensitivity", "optimize", "animate",
                  "quarter-truck", "boom", "export-c", "export-fmu")
 
 
@@ -265,6 +266,11 @@ def _add_spectral_commands(sub) -> None:
             c.add_argument("--param", action="append", metavar="NAME", help="only these parameters (default every settable one)")
             c.add_argument("--plot", metavar="FILE", help="tornado plot of the largest elasticities (PNG or SVG)")
             c.add_argument("--top", type=int, default=20, help="rows in the table (0: all; --json has all)")
+            c.add_argument("--time-domain", action="store_true", help="instead: common-random-number central differences "
+                           "of the nonlinear model over seeded roads, with their standard error (slow: 2 runs per parameter and seed)")
+            c.add_argument("--seeds", type=int, default=10, help="with --time-domain: seeded roads (default 10)")
+            c.add_argument("--duration", type=float, default=30.0, help="with --time-domain: s of road per run (default 30)")
+            c.add_argument("--step", type=float, default=0.05, help="with --time-domain: relative step of each parameter (default 0.05)")
         c.add_argument("--road", default=None, help="good|average|poor|A|iso:C[:slope|:spectral] (default: the configuration's)")
         c.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
         c.add_argument("--set", action="append", metavar="NAME=VALUE",
@@ -273,6 +279,31 @@ def _add_spectral_commands(sub) -> None:
         c.add_argument("--json", action="store_true", help="print one JSON object")
         c.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
         c.set_defaults(func=_lazy(name))
+
+
+def _add_optimize_command(sub) -> None:
+    """optimize: spectral optimisation of runtime parameters, checked in the time domain (crane_model.spectral.optimize)."""
+    op = sub.add_parser("optimize", help="gradient-based optimisation of suspension settings on the spectral metrics, "
+                        "checked in the time domain")
+    op.add_argument("target", metavar="PRESET_OR_FILE")
+    op.add_argument("--vary", action="append", metavar="NAME[=LO:HI]", required=True,
+                    help="a settable runtime parameter and its bounds (SI; default 0.25x-4x its value within its range), repeatable")
+    op.add_argument("--objective", required=True, help="dlc|std|damage[:AXLE_OR_GROUP] (no selector: mean over every axle); "
+                    "a group is a suspension group or a vehicle part (carrier, dolly, truck, trailer)")
+    op.add_argument("--constraint", action="append", metavar="SPEC",
+                    help="deflection:COMP=LO:HI (m) | stroke:COMP=LIMIT:PROB | pressure:COMP=LO:HI (Pa, static +- 3 std) | "
+                         "liftoff=PROB, repeatable")
+    op.add_argument("--road", default=None, help="stationary road (default: the configuration's)")
+    op.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
+    op.add_argument("--set", action="append", metavar="NAME=VALUE", help="start from these runtime parameter values")
+    op.add_argument("--exponent", type=int, default=4, help="road-damage exponent n (default 4)")
+    op.add_argument("--seeds", type=int, default=10, help="seeded roads of the time-domain check (default 10; 0: no check)")
+    op.add_argument("--duration", type=float, default=30.0, help="s of road per time-domain run (default 30)")
+    op.add_argument("--max-iter", type=int, default=60, help="optimiser iterations (default 60)")
+    op.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    op.add_argument("--out", metavar="DIR", required=True, help="output folder (replaced if it exists)")
+    op.add_argument("--json", action="store_true", help="print report.json to stdout")
+    op.set_defaults(func=_lazy("optimize"))
 
 
 def _lazy(name: str):

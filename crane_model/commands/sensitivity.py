@@ -41,8 +41,12 @@ def command(args: argparse.Namespace) -> int:
 
     metric, selector = parse_metric(args.metric)
     n = check_exponent(args.exponent)
+    if getattr(args, "time_domain", False):
+        check_time_domain_args(args)
     tgt = load_target(args.target, args.set, args.joints)
     speed = check_speed(tgt.speed if args.speed is None else args.speed)
+    if getattr(args, "time_domain", False):
+        return time_domain_command(args, tgt, speed, metric, selector, n)
     grad = spectral_gradient(tgt.system, tgt.p, args.road or tgt.road, speed=speed, suspension_groups=tgt.suspension_groups,
                              parameters=args.param or None)
     rows = select_rows(grad.labels, grad.kinds, selector)
@@ -77,4 +81,52 @@ def command(args: argparse.Namespace) -> int:
         print(f"({len(entries) - len(top)} more; --top 0 or --json for all)")
     if args.plot:
         print(f"tornado plot: {args.plot}")
+    return 0
+
+
+def check_time_domain_args(args: argparse.Namespace) -> None:
+    """``--time-domain`` needs named parameters (each costs 2 runs per seed), >= 2 seeds, a duration and step > 0."""
+    if not args.param:
+        raise InputError("--param", None, "one or more --param NAME with --time-domain (each costs 2 runs per seed)")
+    if not 2 <= args.seeds <= 1000:
+        raise InputError("--seeds", args.seeds, "2..1000 seeded roads (the standard error needs their scatter)")
+    if not (np.isfinite(args.duration) and args.duration > 0):
+        raise InputError("--duration", args.duration, "a time > 0 s")
+    if not (np.isfinite(args.step) and 0 < args.step < 0.5):
+        raise InputError("--step", args.step, "a relative step 0 < h < 0.5")
+
+
+def time_domain_command(args: argparse.Namespace, tgt, speed: float, metric: str, selector: str | None, n: int) -> int:
+    """Common-random-number central differences of the nonlinear model, with their standard errors."""
+    import sys
+
+    from ..spectral.sensitivity import check_parameter
+    from ..spectral.time_domain import metric_rows, time_sensitivities
+
+    for name in args.param:
+        check_parameter(tgt.system, name)
+    labels, _ = metric_rows(tgt.system, tgt.suspension_groups)
+    kinds = tuple("axle" if i < len(tgt.system.tire_names) else "group" for i in range(len(labels)))
+    rows = select_rows(tuple(labels), kinds, selector)
+    road = args.road or tgt.road
+    res = time_sensitivities(tgt.system, tgt.p, road, speed=speed, parameters=args.param, metric=metric, rows=rows,
+                             suspension_groups=tgt.suspension_groups, seeds=range(1, args.seeds + 1), duration=args.duration,
+                             rel_step=args.step, n=n, progress=lambda m: print(f"  {m}", file=sys.stderr, flush=True))
+    entries = [{"parameter": r.parameter, kinds[labels.index(r.row)]: r.row, "value": r.value, "step": r.step,
+                "metric_mean": r.metric_mean, "derivative": r.derivative, "stderr": r.stderr,
+                "elasticity": r.elasticity, "elasticity_stderr": r.elasticity_stderr} for r in res]
+    entries.sort(key=lambda e: -abs(e["elasticity"]))
+    label = metric if selector is None else f"{metric}:{selector}"
+    if args.json:
+        print(json.dumps({"metric": label, "target": tgt.name, "road": str(road), "speed_m_s": speed,
+                          "method": "time domain, common-random-number central differences",
+                          "seeds": args.seeds, "duration_s": args.duration, "sensitivities": entries}, indent=2))
+        return 0
+    print(f"{tgt.heading}\n{label} on road {road} at {speed:g} m/s, time domain: {args.seeds} seeds x {args.duration:g} s, "
+          f"central differences +-{100 * args.step:g} % on the same roads (standard error over the seeds)")
+    w = max([9, *(len(e["parameter"]) for e in entries)])
+    print(f"{'parameter':<{w}} {'axle/group':<20} {'value':>12} {'derivative':>12} {'+- s.e.':>10} {'elasticity':>10} {'+- s.e.':>8}")
+    for e in entries:
+        print(f"{e['parameter']:<{w}} {e.get('axle', e.get('group')):<20} {e['value']:12.5g} {e['derivative']:12.5g} "
+              f"{e['stderr']:10.3g} {e['elasticity']:10.4f} {e['elasticity_stderr']:8.4f}")
     return 0

@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import casadi as ca
@@ -43,7 +43,7 @@ import scipy.sparse
 from ..assembly import System
 from ..core.constants import JOINT_RATE, LIFT_OFF
 from ..core.errors import InputError
-from ..equilibrium import _static_functions, solve_equilibrium
+from ..equilibrium import solve_equilibrium, static_equations
 from ..linear import linearize
 from ..results.damage import (
     DAMAGE_EXPONENT,
@@ -82,15 +82,16 @@ def check_parameter(system: System, name: str) -> int:
 
 
 @functools.cache
-def _derivative_functions(system: System) -> tuple[ca.Function, ca.Function, ca.Function]:
-    """(x, p) -> (M, dM/dz) with M = [vec A; vec B; vec C_t; vec D_t; y_t] at u = 0; (w, p) -> dg/dw, dg/dp."""
+def _derivative_functions(system: System, extra: tuple[int, ...] = ()) -> tuple[ca.Function, ca.Function, ca.Function]:
+    """(x, p) -> (M, dM/dz) with M = [vec A; vec B; vec C_o; vec D_o; y_o] at u = 0 (outputs o: tires, then ``extra``);
+    (w, p) -> dg/dw, dg/dp."""
     x, u, p = system.x, system.u, system.p
-    yt = system.y[list(system.tire_outputs)]
+    yt = system.y[list(system.tire_outputs) + list(extra)]
     M = ca.vertcat(ca.vec(ca.jacobian(system.ode, x)), ca.vec(ca.jacobian(system.ode, u)),
                    ca.vec(ca.jacobian(yt, x)), ca.vec(ca.jacobian(yt, u)), yt)
     M = ca.substitute(M, u, ca.DM.zeros(system.nu)) if system.nu else M
     dM = ca.jacobian(M, ca.vertcat(x, p))
-    G, _, n_derived, _ = _static_functions(system)
+    G, n_derived = static_equations(system)
     w = ca.SX.sym("w", system.nx + n_derived)
     ps = ca.SX.sym("p", system.np)
     g = G(w, ps)
@@ -108,6 +109,8 @@ class SpectralGradient:
         parameters, values: the settable parameters differentiated and their values (SI).
         static_N, d_static: static force of each row (N) and its derivative, shape (K, n_param).
         var_N2, d_var: variance of each row (N^2) and its derivative.
+        output_names, output_static, output_d_static, output_var, output_d_var: the same
+            (static value, variance, derivatives; in each output's unit) of the extra named outputs asked for.
     """
 
     labels: tuple[str, ...]
@@ -123,6 +126,11 @@ class SpectralGradient:
     tire_d_static: np.ndarray
     tire_var: np.ndarray
     tire_d_var: np.ndarray
+    output_names: tuple[str, ...] = ()
+    output_static: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    output_d_static: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
+    output_var: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    output_d_var: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
     def metric(self, name: str, n: int = DAMAGE_EXPONENT) -> tuple[np.ndarray, np.ndarray]:
         """(value per row, derivative per row and parameter) of metric ``std``, ``dlc`` or ``damage``."""
@@ -164,6 +172,7 @@ def spectral_gradient(
     suspension_groups: Sequence[str] | None = None,
     grid: FrequencyGrid | None = None,
     parameters: Sequence[str] | None = None,
+    outputs: Sequence[str] = (),
 ) -> SpectralGradient:
     """Variances and static loads of every tire and group and their exact derivatives.
 
@@ -173,6 +182,8 @@ def spectral_gradient(
         suspension_groups: per tire, its group label (groups are the sums of their tires).
         grid: the fixed frequency grid (default: built from the modes at ``p``).
         parameters: names to differentiate (default: every settable parameter).
+        outputs: further named outputs (``system.output_names``: gas pressures, spring forces, ...) whose
+            static value and variance are differentiated too.
     """
     rs = road if isinstance(road, RoadSpectrum) else road_spectrum(road, speed)
     p = system.default_parameters() if p is None else np.asarray(p, float)
@@ -182,24 +193,28 @@ def spectral_gradient(
     m = modal_form(lin, speed)
     grid = grid or frequency_grid(vehicle_modes(m), rs)
     nx, nu, nt = system.nx, system.nu, len(system.tire_outputs)
-    tires = list(system.tire_outputs)
+    extra = tuple(system.output_index(o) for o in outputs)
+    cols = list(system.tire_outputs) + list(extra)
+    no = len(cols)
     names = system.tire_names
     sgroups = list(suspension_groups or names)
     members = [(i,) for i in range(nt)] + [tuple(idx) for idx in group_members(names, sgroups).values()]
     labels = list(names) + list(group_members(names, sgroups))
-    W = np.zeros((len(members), nt))
-    for k, idx in enumerate(members):
+    n_rows = len(members)
+    members_all = members + [(nt + j,) for j in range(len(extra))]
+    W = np.zeros((len(members_all), no))
+    for k, idx in enumerate(members_all):
         W[k, list(idx)] = 1.0
 
     dzdt = _parameter_tangent(system, eq, p, theta)
-    fM, _, _ = _derivative_functions(system)
+    fM, _, _ = _derivative_functions(system, extra)
     M, dMdz = fM(eq.x, eq.p)
     M = np.asarray(M).ravel()
-    rows, cols = dMdz.sparsity().get_triplet()
-    dMdt = scipy.sparse.csr_matrix((np.asarray(dMdz.nonzeros()), (rows, cols)), shape=dMdz.shape) @ dzdt
+    rows, cols_ = dMdz.sparsity().get_triplet()
+    dMdt = scipy.sparse.csr_matrix((np.asarray(dMdz.nonzeros()), (rows, cols_)), shape=dMdz.shape) @ dzdt
 
     # frequency sums and their adjoints
-    resp = responses(m, lin.C[tires], lin.D[tires], grid.freq_hz)
+    resp = responses(m, lin.C[cols], lin.D[cols], grid.freq_hz)
     wq = grid.weights_hz * rs.velocity_psd(grid.freq_hz)
     Hk = resp.H @ W.T
     var = wq @ np.abs(Hk) ** 2
@@ -208,31 +223,35 @@ def spectral_gradient(
     Z = resp.X @ m.V.T
     Rs = resp.r @ m.R.T
     stacked = np.hstack([Z, Rs, resp.E])
-    CVk = (W @ lin.C[tires][:, v]) @ m.V
+    CVk = (W @ lin.C[cols][:, v]) @ m.V
     nv, nr = v.size, rr.size
-    # Q_i = sum_f d(f) g_i(f) stacked(f) per tire i in one matrix product; a group's is the sum over its tires
+    # Q_i = sum_f d(f) g_i(f) stacked(f) per output i in one matrix product; a group's is the sum over its tires
     g_t = 2.0 * wq[:, None] * resp.H.conj()
-    Qt = ((resp.d[:, :, None] * g_t[:, None, :]).reshape(len(wq), nv * nt).T @ stacked).reshape(nv, nt, -1)
+    Qt = ((resp.d[:, :, None] * g_t[:, None, :]).reshape(len(wq), nv * no).T @ stacked).reshape(nv, no, -1)
     Qk = np.einsum("ki,jim->kjm", W, Qt)
-    bars = np.zeros((len(members), M.size))
-    for k in range(len(members)):
+    bars = np.zeros((len(members_all), M.size))
+    for k in range(len(members_all)):
         phys = np.real(m.Vinv.T @ (CVk[k][:, None] * Qk[k]))
         Abar = np.zeros((nx, nx))
         Abar[np.ix_(v, v)] = phys[:, :nv]
         Abar[np.ix_(v, rr)] = phys[:, nv : nv + nr]
         Bbar = np.zeros((nx, nu))
         Bbar[v] = phys[:, nv + nr :]
-        Cbar = np.zeros((nt, nx))
+        Cbar = np.zeros((no, nx))
         Cbar[:, v] = np.outer(W[k], np.real(g[:, k] @ Z))
         Cbar[:, rr] = np.outer(W[k], np.real(g[:, k] @ Rs))
         Dbar = np.outer(W[k], np.real(g[:, k] @ resp.E))
-        bars[k, : M.size - nt] = np.concatenate([a.ravel(order="F") for a in (Abar, Bbar, Cbar, Dbar)])
-    d_var = bars @ dMdt
-    P_t, dP_t = M[-nt:], dMdt[-nt:]
+        bars[k, : M.size - no] = np.concatenate([a.ravel(order="F") for a in (Abar, Bbar, Cbar, Dbar)])
+    d_var_all = bars @ dMdt
+    var_all = var
+    Wt = W[:n_rows, :nt]
+    y0, dy0 = M[-no:], dMdt[-no:]
+    P_t, dP_t = y0[:nt], dy0[:nt]
     return SpectralGradient(
-        tuple(labels), tuple(["axle"] * nt + ["group"] * (len(members) - nt)), tuple(members),
+        tuple(labels), tuple(["axle"] * nt + ["group"] * (n_rows - nt)), tuple(members),
         tuple(system.parameter_names[i] for i in theta), p[theta].copy(),
-        W @ P_t, W @ dP_t, var, d_var, P_t, dP_t, var[:nt], d_var[:nt],
+        Wt @ P_t, Wt @ dP_t, var_all[:n_rows], d_var_all[:n_rows], P_t, dP_t, var_all[:nt], d_var_all[:nt],
+        tuple(outputs), y0[nt:].copy(), dy0[nt:], var_all[n_rows:], d_var_all[n_rows:],
     )
 
 

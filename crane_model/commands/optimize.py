@@ -1,0 +1,161 @@
+"""``crane-sim optimize TARGET --vary NAME[=LO:HI] ... --objective METRIC [--constraint ...] --out DIR``.
+
+Gradient-based (SLSQP, exact AD gradients) optimisation of runtime
+parameters on the spectral metrics (:mod:`crane_model.spectral.optimize`),
+then the optimum checked in the time domain (nonlinear model) against the
+baseline on seeded roads, paired per seed (common random numbers,
+:mod:`crane_model.spectral.time_domain`). DIR gets ``optimum.toml`` (a
+configuration ``crane-sim simulate`` runs), ``report.json`` and
+``report.md``. Every input is checked before any work; nothing is written
+on an error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..core.errors import InputError
+from .simulate import effective_config, load_vehicle, parse_set
+from .spectral import QUARTER_TRUCK, check_speed
+
+
+def _check_args(args: argparse.Namespace) -> None:
+    from ..results.files import check_output_dir
+
+    if args.target.startswith(QUARTER_TRUCK):
+        raise InputError("target", args.target, "a preset or configuration file (the optimum is written as a configuration)")
+    if args.seeds != 0 and not 2 <= args.seeds <= 1000:
+        raise InputError("--seeds", args.seeds, "0 (no time-domain check) or 2..1000 seeded roads (10 or more for the report)")
+    if not (np.isfinite(args.duration) and args.duration > 0):
+        raise InputError("--duration", args.duration, "a time > 0 s")
+    if args.max_iter < 1:
+        raise InputError("--max-iter", args.max_iter, ">= 1")
+    check_output_dir(args.out)
+
+
+def command(args: argparse.Namespace) -> int:
+    from ..results.damage import check_exponent
+    from ..spectral.optimize import describe, make_problem, objective_rows, optimise
+
+    _check_args(args)
+    n = check_exponent(args.exponent)
+    config, vehicle = load_vehicle(args.target, args.joints)
+    system = vehicle.system
+    sets = parse_set(args.set, system)
+    p = system.parameter_vector({**vehicle.parameters, **sets})
+    speed = check_speed(config.speed_m_s if args.speed is None else args.speed)
+    road = args.road or config.road
+    parts = [a.group for a in vehicle.axles]
+    sgroups = [a.suspension for a in vehicle.axles]
+    sel = args.objective.partition(":")[2].strip()
+    groups = parts if sel in parts and sel not in sgroups else sgroups
+    problem = make_problem(system, p, road, speed=speed, vary=args.vary, objective=args.objective,
+                           constraints=args.constraint or [], n=n, suspension_groups=groups)
+    say = lambda m: print(m, file=sys.stderr, flush=True)
+    say(f"optimising {len(problem.variables)} parameters of {vehicle.name} (spectral, exact gradients) ...")
+    res = optimise(problem, max_iter=args.max_iter)
+    say(f"{'converged' if res.converged else 'NOT converged'} after {res.iterations} iterations, {res.evaluations} evaluations, "
+        f"{res.wall_s:.1f} s: {args.objective} {res.objective_start:.5g} -> {res.objective_best:.5g}")
+    base_ev, best_ev = problem.evaluate(res.start), problem.evaluate(res.best)
+    report = {
+        "target": vehicle.name, "objective": args.objective, "road": str(road), "speed_m_s": speed,
+        "converged": res.converged, "message": res.message, "iterations": res.iterations, "evaluations": res.evaluations,
+        "optimiser": "scipy SLSQP, exact gradients (AD + implicit function theorem + adjoint quadrature)",
+        "spectral_wall_s": res.wall_s,
+        "variables": [{"name": nm, "lower": float(lo), "upper": float(hi), "baseline": float(a), "optimum": float(b),
+                       "at_bound": bool(np.isclose(b, lo, rtol=1e-6) or np.isclose(b, hi, rtol=1e-6))}
+                      for nm, lo, hi, a, b in zip(res.names, res.lower, res.upper, res.start, res.best)],
+        "constraints": [c.text for c in problem.constraints],
+        "spectral": {"baseline": {"objective": res.objective_start, **describe(problem, res.start)},
+                     "optimum": {"objective": res.objective_best, **describe(problem, res.best)},
+                     "relative_change": res.objective_best / res.objective_start - 1.0,
+                     "constraint_margins_optimum": best_ev.constraints.tolist(),
+                     "constraint_margins_baseline": base_ev.constraints.tolist()},
+    }
+    if args.seeds:
+        from ..spectral.time_domain import paired_difference, seeded_metrics
+
+        rows = objective_rows(best_ev.gradient, problem.objective.selector)
+        members = [best_ev.gradient.members[r] for r in rows]
+        seeds = list(range(1, args.seeds + 1))
+        t0 = time.perf_counter()
+        runs = []
+        for label, q in (("baseline", problem.parameters_at(res.start)), ("optimum", problem.parameters_at(res.best))):
+            say(f"time-domain check, {label}: {args.seeds} seeds x {args.duration:g} s ...")
+            m = seeded_metrics(system, q, road, speed=speed, seeds=seeds, duration=args.duration,
+                               metric=problem.objective.metric, rows=members, n=n)
+            runs.append(m.mean(axis=1))
+        pair = paired_difference(runs[0], runs[1])
+        report["time_domain"] = {**pair.summary(), "duration_s": args.duration, "wall_s": time.perf_counter() - t0,
+                                 "method": "nonlinear model, same seeded roads for both (common random numbers), "
+                                           "95 % CI of the paired mean difference (Student t)"}
+    optimum = dict(zip(res.names, (float(v) for v in res.best)))
+    cfg = effective_config(config, vehicle, road=args.road, speed=args.speed, overrides={**sets, **optimum})
+    _write(Path(args.out), cfg, report)
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        print(markdown(report))
+    return 0
+
+
+def markdown(report: dict) -> str:
+    """The report as Markdown (baseline against optimum, spectral and time domain)."""
+    sp = report["spectral"]
+    lines = [f"# Optimisation of {report['target']}: {report['objective']}", "",
+             f"Road {report['road']}, {report['speed_m_s']:g} m/s. {report['optimiser']}.", "",
+             f"**{'Converged' if report['converged'] else 'NOT converged: the best feasible point found is given'}** "
+             f"({report['message']}; {report['iterations']} iterations, {report['evaluations']} evaluations, "
+             f"{report['spectral_wall_s']:.1f} s).", "",
+             "| parameter | lower | upper | baseline | optimum | |", "|---|---:|---:|---:|---:|---|"]
+    for v in report["variables"]:
+        lines.append(f"| {v['name']} | {v['lower']:.5g} | {v['upper']:.5g} | {v['baseline']:.5g} | {v['optimum']:.5g} | "
+                     f"{'at bound' if v['at_bound'] else ''} |")
+    lines += ["", f"Constraints: {', '.join(report['constraints']) or 'none'}", "",
+              "| spectral | baseline | optimum |", "|---|---:|---:|"]
+    for k in sp["baseline"]:
+        a, b = sp["baseline"][k], sp["optimum"][k]
+        fmt = (lambda x: ", ".join(f"{y:.5g}" for y in x)) if isinstance(a, list) else (lambda x: f"{x:.5g}")
+        lines.append(f"| {k} | {fmt(a)} | {fmt(b)} |")
+    lines.append(f"\nSpectral change of the objective: {100 * sp['relative_change']:+.2f} %.")
+    td = report.get("time_domain")
+    if td:
+        lo, hi = td["difference_ci95"]
+        lines += ["", f"Time domain ({td['method']}), {td['seeds']} seeds x {td['duration_s']:g} s, {td['wall_s']:.0f} s wall:", "",
+                  "| | baseline | optimum | optimum - baseline (95 % CI) |", "|---|---:|---:|---:|",
+                  f"| {report['objective']} | {td['baseline_mean']:.5g} | {td['optimum_mean']:.5g} | "
+                  f"{td['difference_mean']:.4g} [{lo:.4g}, {hi:.4g}] |", "",
+                  f"Relative change {100 * td['relative_change']:+.2f} %: "
+                  + ("the interval excludes 0." if td["significant"] else "the interval includes 0 (not significant).")]
+    return "\n".join(lines) + "\n"
+
+
+def _write(out: Path, config, report: dict) -> None:
+    """optimum.toml, report.json and report.md into ``out``, replaced as a whole (nothing left on failure)."""
+    from ..results.files import default_mode, make_dirs, replace_directory
+    from ..vehicles.config import config_to_toml
+
+    parent = out.parent if str(out.parent) else Path(".")
+    make_dirs(parent, "--out")
+    try:
+        tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.tmp-"))
+    except OSError as e:
+        raise InputError("--out", str(out), f"a writable directory ({e.strerror})") from None
+    try:
+        (tmp / "optimum.toml").write_text(config_to_toml(config))
+        (tmp / "report.json").write_text(json.dumps(report, indent=2) + "\n")
+        (tmp / "report.md").write_text(markdown(report))
+        os.chmod(tmp, default_mode(directory=True))
+        replace_directory(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
