@@ -92,7 +92,7 @@ def command(args: argparse.Namespace) -> int:
         for label, q in (("baseline", problem.parameters_at(res.start)), ("optimum", problem.parameters_at(res.best))):
             say(f"time-domain check, {label}: {args.seeds} seeds x {args.duration:g} s ...")
             m = seeded_metrics(system, q, road, speed=speed, seeds=seeds, duration=args.duration,
-                               metric=problem.objective.metric, rows=members, n=n)
+                               metric=problem.objective.metric, rows=members, n=n, damage_static_N=problem.baseline_static_N)
             runs.append(m.mean(axis=1))
         pair = paired_difference(runs[0], runs[1])
         report["time_domain"] = {**pair.summary(), "duration_s": args.duration, "wall_s": time.perf_counter() - t0,

@@ -8,11 +8,19 @@ runtime parameters within bounds, subject to constraints an engineer sets:
   spring, ``F_spring / k_s`` (m), in [LO, HI];
 * ``stroke:COMP=LIMIT:PROB``: Gaussian probability that the dynamic stroke
   leaves +-LIMIT (m), ``2 Phi(-LIMIT / std)``, at most PROB; the stroke's
-  std is ``std(F_spring) / k_s`` (spring suspensions) or ``std(V_gas) / A_p``
-  (hydro-pneumatic);
-* ``pressure:COMP=LO:HI``: the gas pressure of ``COMP`` within [LO, HI] Pa
-  over its static value +- 3 std (99.7 % of a Gaussian);
+  std is ``std(F_spring) / k_s`` (spring suspensions) or ``std(V_gas) / A``
+  (gas: piston area ``A_p`` hydro-pneumatic, bag area ``A`` air ride);
+* ``pressure:COMP=LO:HI``: the gauge gas pressure of ``COMP`` (output
+  ``COMP.p_gauge``) within [LO, HI] Pa over its static value +- 3 std
+  (99.7 % of a Gaussian);
 * ``liftoff=PROB``: every tire's Gaussian P(F < 0) at most PROB.
+
+The ``damage`` objective is normalised by the *baseline's* static loads,
+``sum E[F_i^n] / sum P0_i^n`` (:func:`absolute_damage`): the relative damage
+(own static loads) could be lowered by shifting static load between axles,
+which makes the road's damage worse. ``dlc`` is by definition relative to
+each axle's own static load (tie the parameters of a group, ``--vary
+a.k_s,b.k_s``, to keep its static sharing).
 
 Every value and gradient comes from one :func:`spectral_gradient` call
 (implicit function theorem through the equilibrium, AD of the
@@ -40,6 +48,7 @@ from scipy.special import ndtr, ndtri
 from ..assembly import System
 from ..core.errors import InputError
 from ..results.damage import DAMAGE_EXPONENT
+from .grid import FrequencyGrid
 from .road import RoadSpectrum, road_spectrum
 from .sensitivity import METRICS, SpectralGradient, check_parameter, spectral_gradient
 
@@ -52,10 +61,11 @@ CONSTRAINT_KINDS = ("deflection", "stroke", "pressure", "liftoff")
 
 @dataclass(frozen=True)
 class Variable:
-    """A varied parameter: name, index in the parameter vector, bounds and start (SI)."""
+    """A varied parameter, or several tied to one value: label, names, indices in the parameter vector, bounds and start (SI)."""
 
     name: str
-    index: int
+    names: tuple[str, ...]
+    indices: tuple[int, ...]
     lower: float
     upper: float
     start: float
@@ -93,15 +103,24 @@ def _number(text: str, what: str, field_name: str) -> float:
 
 
 def parse_variable(system: System, p: np.ndarray, text: str) -> Variable:
-    """``NAME`` or ``NAME=LO:HI`` (SI) of a settable parameter; the start is its value in ``p``.
+    """``NAME[,NAME...]`` or ``NAME[,NAME...]=LO:HI`` (SI) of settable parameters; the start is the value in ``p``.
 
-    Without LO:HI the bounds are DEFAULT_SPAN times the start, clipped to the parameter's admissible range.
+    Several comma-separated names are tied: one value for all (e.g. the same spring on every
+    dolly axle); they must start equal. Without LO:HI the bounds are DEFAULT_SPAN times the
+    start, clipped to the parameter's admissible range.
     """
     name, eq, rng = str(text).partition("=")
     name = name.strip()
-    i = check_parameter(system, name)
+    names = tuple(n.strip() for n in name.split(","))
+    idx = tuple(check_parameter(system, n) for n in names)
+    i = idx[0]
     par = system.parameters[i]
     start = float(p[i])
+    for n, j in zip(names, idx):
+        if float(p[j]) != start:
+            raise InputError(f"--vary {name}", f"{n} = {p[j]:g}", f"tied parameters with one start value ({names[0]} = {start:g})")
+        if system.parameters[j].unit != par.unit:
+            raise InputError(f"--vary {name}", n, f"tied parameters of one unit ({par.unit})")
     if eq:
         lo_s, colon, hi_s = rng.partition(":")
         if not colon:
@@ -121,7 +140,7 @@ def parse_variable(system: System, p: np.ndarray, text: str) -> Variable:
             lo = par.lower + 1e-6 * abs(b - a)
     if not lo <= start <= hi:
         raise InputError(f"--vary {name}", f"start {start:g}", f"a start inside [{lo:g}, {hi:g}] (set it with --set)")
-    return Variable(name, i, float(lo), float(hi), start)
+    return Variable(name, names, idx, float(lo), float(hi), start)
 
 
 def parse_constraint(system: System, text: str) -> Constraint:
@@ -155,11 +174,19 @@ def parse_constraint(system: System, text: str) -> Constraint:
     return Constraint(kind, comp, lo, hi, str(text))
 
 
+def _gas_area(system: System, comp: str) -> str | None:
+    """The piston / bag area parameter of gas suspension ``comp`` (``A_p`` hydro-pneumatic, ``A`` air ride), None if not gas."""
+    outs, pars = set(system.output_names), set(system.parameter_names)
+    if f"{comp}.p_gauge" not in outs or f"{comp}.V_gas" not in outs:
+        return None
+    return next((f"{comp}.{a}" for a in ("A_p", "A") if f"{comp}.{a}" in pars), None)
+
+
 def _component_outputs(system: System, kind: str, comp: str) -> tuple[list[str], list[str]]:
     """(outputs, parameters) a constraint of ``kind`` on component ``comp`` needs; InputError listing the components that have them."""
     outs, pars = set(system.output_names), set(system.parameter_names)
     spring = lambda c: f"{c}.spring_force" in outs and f"{c}.k_s" in pars
-    gas = lambda c: any(o.startswith(f"{c}.") and o.endswith("p_gas") for o in outs) and f"{c}.A_p" in pars
+    gas = lambda c: _gas_area(system, c) is not None
     comps = sorted({o.rsplit(".", 1)[0] for o in outs})
     if kind == "deflection":
         ok = [c for c in comps if spring(c)]
@@ -169,21 +196,14 @@ def _component_outputs(system: System, kind: str, comp: str) -> tuple[list[str],
     if kind == "pressure":
         ok = [c for c in comps if gas(c)]
         if comp in ok:
-            return [_gas_output(system, comp, "p_gas")], []
-        raise InputError(f"--constraint pressure:{comp}", comp, f"a hydro-pneumatic component: {', '.join(ok) or 'none here'}")
+            return [f"{comp}.p_gauge"], []
+        raise InputError(f"--constraint pressure:{comp}", comp, f"a gas suspension component: {', '.join(ok) or 'none here'}")
     ok = [c for c in comps if spring(c) or gas(c)]
     if comp not in ok:
         raise InputError(f"--constraint stroke:{comp}", comp, f"a suspension component: {', '.join(ok) or 'none here'}")
     if spring(comp):
         return [f"{comp}.spring_force"], [f"{comp}.k_s"]
-    return [_gas_output(system, comp, "V_gas")], [f"{comp}.A_p"]
-
-
-def _gas_output(system: System, comp: str, what: str) -> str:
-    names = [o for o in system.output_names if o.startswith(f"{comp}.") and o.endswith(what)]
-    if not names:
-        raise InputError("--constraint", comp, f"a component with a {what} output")
-    return names[0]
+    return [f"{comp}.V_gas"], [_gas_area(system, comp)]
 
 
 @dataclass(frozen=True)
@@ -200,7 +220,10 @@ class Evaluation:
 
 @dataclass
 class Problem:
-    """A spectral optimisation problem: system, baseline parameters, road, speed, variables, objective, constraints."""
+    """A spectral optimisation problem: system, baseline parameters, road, speed, variables, objective, constraints.
+
+    ``grid``: a fixed frequency grid (default: rebuilt from the modes at every point).
+    """
 
     system: System
     p: np.ndarray
@@ -210,6 +233,7 @@ class Problem:
     objective: Objective
     constraints: list[Constraint]
     suspension_groups: Sequence[str] | None = None
+    grid: FrequencyGrid | None = None
     _outputs: list[str] = field(default_factory=list)
     _cache: dict = field(default_factory=dict)
 
@@ -220,15 +244,26 @@ class Problem:
                 outs, _ = _component_outputs(self.system, c.kind, c.component)
                 needed += [o for o in outs if o not in needed]
         self._outputs = needed
-        names = [v.name for v in self.variables]
+        names = [n for v in self.variables for n in v.names]
         dup = sorted({n for n in names if names.count(n) > 1})
         if dup:
             raise InputError("--vary", dup[0], "each parameter once")
+        extra = sorted({q for c in self.constraints if c.component for q in _component_outputs(self.system, c.kind, c.component)[1]})
+        self._grad_names = names + [n for n in extra if n not in names]
+        self._tie = np.zeros((len(self._grad_names), len(self.variables)))
+        for k, v in enumerate(self.variables):
+            for n in v.names:
+                self._tie[self._grad_names.index(n), k] = 1.0
+        from ..equilibrium import solve_equilibrium
+
+        start = self.parameters_at(np.array([v.start for v in self.variables]))
+        self.baseline_static_N = np.asarray(solve_equilibrium(self.system, start).tire_forces, float).copy()
 
     def parameters_at(self, values: np.ndarray) -> np.ndarray:
         """The full parameter vector with the varied ones at ``values`` (SI)."""
         q = self.p.copy()
-        q[[v.index for v in self.variables]] = values
+        for v, x in zip(self.variables, np.asarray(values, float)):
+            q[list(v.indices)] = x
         return q
 
     def evaluate(self, values: np.ndarray) -> Evaluation:
@@ -236,25 +271,51 @@ class Problem:
         key = tuple(np.asarray(values, float).tolist())
         if key in self._cache:
             return self._cache[key]
-        names = [v.name for v in self.variables]
-        extra_params = sorted({p for c in self.constraints if c.component for p in _component_outputs(self.system, c.kind, c.component)[1]})
-        grad_names = names + [n for n in extra_params if n not in names]
+        gn = self._grad_names
         g = spectral_gradient(self.system, self.parameters_at(np.asarray(values, float)), self.road, speed=self.speed,
-                              suspension_groups=self.suspension_groups, parameters=grad_names, outputs=self._outputs)
-        nv = len(names)
-        value, deriv = g.metric(self.objective.metric, self.objective.n)
+                              suspension_groups=self.suspension_groups, parameters=gn, outputs=self._outputs, grid=self.grid)
         rows = objective_rows(g, self.objective.selector)
-        f = float(np.mean(value[rows]))
-        df = np.mean(deriv[rows][:, :nv], axis=0)
+        if self.objective.metric == "damage":
+            vals, ders = absolute_damage(g, self.baseline_static_N, self.objective.n)
+        else:
+            vals, ders = g.metric(self.objective.metric, self.objective.n)
+        f = float(np.mean(vals[rows]))
+        df = np.mean(ders[rows], axis=0) @ self._tie
         cons, dcons, details = [], [], {"objective": f}
         for c in self.constraints:
-            for val, dval, what in _constraint_values(self.system, g, c, grad_names, nv):
+            for val, dval, what in _constraint_values(self.system, g, c, gn):
                 cons.append(val)
-                dcons.append(dval)
+                dcons.append(dval @ self._tie)
                 details[what] = val
-        ev = Evaluation(f, df, np.array(cons), np.array(dcons).reshape(len(cons), nv), details, g)
+        ev = Evaluation(f, df, np.array(cons), np.array(dcons).reshape(len(cons), len(self.variables)), details, g)
         self._cache[key] = ev
         return ev
+
+
+def absolute_damage(g: SpectralGradient, static0_N: np.ndarray, n: int = DAMAGE_EXPONENT) -> tuple[np.ndarray, np.ndarray]:
+    """Gaussian ``sum_i E[F_i^n] / sum_i P0_i^n`` per row of ``g`` and its derivative, P0 fixed (the baseline static loads).
+
+    Unlike the relative damage (normalised by the row's *own* static loads), this cannot be
+    lowered by shifting static load between axles, which raises the road's sum P^n: it is the
+    damage an optimiser may minimise. At the baseline it equals the relative damage.
+    """
+    from ..results.damage import gaussian_moment_ratio, gaussian_moment_ratio_ds
+
+    P, dP = g.tire_static_N, g.tire_d_static
+    st = np.sqrt(g.tire_var)
+    dst = g.tire_d_var / (2.0 * st[:, None])
+    s = st / P
+    ds = dst / P[:, None] - (st / P**2)[:, None] * dP
+    m, dm = gaussian_moment_ratio(s, n), gaussian_moment_ratio_ds(s, n)[:, None] * ds
+    E = P**n * m
+    dE = n * (P ** (n - 1))[:, None] * dP * m[:, None] + (P**n)[:, None] * dm
+    vals, ders = [], []
+    for idx in g.members:
+        i = list(idx)
+        den = float(np.sum(static0_N[i] ** n))
+        vals.append(np.sum(E[i]) / den)
+        ders.append(np.sum(dE[i], axis=0) / den)
+    return np.array(vals), np.array(ders)
 
 
 def objective_rows(g: SpectralGradient, selector: str | None) -> list[int]:
@@ -279,8 +340,9 @@ def parse_objective(text: str, n: int = DAMAGE_EXPONENT) -> Objective:
     return Objective(name, sel.strip() or None, str(text), n)
 
 
-def _constraint_values(system: System, g: SpectralGradient, c: Constraint, grad_names: list[str], nv: int):
-    """(value, gradient over the varied parameters, label) of each scalar inequality ``value >= 0`` of constraint ``c``."""
+def _constraint_values(system: System, g: SpectralGradient, c: Constraint, grad_names: list[str]):
+    """(value, gradient over ``grad_names``, label) of each scalar inequality ``value >= 0`` of constraint ``c``."""
+    nv = len(grad_names)
     if c.kind == "liftoff":
         z = -float(ndtri(c.lower))
         P, dP = g.tire_static_N, g.tire_d_static[:, :nv]
@@ -299,7 +361,7 @@ def _constraint_values(system: System, g: SpectralGradient, c: Constraint, grad_
     if pars:
         k = pars[0]
         kv = float(g.values[grad_names.index(k)])
-        e_k = np.array([1.0 if n == k else 0.0 for n in grad_names[:nv]])
+        e_k = np.array([1.0 if n == k else 0.0 for n in grad_names])
     if c.kind == "deflection":
         d = y0 / kv
         dd = dy0 / kv - y0 / kv**2 * e_k
@@ -327,6 +389,8 @@ def describe(problem: Problem, values: np.ndarray) -> dict:
     out: dict[str, Any] = {}
     s = np.sqrt(g.tire_var)
     out["max_liftoff_probability"] = float(np.max(ndtr(-g.tire_static_N / s)))
+    out["static_N"] = [float(x) for x in g.tire_static_N]
+    out["dlc"] = [float(x) for x in s / g.tire_static_N]
     for c in problem.constraints:
         if c.component is None:
             continue
