@@ -61,9 +61,8 @@ def command(args: argparse.Namespace) -> int:
     problem = make_problem(system, p, road, speed=speed, vary=args.vary, objective=args.objective,
                            constraints=args.constraint or [], n=n, suspension_groups=groups)
     say = lambda m: print(m, file=sys.stderr, flush=True)
-    say(f"optimising {len(problem.variables)} parameters of {vehicle.name} (spectral, exact gradients) ...")
     res = optimise(problem, max_iter=args.max_iter)
-    say(f"{'converged' if res.converged else 'NOT converged'} after {res.iterations} iterations, {res.evaluations} evaluations, "
+    say(f"spectral optimisation of {len(problem.variables)} parameter(s): {'converged' if res.converged else 'NOT converged'} after {res.iterations} iterations, {res.evaluations} evaluations, "
         f"{res.wall_s:.1f} s: {args.objective} {res.objective_start:.5g} -> {res.objective_best:.5g}")
     base_ev, best_ev = problem.evaluate(res.start), problem.evaluate(res.best)
     report = {
