@@ -35,7 +35,7 @@ def _metric(res, metric: str, rows: list[str]) -> np.ndarray:
     return np.array(out)
 
 
-def _check_against_fd(system, p, sgroups, names, *, rel=1e-4, h_rel=1e-4):
+def _check_against_fd(system, p, sgroups, names, *, rel=1e-4, h_rel=1e-4, abs_el=1e-6):
     rs = road_spectrum("average", V)
     base = spectral_statistics(system, p, rs, speed=V, suspension_groups=sgroups)
     grad = spectral_gradient(system, p, rs, speed=V, suspension_groups=sgroups, grid=base.grid, parameters=names)
@@ -54,7 +54,7 @@ def _check_against_fd(system, p, sgroups, names, *, rel=1e-4, h_rel=1e-4):
             el = deriv[:, j] * p[i] / value
             big = np.abs(el) > 1e-2  # below that, FD round-off (~1e-7 in elasticity) is >= 1e-4 of it
             np.testing.assert_allclose(deriv[big, j], fd[big], rtol=rel, err_msg=f"{metric} / {name}")
-            assert np.all(np.abs((deriv[~big, j] - fd[~big]) * p[i] / value[~big]) < 1e-6), (metric, name)
+            assert np.all(np.abs((deriv[~big, j] - fd[~big]) * p[i] / value[~big]) < abs_el), (metric, name)
             checked += int(big.sum())
     return checked
 
@@ -91,3 +91,23 @@ def test_bad_parameters_are_named():
         check_parameter(system, "tandem.no_such")
     with pytest.raises(InputError, match="lift_off"):
         check_parameter(system, "lift_off")
+
+
+#: Per preset (the GMK6250 above): a tire, the suspension's spring / damping / gas, a body mass, the boom where there is one.
+PRESET_PARAMETERS = {
+    "telescoping-tm9120-hg": ["carrier_1.k_t", "carrier_2.D", "carrier_1.V_s", "dolly_2.b_ab", "boom.zeta"],
+    "telescoping-tm9120": ["carrier_1.k_t", "carrier_2.I_b", "dolly_1.k_s", "dolly_3.b_s", "carrier.M"],
+    "lattice-8470": ["carrier_2.k_t", "dolly_1.k_s", "dolly_2.b_s", "dolly.M", "carrier.I"],
+    "truck-semi": ["carrier_1.k_s", "carrier_1.b_s", "carrier_2.k_t", "dolly_1.k_t", "carrier.M"],
+    "truck-semi-wbm": ["carrier_1.k_s", "carrier_2.k_m", "carrier_2.b_m", "dolly_1.b_m", "carrier.M"],
+}
+
+
+@pytest.mark.parametrize("preset", sorted(PRESET_PARAMETERS))
+def test_every_preset_gradients_match_central_differences(preset):
+    """Issue 17: AD against central differences to 1e-4 relative on every preset (5 parameters each, every tire and group)."""
+    from crane_model.commands.spectral import load_target
+
+    tgt = load_target(preset)
+    # elasticities below 1e-2: FD of a whole vehicle (equilibrium re-solved to 1e-9) resolves them to ~1e-6 absolute
+    assert _check_against_fd(tgt.system, tgt.p, tgt.suspension_groups, PRESET_PARAMETERS[preset], abs_el=3e-6) > 15
