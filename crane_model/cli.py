@@ -289,7 +289,8 @@ def _add_optimize_command(sub) -> None:
     op.add_argument("--vary", action="append", metavar="NAME[=LO:HI]", required=True,
                     help="a settable runtime parameter and its bounds (SI; default 0.25x-4x its value within its range), repeatable")
     op.add_argument("--objective", required=True, help="dlc|std|damage[:AXLE_OR_GROUP] (no selector: mean over every axle); "
-                    "a group is a suspension group or a vehicle part (carrier, dolly, truck, trailer)")
+                    "a group is a suspension group or a vehicle part (carrier, dolly, truck, trailer): its summed force; "
+                    "GROUP/axles: the mean over its axles")
     op.add_argument("--constraint", action="append", metavar="SPEC",
                     help="deflection:COMP=LO:HI (m) | stroke:COMP=LIMIT:PROB | pressure:COMP=LO:HI (Pa, static +- 3 std) | "
                          "liftoff=PROB, repeatable")

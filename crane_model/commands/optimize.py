@@ -56,7 +56,7 @@ def command(args: argparse.Namespace) -> int:
     road = args.road or config.road
     parts = [a.group for a in vehicle.axles]
     sgroups = [a.suspension for a in vehicle.axles]
-    sel = args.objective.partition(":")[2].strip()
+    sel = args.objective.partition(":")[2].strip().removesuffix("/axles")
     groups = parts if sel in parts and sel not in sgroups else sgroups
     problem = make_problem(system, p, road, speed=speed, vary=args.vary, objective=args.objective,
                            constraints=args.constraint or [], n=n, suspension_groups=groups)

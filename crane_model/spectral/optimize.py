@@ -319,17 +319,21 @@ def absolute_damage(g: SpectralGradient, static0_N: np.ndarray, n: int = DAMAGE_
 
 
 def objective_rows(g: SpectralGradient, selector: str | None) -> list[int]:
-    """Rows of ``g`` the objective averages: every axle (None), an axle number 1..n or tire name, or a group label."""
+    """Rows of ``g`` the objective averages: every axle (None), an axle number 1..n or tire name, a group label
+    (the group's summed force), or ``GROUP/axles`` (each tire of the group)."""
     axles = [i for i, k in enumerate(g.kinds) if k == "axle"]
     if selector is None:
         return axles
+    if selector.endswith("/axles") and selector[: -len("/axles")] in g.labels:
+        return list(g.members[g.labels.index(selector[: -len("/axles")])])  # each tire of the group (tire rows come first)
     if selector.isdigit() and 1 <= int(selector) <= len(axles):
         return [axles[int(selector) - 1]]
     if selector in g.labels:
         return [g.labels.index(selector)]
     groups = [lb for lb, k in zip(g.labels, g.kinds) if k == "group"]
     raise InputError("--objective axle/group", selector,
-                     f"an axle 1..{len(axles)}, a tire name ({', '.join(g.labels[i] for i in axles)}) or a group ({', '.join(groups)})")
+                     f"an axle 1..{len(axles)}, a tire name ({', '.join(g.labels[i] for i in axles)}), a group ({', '.join(groups)}) "
+                     "or GROUP/axles (the mean over its tires)")
 
 
 def parse_objective(text: str, n: int = DAMAGE_EXPONENT) -> Objective:
