@@ -31,7 +31,12 @@ if str(ROOT) not in sys.path:
 
 from crane_model.results.files import atomic_write_text
 from crane_model.spectral.sensitivity import spectral_gradient
-from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+from crane_model.studies.quarter_truck import (
+    QuarterTruckCase,
+    build_quarter_truck,
+    case_overrides,
+)
+
 
 #: The report's variations: {label: [(parameter, sign), ...]} per suspension (elasticities summed, sign -1: p ~ 1/parameter).
 def variations(susp: str) -> dict[str, list[tuple[str, float]]]:
@@ -81,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     wb = res["walking-beam"][0]
     ls, ar = res["leaf-spring"][0], res["air-ride"][0]
     def big(el, k):
-        return sorted(el, key=lambda q: -abs(el[q]))[0] == k
+        return max(el, key=lambda q: abs(el[q])) == k
 
     checks = [
         ("hydro-pneumatic is most sensitive to the line diameter (6.4.1, 6.5)", big(hp, "line diameter"),

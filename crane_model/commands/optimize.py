@@ -112,9 +112,9 @@ def markdown(report: dict) -> str:
     sp = report["spectral"]
     lines = [f"# Optimisation of {report['target']}: {report['objective']}", "",
              f"Road {report['road']}, {report['speed_m_s']:g} m/s. {report['optimiser']}.", "",
-             f"**{'Converged' if report['converged'] else 'NOT converged: the best feasible point found is given'}** "
-             f"({report['message']}; {report['iterations']} iterations, {report['evaluations']} evaluations, "
-             f"{report['spectral_wall_s']:.1f} s).", "",
+             (f"**{'Converged' if report['converged'] else 'NOT converged: the best feasible point found is given'}** "
+              f"({report['message']}; {report['iterations']} iterations, {report['evaluations']} evaluations, "
+              f"{report['spectral_wall_s']:.1f} s)."), "",
              "| parameter | lower | upper | baseline | optimum | |", "|---|---:|---:|---:|---:|---|"]
     for v in report["variables"]:
         lines.append(f"| {v['name']} | {v['lower']:.5g} | {v['upper']:.5g} | {v['baseline']:.5g} | {v['optimum']:.5g} | "
@@ -131,8 +131,8 @@ def markdown(report: dict) -> str:
         lo, hi = td["difference_ci95"]
         lines += ["", f"Time domain ({td['method']}), {td['seeds']} seeds x {td['duration_s']:g} s, {td['wall_s']:.0f} s wall:", "",
                   "| | baseline | optimum | optimum - baseline (95 % CI) |", "|---|---:|---:|---:|",
-                  f"| {report['objective']} | {td['baseline_mean']:.5g} | {td['optimum_mean']:.5g} | "
-                  f"{td['difference_mean']:.4g} [{lo:.4g}, {hi:.4g}] |", "",
+                  (f"| {report['objective']} | {td['baseline_mean']:.5g} | {td['optimum_mean']:.5g} | "
+                   f"{td['difference_mean']:.4g} [{lo:.4g}, {hi:.4g}] |"), "",
                   f"Relative change {100 * td['relative_change']:+.2f} %: "
                   + ("the interval excludes 0." if td["significant"] else "the interval includes 0 (not significant).")]
     return "\n".join(lines) + "\n"

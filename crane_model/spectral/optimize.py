@@ -479,7 +479,7 @@ def optimise(problem: Problem, *, max_iter: int = 60, ftol: float = 1e-6, feasib
                          f"a feasible set within the bounds (no point found meets them; worst: {what} = {worst.constraints[k]:.3g} < 0)")
     best_si = to_si(best["u"])
     return OptimisationResult(tuple(v.name for v in vs), x0, best_si, lo, hi, f0, float(best["f"]), bool(res.success),
-                              feasible, str(res.message), int(res.nit), int(len(problem._cache)), float(best["viol"]),
+                              feasible, str(res.message), int(res.nit), len(problem._cache), float(best["viol"]),
                               time.perf_counter() - t0, history)
 
 

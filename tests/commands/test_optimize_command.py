@@ -68,3 +68,11 @@ def test_bad_input_one_line_exit_2_nothing_written(truck, tmp_path, capsys, extr
 def test_quarter_truck_target_is_refused(tmp_path, capsys):
     assert main(["optimize", "quarter-truck:leaf-spring", "--vary", "axle_1.k_s", "--objective", "dlc", "--out", str(tmp_path / "o")]) == 2
     assert "a preset or configuration file" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("extra, field", [([], "--param"), (["--param", "axle_1.k_s", "--seeds", "1"], "--seeds"),
+                                          (["--param", "axle_1.k_s", "--step", "0.7"], "--step")])
+def test_time_domain_sensitivity_bad_input(capsys, extra, field):
+    assert main(["sensitivity", "quarter-truck:leaf-spring", "--metric", "dlc", "--time-domain", *extra]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"error: {field}"), err

@@ -8,7 +8,11 @@ from crane_model.spectral import spectral_statistics
 from crane_model.spectral.optimize import make_problem, optimise
 from crane_model.spectral.sensitivity import spectral_gradient
 from crane_model.spectral.time_domain import paired_difference, time_sensitivities
-from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+from crane_model.studies.quarter_truck import (
+    QuarterTruckCase,
+    build_quarter_truck,
+    case_overrides,
+)
 
 V = 20.0
 
@@ -123,7 +127,7 @@ def test_time_domain_sensitivity_agrees_with_the_exact_spectral_derivative_withi
     name = "sprung.M"
     td = time_sensitivities(system, p, "average", speed=V, parameters=[name], metric="dlc", rows=[0], seeds=range(1, 5),
                             duration=8.0, rel_step=0.05)[0]
-    value, deriv = spectral_gradient(system, p, "average", speed=V, parameters=[name]).metric("dlc")
+    _, deriv = spectral_gradient(system, p, "average", speed=V, parameters=[name]).metric("dlc")
     assert td.stderr > 0
     assert abs(td.derivative - deriv[0, 0]) < 3.0 * td.stderr + 0.02 * abs(deriv[0, 0]), (td.derivative, td.stderr, deriv[0, 0])
     assert td.elasticity_stderr < 0.15  # common random numbers: 4 short seeds already rank the parameter
