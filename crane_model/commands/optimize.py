@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
-from .simulate import effective_config, load_vehicle, parse_set
+from ..api import effective_config, load_vehicle, parse_set
 from .spectral import QUARTER_TRUCK, check_speed
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from crane_model.cli import main
-from crane_model.commands.simulate import load_vehicle
+from crane_model.api import load_vehicle
 from crane_model.spectral.sensitivity import spectral_gradient
 
 TARGET = "truck-semi"  # the smallest preset (23 states)
