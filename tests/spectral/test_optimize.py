@@ -131,3 +131,20 @@ def test_time_domain_sensitivity_agrees_with_the_exact_spectral_derivative_withi
     assert td.stderr > 0
     assert abs(td.derivative - deriv[0, 0]) < 3.0 * td.stderr + 0.02 * abs(deriv[0, 0]), (td.derivative, td.stderr, deriv[0, 0])
     assert td.elasticity_stderr < 0.15  # common random numbers: 4 short seeds already rank the parameter
+
+
+def test_iteration_limit_reports_not_converged_with_the_best_point():
+    from crane_model.commands.optimize import markdown
+
+    system, p = _qt("hydro-pneumatic")
+    prob = make_problem(system, p, "average", speed=V, vary=["tandem.D=0.004:0.03", "tandem.V_s"], objective="dlc")
+    res = optimise(prob, max_iter=1)
+    assert not res.converged and res.feasible
+    assert res.objective_best <= res.objective_start
+    assert res.objective_best == pytest.approx(prob.evaluate(res.best).objective, rel=1e-12)
+    report = {"target": "qt", "objective": "dlc", "road": "average", "speed_m_s": V, "optimiser": "SLSQP",
+              "converged": res.converged, "message": res.message, "iterations": res.iterations, "evaluations": res.evaluations,
+              "spectral_wall_s": res.wall_s, "variables": [], "constraints": [],
+              "spectral": {"baseline": {"objective": res.objective_start}, "optimum": {"objective": res.objective_best},
+                           "relative_change": res.objective_best / res.objective_start - 1}}
+    assert "NOT converged: the best feasible point found is given" in markdown(report)
