@@ -93,14 +93,16 @@ UNITS_HELP = ("units of the printed table and JSON and of the figures: si (kN, m
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .studies.quarter_truck import AXLES, SUSPENSIONS, TIRES
+    from .studies.quarter_truck import AXLES, TIRES, suspensions
+    from .suspensions.registry import canonical
 
     ap = _Parser(prog="crane-sim", description="Heavy-vehicle road-load simulator (cranes with boom dollies, truck + semi-trailer).")
     ap.add_argument("--version", action="version", version=f"crane-sim {__import__('crane_model').__version__}")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
 
     q = sub.add_parser("quarter-truck", help="quarter truck of report Ch. 6: eigenmodes, frequency response, optional time run")
-    q.add_argument("--suspension", required=True, choices=SUSPENSIONS)
+    q.add_argument("--suspension", required=True, type=canonical, choices=suspensions(),
+                   help="suspension kind (older spellings such as leaf or spring-mount-walking-beam are accepted)")
     q.add_argument("--tire", default="wide-single", choices=list(TIRES))
     q.add_argument("--axle", default="steering", choices=list(AXLES), help="unsprung mass: steering or drive axle")
     q.add_argument("--sprung-mass", type=float, default=4440.0, help="sprung mass per side of the tandem, kg (default 4440); "

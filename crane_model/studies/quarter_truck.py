@@ -27,21 +27,27 @@ import numpy as np
 
 from ..assembly import System, assemble
 from ..bodies.rigid_body import build_rigid_body
+from ..core.constants import GRAVITY
 from ..core.errors import InputError
 from ..core.variables import param
 from ..laws.joint import check_joints
 from ..linear import linearize, modes, road_response
-from ..suspensions.leaf_spring import build_leaf_spring
-from ..suspensions.spring_mounted_walking_beam import build_spring_mounted_walking_beam
-from ..suspensions.walking_beam import build_walking_beam
+from ..suspensions import registry
+from ..suspensions.template import QuarterTruckCase as SuspensionCase
 
-SUSPENSIONS = ("leaf-spring", "walking-beam", "spring-mount-walking-beam", "hydro-pneumatic", "air-ride")
+
+def suspensions() -> tuple[str, ...]:
+    """Kind names of every suspension (crane_model.suspensions.registry); aliases are accepted too."""
+    return registry.kind_names()
+
+
+#: Suspension kind names when this module was loaded (CLI choices read :func:`suspensions`).
+SUSPENSIONS = suspensions()
 
 #: Tire per side (report E.1): (stiffness N/m, damping N s/m).
 TIRES = {"wide-single": (1.225e6, 1.05e3), "dual": (1.64e6, 2.10e3)}
-#: Unsprung mass per axle (report E.1) and walking beams per tandem (E.3): kg, kg m^2.
+#: Unsprung mass per axle (report E.1), kg; walking beams per tandem: crane_model.suspensions.walking_beam.BEAMS.
 AXLES = {"steering": 635.0, "drive": 1089.0}
-BEAMS = {"steering": (1380.0, 742.0), "drive": (2222.0, 1266.0)}
 #: Sprung mass per side of the tandem (report 6.3), kg.
 SPRUNG = {"heavy": 5890.0, "medium": 4440.0, "light": 2950.0}
 
@@ -56,7 +62,7 @@ class QuarterTruckCase:
     """One quarter-truck case; defaults are the report's base case (6.3, 6.4).
 
     Attributes:
-        suspension: one of :data:`SUSPENSIONS`.
+        suspension: a suspension kind name or alias (:func:`suspensions`); stored as the kind name.
         tire: ``"wide-single"`` or ``"dual"``.
         axle: ``"steering"`` or ``"drive"`` unsprung mass.
         sprung_kg: sprung mass on one side of the tandem (kg).
@@ -82,8 +88,7 @@ class QuarterTruckCase:
     air_charge: str = "level"
 
     def __post_init__(self) -> None:
-        if self.suspension not in SUSPENSIONS:
-            raise InputError("suspension", self.suspension, f"one of {', '.join(SUSPENSIONS)}")
+        object.__setattr__(self, "suspension", registry.template(self.suspension).name)
         if self.tire not in TIRES:
             raise InputError("tire", self.tire, f"one of {', '.join(TIRES)}")
         if self.axle not in AXLES:
@@ -97,44 +102,27 @@ class QuarterTruckCase:
             raise InputError("air_charge", self.air_charge, f"one of {', '.join(AIR_CHARGES)}")
 
 
-@functools.cache
 def build_quarter_truck(suspension: str, joints: str = "stiff", air_charge: str = "level") -> System:
-    """The assembled quarter truck for one suspension type (default parameters).
+    """The assembled quarter truck for one suspension type (its declared default parameters; a case's values: :func:`case_overrides`).
 
-    ``joints``: ``"stiff"`` (the report's kappa springs in pins and plungers) or
-    ``"exact"`` (rigid joints, ``crane_model.laws.joint``). ``air_charge``: the
-    air-ride bags' charge, ``"level"`` or ``"fixed"`` (:class:`QuarterTruckCase`).
+    ``suspension``: a kind name or alias. ``joints``: ``"stiff"`` (the report's
+    kappa springs in pins and plungers) or ``"exact"`` (rigid joints,
+    ``crane_model.laws.joint``). ``air_charge``: the air-ride bags' charge,
+    ``"level"`` or ``"fixed"`` (:class:`QuarterTruckCase`).
     """
-    if suspension not in SUSPENSIONS:
-        raise InputError("suspension", suspension, f"one of {', '.join(SUSPENSIONS)}")
+    return _build_quarter_truck(registry.template(suspension).name, joints, air_charge)
+
+
+@functools.cache
+def _build_quarter_truck(suspension: str, joints: str, air_charge: str) -> System:
+    template = registry.template(suspension)
     check_joints(joints)
     if air_charge not in AIR_CHARGES:
         raise InputError("air_charge", air_charge, f"one of {', '.join(AIR_CHARGES)}")
-    fixed = suspension == "air-ride" and air_charge == "fixed"
     body = build_rigid_body("sprung", 2 * SPRUNG["medium"], None, {"front": 0.0, "rear": SPACING_M}, description="quarter-truck block")
-    name = "qt_" + suspension.replace("-", "_") + ("_exact" if joints == "exact" else "") + ("_fixed" if fixed else "")
-    if suspension == "leaf-spring":
-        parts = [build_leaf_spring("axle_1", tire_x=0.0), build_leaf_spring("axle_2", tire_x=SPACING_M)]
-        conns = [("axle_1.top", "sprung.front"), ("axle_2.top", "sprung.rear")]
-    elif suspension in ("walking-beam", "spring-mount-walking-beam"):
-        build = build_walking_beam if suspension == "walking-beam" else build_spring_mounted_walking_beam
-        parts = [build("tandem", tire_x=(0.0, SPACING_M), **({"joints": joints} if suspension == "walking-beam" else {}))]
-        conns = [("tandem.top", "sprung.front")]
-    elif suspension == "hydro-pneumatic":
-        from ..suspensions.hydro_pneumatic import build_hydro_pneumatic
-
-        parts = [build_hydro_pneumatic("tandem", n_rams=2, tire_x=(0.0, SPACING_M), joints=joints)]
-        conns = [("tandem.top_1", "sprung.front"), ("tandem.top_2", "sprung.rear")]
-    else:
-        from ..suspensions.air_ride import build_air_ride
-
-        charge = "fixed" if fixed else "level"
-        parts = [build_air_ride("axle_1", tire_x=0.0, gas_charge=charge), build_air_ride("axle_2", tire_x=SPACING_M, gas_charge=charge)]
-        conns = [
-            ("axle_1.pin", "sprung.front"), ("axle_1.bag", "sprung.front"),
-            ("axle_2.pin", "sprung.rear"), ("axle_2.bag", "sprung.rear"),
-        ]
-    return assemble(name, [body, *parts], conns)
+    name = "qt_" + template.name.replace("-", "_") + ("_exact" if joints == "exact" else "") + template.variant(joints, air_charge)
+    layout = template.quarter_truck(joints, air_charge, SPACING_M)
+    return assemble(name, [body, *layout.components], layout.connections)
 
 
 def case_system(case: QuarterTruckCase) -> System:
@@ -146,21 +134,13 @@ def case_overrides(system: System, case: QuarterTruckCase) -> dict[str, float]:
     """Runtime parameter values {full name: SI value} that realise ``case``."""
     k_side, b_side = TIRES[case.tire]
     names = set(system.parameter_names)
+    asked = SuspensionCase(
+        tire_k_side=k_side, tire_b_side=b_side, axle=case.axle, unsprung_kg=AXLES[case.axle], sprung_kg_side=case.sprung_kg,
+        line_diameter_m=case.line_diameter_m, line_length_m=case.line_length_m, pressure_pa=case.pressure_pa,
+        gravity=GRAVITY.default,
+    )
     o: dict[str, float] = {"sprung.M": 2 * case.sprung_kg}
-    s = case.suspension
-    if s == "leaf-spring":
-        for a in ("axle_1", "axle_2"):
-            o |= {f"{a}.k_t": 2 * k_side, f"{a}.b_t": 2 * b_side, f"{a}.m_a": AXLES[case.axle]}
-    elif s in ("walking-beam", "spring-mount-walking-beam"):
-        m, i = BEAMS[case.axle]
-        o |= {"tandem.k_t": 2 * k_side, "tandem.b_t": 2 * b_side, "tandem.M_b": m, "tandem.I_b": i}
-    elif s == "hydro-pneumatic":
-        load_per_ram = case.sprung_kg * 9.81 / 2
-        o |= {"tandem.k_t": k_side, "tandem.b_t": b_side, "tandem.m_a": AXLES[case.axle] / 2}
-        o |= {"tandem.A_p": load_per_ram / case.pressure_pa, "tandem.D": case.line_diameter_m, "tandem.L": case.line_length_m}
-    else:
-        for a in ("axle_1", "axle_2"):
-            o |= {f"{a}.k_t": k_side, f"{a}.b_t": b_side, f"{a}.m_a": AXLES[case.axle] / 2}
+    o |= registry.template(case.suspension).quarter_truck_values(asked)
     missing = sorted(set(o) - names)
     if missing:
         raise InputError("quarter-truck parameter", missing[0], f"a parameter of {system.name}: {sorted(names)}")

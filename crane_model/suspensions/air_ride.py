@@ -57,6 +57,7 @@ from ..core.params import make_parameters
 from ..core.variables import state
 from ..laws.gas import charge_parameters, gas_energy, gas_pressure
 from ..laws.tire import tire_contact
+from .template import Group, QuarterTruckCase, QuarterTruckLayout, Template, full_names, split_values
 
 #: Static bag gauge pressure and volume: report Appendix E.5 (Holland RL-250).
 STATIC_PRESSURE = 6.90e5
@@ -123,7 +124,7 @@ def build_air_ride(
     energy = 0.5 * m_a * v.sym**2 + m_a * g * z.sym + e_tire + gas_energy(V, C, gam, p_atm)
     return Component(
         name=name,
-        kind="air_ride",
+        kind="air-ride",
         states=(z, v, road),
         derivatives=(v.sym, (tire.force - r * f_bag) / m_a - g, v_road),
         parameters=tuple(P.values()) + (GRAVITY, P_ATM, LIFT_OFF),
@@ -143,3 +144,45 @@ def build_air_ride(
         sides=sides,
         description="air-ride trailing arm, air bag and damper, per side (report 3.8)",
     )
+
+
+def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") -> Group:
+    """One trailing-arm axle: port ``pin`` ``la`` ahead of the axle, port ``bag`` ``ls`` behind the pin."""
+    (x,) = TEMPLATE.check_axles(name, axle_x)
+    local, other = split_values(TEMPLATE, values)
+    comp = build_air_ride(name, tire_x=x_offset + x, gas_charge=str(other["gas_charge"]), sides=2)
+    la = float(local.get("la", PARAMETERS["la"]["default"]))
+    ls = float(local.get("ls", PARAMETERS["ls"]["default"]))
+    return Group(comp, full_names(name, local), (("pin", x - la), ("bag", x - la + ls)), (x,), (("m_a", 2.0),))
+
+
+def _quarter_truck(joints: str, air_charge: str, spacing_m: float) -> QuarterTruckLayout:
+    """Two trailing-arm axles, pin and bag of each on the block (front, rear); bags ``air_charge``."""
+    charge = "fixed" if air_charge == "fixed" else "level"
+    parts = (build_air_ride("axle_1", tire_x=0.0, gas_charge=charge), build_air_ride("axle_2", tire_x=spacing_m, gas_charge=charge))
+    conns = (("axle_1.pin", "sprung.front"), ("axle_1.bag", "sprung.front"), ("axle_2.pin", "sprung.rear"), ("axle_2.bag", "sprung.rear"))
+    return QuarterTruckLayout(parts, conns)
+
+
+def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
+    """Per-side tire and unsprung mass (half the axle) on each arm."""
+    o: dict[str, float] = {}
+    for a in ("axle_1", "axle_2"):
+        o |= {f"{a}.k_t": case.tire_k_side, f"{a}.b_t": case.tire_b_side, f"{a}.m_a": case.unsprung_kg / 2}
+    return o
+
+
+TEMPLATE = Template(
+    name="air-ride",
+    aliases=("air_ride",),
+    description="air-ride trailing arm, air bag and damper, per side (report 3.8)",
+    parameters={**PARAMETERS, **CHARGE_PARAMETERS["fixed"]},
+    options={"gas_charge": ("level", "fixed")},
+    group=_group,
+    quarter_truck=_quarter_truck,
+    quarter_truck_values=_quarter_truck_values,
+    order=5,
+    axles=1,
+    gas_spring=("bag_area_m2", "A"),
+    variant=lambda joints, air_charge: "_fixed" if air_charge == "fixed" else "",
+)

@@ -62,6 +62,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 import casadi as ca
+import numpy as np
 
 from ..core.component import Component, Port
 from ..core.constants import GRAVITY, LIFT_OFF, P_ATM
@@ -72,6 +73,7 @@ from ..laws.fluid_line import line_inertance, line_resistance
 from ..laws.gas import charge_parameters, gas_energy, gas_pressure
 from ..laws.joint import check_joints, joint_force
 from ..laws.tire import tire_contact
+from .template import Group, QuarterTruckCase, QuarterTruckLayout, Template, full_names, split_values
 
 #: Default static gauge pressure: report Appendix E.4 and Sec. 6.4 (10342 kPa, 1500 psi).
 STATIC_PRESSURE = 1.0342e7
@@ -205,7 +207,7 @@ def build_hydro_pneumatic(
     residuals = (sum(r[2].sym for r in rams) / A_p,) if gas_charge == "level" else ()
     return Component(
         name=name,
-        kind="hydro_pneumatic",
+        kind="hydro-pneumatic",
         states=tuple(states),
         derivatives=tuple(derivs),
         parameters=tuple(P.values()) + (GRAVITY, P_ATM, LIFT_OFF),
@@ -219,3 +221,62 @@ def build_hydro_pneumatic(
         sides=sides,
         description=f"hydro-pneumatic group, {n_rams} rams on one accumulator, per side (report 3.7)",
     )
+
+
+def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") -> Group:
+    """N rams on one accumulator per side: port ``top_i`` over axle i.
+
+    The group key ``pressure`` (Pa) sizes the piston area so the static gauge
+    pressure is this value: A_p = static ram force / pressure (report 6.3.4 /
+    6.4.3); with the leveling charge the static ram forces do not depend on
+    A_p, so the statics of the model with the configured area give them.
+    """
+    xs = TEMPLATE.check_axles(name, axle_x)
+    local, other = split_values(TEMPLATE, values)
+    comp = build_hydro_pneumatic(name, n_rams=len(xs), tire_x=[x_offset + x for x in xs], gas_charge=str(other["gas_charge"]),
+                                 sides=2, joints=joints)
+    pressure = other.get("pressure")
+    sizing = None
+
+    if pressure is not None:
+        def sizing(output) -> dict[str, float]:
+            f = np.mean([output(f"{name}.ram_{i + 1}_force") for i in range(len(xs))])
+            if not f > 0:
+                raise InputError(f"{name}.pressure", pressure, "a group that carries load (its static ram force is <= 0)")
+            return {f"{name}.A_p": piston_area_for_pressure(f, pressure)}
+
+    mounts = tuple((f"top_{i + 1}", x) for i, x in enumerate(xs))
+    return Group(comp, full_names(name, local), mounts, tuple(xs), (("m_a", 2.0 * len(xs)),), sizing)
+
+
+def _quarter_truck(joints: str, air_charge: str, spacing_m: float) -> QuarterTruckLayout:
+    """Two rams on one accumulator (per side), under the block's front and rear points."""
+    parts = (build_hydro_pneumatic("tandem", n_rams=2, tire_x=(0.0, spacing_m), joints=joints),)
+    return QuarterTruckLayout(parts, (("tandem.top_1", "sprung.front"), ("tandem.top_2", "sprung.rear")))
+
+
+def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
+    """Per-side tire and unsprung mass; rams sized for the case's pressure from the sprung weight; the case's line."""
+    load_per_ram = case.sprung_kg_side * case.gravity / 2
+    return {
+        "tandem.k_t": case.tire_k_side, "tandem.b_t": case.tire_b_side, "tandem.m_a": case.unsprung_kg / 2,
+        "tandem.A_p": piston_area_for_pressure(load_per_ram, case.pressure_pa),
+        "tandem.D": case.line_diameter_m, "tandem.L": case.line_length_m,
+    }
+
+
+TEMPLATE = Template(
+    name="hydro-pneumatic",
+    aliases=("hydro_pneumatic",),
+    description="hydro-pneumatic group: N rams on one accumulator, per side (report 3.6-3.7)",
+    parameters={**PARAMETERS, **CHARGE_PARAMETERS["fixed"]},
+    options={"gas_charge": ("level", "fixed")},
+    extras={"pressure": dict(unit="Pa", default=STATIC_PRESSURE, description="static gauge pressure the rams are sized for",
+                             positive=True)},
+    group=_group,
+    quarter_truck=_quarter_truck,
+    quarter_truck_values=_quarter_truck_values,
+    order=4,
+    axles=None,
+    gas_spring=("piston_area_m2", "A_p"),
+)

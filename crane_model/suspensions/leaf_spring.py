@@ -24,6 +24,7 @@ from ..core.params import make_parameters
 from ..core.variables import state
 from ..laws.spring_damper import spring_damper_force, spring_energy
 from ..laws.tire import tire_contact
+from .template import Group, QuarterTruckCase, QuarterTruckLayout, Template, full_names, split_values
 
 #: Defaults per axle (both sides): report Appendix E.1 (two wide-based singles,
 #: 2 x 1.225e6 N/m = Table F.1's K_TIREC; steering axle) and E.2.
@@ -52,7 +53,7 @@ def build_leaf_spring(name: str, params: Mapping[str, float] | None = None, *, t
     energy = 0.5 * m_a * v.sym**2 + m_a * g * z.sym + spring_energy(z.sym - top_z, k_s) + e_tire
     return Component(
         name=name,
-        kind="leaf_spring",
+        kind="leaf-spring",
         states=(z, v, road),
         derivatives=(v.sym, (tire.force - f_s) / m_a - g, v_road),
         parameters=tuple(P.values()) + (GRAVITY, LIFT_OFF),
@@ -64,3 +65,38 @@ def build_leaf_spring(name: str, params: Mapping[str, float] | None = None, *, t
         description="independent leaf-spring axle (report 3.4)",
     )
 
+
+
+def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") -> Group:
+    """One leaf-spring axle: port ``top`` over its axle."""
+    (x,) = TEMPLATE.check_axles(name, axle_x)
+    local, _ = split_values(TEMPLATE, values)
+    comp = build_leaf_spring(name, tire_x=x_offset + x)
+    return Group(comp, full_names(name, local), (("top", x),), (x,), (("m_a", 1.0),))
+
+
+def _quarter_truck(joints: str, air_charge: str, spacing_m: float) -> QuarterTruckLayout:
+    """Two leaf-spring axles, under the block's front and rear points."""
+    parts = (build_leaf_spring("axle_1", tire_x=0.0), build_leaf_spring("axle_2", tire_x=spacing_m))
+    return QuarterTruckLayout(parts, (("axle_1.top", "sprung.front"), ("axle_2.top", "sprung.rear")))
+
+
+def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
+    """Per-axle values (both sides): tires twice one side's."""
+    o: dict[str, float] = {}
+    for a in ("axle_1", "axle_2"):
+        o |= {f"{a}.k_t": 2 * case.tire_k_side, f"{a}.b_t": 2 * case.tire_b_side, f"{a}.m_a": case.unsprung_kg}
+    return o
+
+
+TEMPLATE = Template(
+    name="leaf-spring",
+    aliases=("leaf", "leaf_spring", "LS"),
+    description="independent leaf-spring axle (report 3.4)",
+    parameters=PARAMETERS,
+    group=_group,
+    quarter_truck=_quarter_truck,
+    quarter_truck_values=_quarter_truck_values,
+    order=1,
+    axles=1,
+)

@@ -28,6 +28,7 @@ from ..core.params import make_parameters
 from ..core.variables import Parameter, state
 from ..laws.joint import check_joints, joint_force
 from ..laws.tire import tire_contact
+from .template import Group, QuarterTruckCase, QuarterTruckLayout, Template, full_names, split_values
 
 #: Beam and tire defaults per tandem (both sides): report Appendix E.1 and E.3
 #: (steering axles, two wide-based singles per axle = Table F.1's K_TIREC). E.3's inertia unit "kg" is kg m^2 (erratum 10 style).
@@ -38,6 +39,9 @@ BEAM_PARAMETERS = {
     "k_t": dict(unit="N/m", default=2.45e6, description="tire stiffness of one axle (both sides)", positive=True),
     "b_t": dict(unit="N*s/m", default=2.1e3, description="tire damping of one axle (both sides)", nonnegative=True),
 }
+
+#: Beam mass and pitch inertia per tandem (both sides), report Appendix E.3: steering and drive axles.
+BEAMS = {"steering": {"M_b": 1380.0, "I_b": 742.0}, "drive": {"M_b": 2222.0, "I_b": 1266.0}}
 
 PIN_PARAMETERS = {
     "kappa": dict(unit="N/m", default=1e10, description="stiff spring standing for the beam's pin (report 3.5)", positive=True),
@@ -54,7 +58,7 @@ def build_walking_beam(
     tire_x: tuple[float, float] = (0.0, 1.52),
     mount: MountLaw | None = None,
     mount_parameters: Mapping[str, dict] | None = None,
-    kind: str = "walking_beam",
+    kind: str = "walking-beam",
     description: str = "walking-beam tandem pinned to the body (report 3.5)",
     joints: str = "stiff",
 ) -> Component:
@@ -103,3 +107,53 @@ def build_walking_beam(
         energy=energy,
         description=description,
     )
+
+
+def beam_template(name: str, aliases: tuple[str, ...], description: str, build: Callable[..., Component],
+                  mount_parameters: Mapping[str, dict], uses_joints: bool, order: int) -> Template:
+    """The template of a walking-beam tandem built by ``build`` (pinned or spring mounted).
+
+    ``uses_joints``: ``build`` takes ``joints`` (the pin: stiff spring or exact); ``order``: place in listings.
+    """
+
+    def joint_kw(joints: str) -> dict:
+        return {"joints": joints} if uses_joints else {}
+
+    def group(gname: str, axle_x, values, x_offset: float, joints: str = "stiff") -> Group:
+        """Port ``top`` at the beam centre, midway between its two axles; the span ``L`` defaults to the axle spacing."""
+        xs = template.check_axles(gname, axle_x)
+        local, _ = split_values(template, values)
+        local.setdefault("L", xs[1] - xs[0])
+        comp = build(gname, tire_x=(x_offset + xs[0], x_offset + xs[1]), **joint_kw(joints))
+        centre = 0.5 * (xs[0] + xs[1])
+        half = 0.5 * float(local["L"])
+        return Group(comp, full_names(gname, local), (("top", centre),), (centre - half, centre + half), (("M_b", 1.0),))
+
+    def quarter_truck(joints: str, air_charge: str, spacing_m: float) -> QuarterTruckLayout:
+        """One tandem, its centre on the block."""
+        return QuarterTruckLayout((build("tandem", tire_x=(0.0, spacing_m), **joint_kw(joints)),), (("tandem.top", "sprung.front"),))
+
+    def quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
+        """Tires per axle (twice one side's) and the beam of the case's axle (:data:`BEAMS`)."""
+        beam = BEAMS[case.axle]
+        return {"tandem.k_t": 2 * case.tire_k_side, "tandem.b_t": 2 * case.tire_b_side,
+                "tandem.M_b": beam["M_b"], "tandem.I_b": beam["I_b"]}
+
+    template = Template(
+        name=name,
+        aliases=aliases,
+        description=description,
+        parameters={**BEAM_PARAMETERS, **mount_parameters},
+        group=group,
+        quarter_truck=quarter_truck,
+        quarter_truck_values=quarter_truck_values,
+        axles=2,
+        order=order,
+    )
+    return template
+
+
+TEMPLATE = beam_template(
+    "walking-beam", ("walking_beam",), "walking-beam tandem pinned to the body (report 3.5)", build_walking_beam,
+    PIN_PARAMETERS, uses_joints=True, order=2,
+)

@@ -26,6 +26,7 @@ first axle ``pin`` ahead of its pin (for fixed dollies: of the node).
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from collections.abc import Mapping
 
@@ -36,56 +37,48 @@ from ..bodies.pin import build_pin
 from ..bodies.rigid_body import build_rigid_body
 from ..boom import ModalBoom
 from ..boom.component import build_boom
-from ..core.constants import SHARED
 from ..core.errors import InputError
 from ..equilibrium import solve_equilibrium
 from .booms import crane_boom_fe, reduce, trailer_fe
+from ..suspensions.registry import template
+from ..suspensions.template import Group
 from .catalogue import (
     BOOMS,
-    TANDEM_KINDS,
     PartEntry,
     carrier_entry,
     dolly_entry,
     split_boom_code,
+    tandem_kinds,
 )
 from .config import VehicleConfig
-from .groups import BuiltGroup, build_group
+from .groups import build_group
 from .overrides import with_parameters
 from .vehicle import Axle, Vehicle
 
 BODY_KEYS = ("mass", "inertia", "axle_spacing", "cg", "pin")
-PART_KEYS = set(BODY_KEYS) | {"suspension", "groups", "tandem"}
 #: Dolly position along the boom used to place a dolly when there is no boom (m): Table F.2 D_span.
 NO_BOOM_DOLLY_POSITION_M = 10.38
 
 
-def _part_data(entry: PartEntry, params: Mapping[str, object], role: str) -> tuple[dict, list[tuple[str, dict]]]:
-    """Merged body data and [(group kind, group params)] of a part."""
-    unknown = sorted(set(params) - PART_KEYS)
-    if unknown:
-        raise InputError(f"{role}.{unknown[0]}", params[unknown[0]], f"one of {sorted(PART_KEYS)}")
+def _part_data(entry: PartEntry, params: Mapping[str, object]) -> tuple[dict, list[tuple[str, dict]]]:
+    """Merged body data and [(group kind, group values)] of a part: catalogue defaults, then the configuration's tables.
+
+    The tables were checked once, when the configuration was read (:func:`crane_model.vehicles.config.config_from_dict`);
+    this only merges them. A TRUCK / TRAILER tandem swapped for another kind (``tandem``) keeps only the catalogue
+    defaults its new kind has.
+    """
     body = {**entry.body, **{k: params[k] for k in BODY_KEYS if k in params}}
-    spacing = [float(s) for s in body["axle_spacing"]]
-    if len(spacing) != entry.n_axles - 1 or any(not s > 0 for s in spacing):
-        raise InputError(f"{role}.axle_spacing", body["axle_spacing"], f"{entry.n_axles - 1} distances > 0 m (one between each pair of axles)")
-    body["axle_spacing"] = spacing
+    body["axle_spacing"] = [float(s) for s in body["axle_spacing"]]
     tandem = params.get("tandem", entry.tandem_default)
-    if "tandem" in params and entry.tandem_default is None:
-        raise InputError(f"{role}.tandem", params["tandem"], f"no tandem option: only TRUCK and TRAILER choose {TANDEM_KINDS}")
-    if tandem is not None and tandem not in TANDEM_KINDS:
-        raise InputError(f"{role}.tandem", tandem, f"one of {TANDEM_KINDS}")
     common = dict(params.get("suspension", {}))
     per_group = {str(k): dict(v) for k, v in dict(params.get("groups", {})).items()}
-    bad = sorted(set(per_group) - {str(i + 1) for i in range(len(entry.groups))})
-    if bad:
-        raise InputError(f"{role}.groups.{bad[0]}", per_group[bad[0]], f"a group number 1..{len(entry.groups)}")
     groups = []
     for i, (g, defaults) in enumerate(zip(entry.groups, entry.group_params)):
-        kind = tandem if (tandem is not None and g.kind in TANDEM_KINDS) else g.kind
-        gp = {**defaults, **common, **per_group.get(str(i + 1), {})}
-        if kind == "walking-beam":
-            gp.pop("k_m", None), gp.pop("b_m", None)
-        groups.append((kind, gp))
+        kind = tandem if (tandem is not None and g.kind in tandem_kinds()) else g.kind
+        if kind != g.kind:
+            keys = template(kind).keys
+            defaults = {k: v for k, v in defaults.items() if k in keys}
+        groups.append((kind, {**defaults, **common, **per_group.get(str(i + 1), {})}))
     return body, groups
 
 
@@ -111,7 +104,7 @@ def _check_combination(carrier: PartEntry, dolly: PartEntry | None, boom: str | 
         raise InputError("dolly", None, "a dolly under the boom (a boom on the carrier pin alone is a mechanism)")
 
 
-def _labels(role_group: str, groups: list[BuiltGroup], first_index: int) -> list[str]:
+def _labels(role_group: str, groups: list[Group], first_index: int) -> list[str]:
     labels, tandem = [], 0
     index = first_index
     for g in groups:
@@ -125,7 +118,7 @@ def _labels(role_group: str, groups: list[BuiltGroup], first_index: int) -> list
     return labels
 
 
-def _mount_on_body(body: str, groups: list[BuiltGroup], cg: float) -> tuple[dict[str, float], list[tuple[str, str]]]:
+def _mount_on_body(body: str, groups: list[Group], cg: float) -> tuple[dict[str, float], list[tuple[str, str]]]:
     """Body points ``{name: distance behind the CG}`` and connections of ``groups`` mounted on ``body``."""
     points, conns = {}, []
     for grp in groups:
@@ -157,11 +150,20 @@ def boom_model(config: VehicleConfig) -> ModalBoom:
     if boom_code is None or config.dolly in (None, "none"):
         raise InputError("boom", config.boom, "a configuration with a boom on a dolly (this one has none)")
     dolly = dolly_entry(config.dolly)
-    d_body, _ = _part_data(dolly, config.dolly_params, "dolly")
+    d_body, _ = _part_data(dolly, config.dolly_params)
     return _reduced_boom(config, boom_code, rigid, dolly, d_body)
 
 
-def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle, list[tuple[str, BuiltGroup]]]:
+def _body_values(name: str, mass: float, inertia: float | None, points: Mapping[str, float]) -> dict[str, float]:
+    """The configuration's values of rigid body ``name`` as parameter overrides (SI)."""
+    out = {f"{name}.M": float(mass)}
+    if inertia is not None:
+        out[f"{name}.I"] = float(inertia)
+        out |= {f"{name}.d_{pt}": float(d) for pt, d in points.items()}
+    return out
+
+
+def _assemble(config: VehicleConfig) -> tuple[Vehicle, list[Group]]:
     carrier = carrier_entry(config.carrier)
     dolly = None if config.dolly in (None, "none") else dolly_entry(config.dolly)
     boom_code, rigid = split_boom_code(config.boom)
@@ -169,23 +171,21 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
     truck = carrier.family == "truck"
     names = ("truck", "trailer") if truck else ("carrier", "dolly")
 
-    c_body, c_groups = _part_data(carrier, config.carrier_params, "carrier")
+    c_body, c_groups = _part_data(carrier, config.carrier_params)
     c_axles = _axle_positions(c_body["axle_spacing"])
     comps, conns = [], []
-    built: list[tuple[str, BuiltGroup]] = []
+    built: list[Group] = []
     params: dict[str, float] = {}
 
-    def add_groups(prefix: str, groups: list[tuple[str, dict]], layout: PartEntry, axle_x: list[float], x0: float) -> list[BuiltGroup]:
+    def add_groups(prefix: str, groups: list[tuple[str, dict]], layout: PartEntry, axle_x: list[float], x0: float) -> list[Group]:
         out = []
         for i, ((kind, gp), g) in enumerate(zip(groups, layout.groups)):
             name = f"{prefix}_{i + 1}"
-            gp = dict(gp)
-            if name in a_p:
-                gp["A_p"] = a_p[name]
             xs = [axle_x[a - 1] for a in g.axles]
             bg = build_group(name, kind, xs, gp, x0, joints=config.joints)
             out.append(bg)
-            built.append((name, bg))
+            built.append(bg)
+            params.update(bg.overrides)
         return out
 
     cg_c = float(c_body["cg"])
@@ -195,14 +195,15 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
     if boom_code is not None:
         points["pin"] = float(c_body["pin"]) - cg_c
     comps.append(build_rigid_body("carrier", float(c_body["mass"]), float(c_body["inertia"]), points, description=f"{carrier.code} {names[0]} body"))
+    params.update(_body_values("carrier", float(c_body["mass"]), float(c_body["inertia"]), points))
     comps += [g.component for g in cgroups]
     mass_terms = [("carrier.M", 1.0)] + [(f"{g.component.name}.{n}", m) for g in cgroups for n, m in g.mass_terms]
 
     modal, fixed_mass, boom_x0, boom_points, connection_outputs = None, 0.0, 0.0, {}, []
     cg_x = {"carrier": cg_c}
-    d_groups: list[BuiltGroup] = []
+    d_groups: list[Group] = []
     if dolly is not None:
-        d_body, d_groups_data = _part_data(dolly, config.dolly_params, "dolly")
+        d_body, d_groups_data = _part_data(dolly, config.dolly_params)
         d_axles = _axle_positions(d_body["axle_spacing"])
         fixed = dolly.attachment == "fixed"
         if boom_code is not None:
@@ -230,6 +231,7 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
             if not float(d_body["mass"]) > 0:
                 raise InputError("dolly.mass", d_body["mass"], f"a mass > 0 kg for {dolly.code} standing alone (no boom)")
             comps.append(build_rigid_body("dolly", float(d_body["mass"]), None, {"node": 0.0}, description=f"{dolly.code} alone (heave only)"))
+            params.update(_body_values("dolly", float(d_body["mass"]), None, {"node": 0.0}))
             cg_x["dolly"] = x_node
             for grp in dgroups:
                 for port, _x in grp.mounts:
@@ -243,6 +245,7 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
             if boom_code is not None:
                 dpoints["pin"] = float(d_body["pin"]) - cg_d
             comps.append(build_rigid_body("dolly", float(d_body["mass"]), float(d_body["inertia"]), dpoints, description=f"{dolly.code} dolly body"))
+            params.update(_body_values("dolly", float(d_body["mass"]), float(d_body["inertia"]), dpoints))
             mass_terms.append(("dolly.M", 1.0))
             if boom_code is not None:
                 comps.append(build_pin("dolly_pin", joints=config.joints))
@@ -261,8 +264,6 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
     groups_of_tires = [names[0]] * len(c_labels) + [names[1]] * len(d_labels)
     for i, (tname, x) in enumerate(zip(tire_names, system.tire_x)):
         axles.append(Axle(i + 1, tname, groups_of_tires[i], (c_labels + d_labels)[i], float(x)))
-    shared = {q.name for q in SHARED}
-    params.update({n: float(q.default) for n, q in zip(system.parameter_names, system.parameters) if not q.derived and n not in shared})
     vehicle = Vehicle(
         name=config.name,
         carrier=carrier.code,
@@ -283,32 +284,38 @@ def _assemble(config: VehicleConfig, a_p: Mapping[str, float]) -> tuple[Vehicle,
     return vehicle, built
 
 
-def _sized_piston_areas(vehicle: Vehicle, built: list[tuple[str, BuiltGroup]]) -> dict[str, float]:
-    """A_p (m^2) of every hydro-pneumatic group with a sizing ``pressure``: static ram force / pressure.
+def _sized_values(vehicle: Vehicle, built: list[Group]) -> dict[str, float]:
+    """Overrides of every group sized from the statics (``Group.sizing``: a ram area for its pressure).
 
-    With the leveling gas charge the static ram forces do not depend on A_p
-    (the rams sit at their design stroke), so one equilibrium of the model
-    with the default areas gives them.
+    One equilibrium of the vehicle as configured gives the static outputs the
+    sizing reads (the sized values must not change those outputs: with the
+    leveling gas charge the static ram forces do not depend on the ram area).
     """
-    todo = [(n, g) for n, g in built if g.sizing_pressure is not None]
+    todo = [g for g in built if g.sizing is not None]
     if not todo:
         return {}
     eq = solve_equilibrium(vehicle.system, vehicle.parameter_vector())
     y = np.asarray(vehicle.system.output_function()(eq.x, np.zeros(vehicle.system.nu), eq.p)).ravel()
-    out = {}
-    for name, g in todo:
-        n = len(g.axle_x)
-        f = np.mean([y[vehicle.system.output_index(f"{name}.ram_{i + 1}_force")] for i in range(n)])
-        if not f > 0:
-            raise InputError(f"{name}.pressure", g.sizing_pressure, "a group that carries load (its static ram force is <= 0)")
-        out[name] = float(f / g.sizing_pressure)
+
+    def output(name: str) -> float:
+        return y[vehicle.system.output_index(name)]
+
+    out: dict[str, float] = {}
+    for g in todo:
+        out |= g.sizing(output)
     return out
 
 
 def build_vehicle(config: VehicleConfig) -> Vehicle:
-    """Assemble the vehicle of ``config`` (one path for every configuration)."""
-    vehicle, built = _assemble(config, {})
-    a_p = _sized_piston_areas(vehicle, built)
-    if a_p:
-        vehicle, _ = _assemble(config, a_p)
+    """Assemble the vehicle of ``config`` once (one path for every configuration).
+
+    ``Vehicle.parameters`` are the configuration's values as parameter
+    overrides (catalogue defaults merged with its tables, group values sized
+    from the statics, then its ``[parameters]``); the components keep their
+    declared defaults.
+    """
+    vehicle, built = _assemble(config)
+    sized = _sized_values(vehicle, built)
+    if sized:
+        vehicle = dataclasses.replace(vehicle, parameters={**vehicle.parameters, **sized})
     return with_parameters(vehicle, config.parameters, "parameters")

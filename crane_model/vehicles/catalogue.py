@@ -24,18 +24,20 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from ..core.errors import InputError
+from ..suspensions import walking_beam
+from ..suspensions.registry import template, templates
 
-#: Suspension group kinds and the sub-model each builds.
-GROUP_KINDS = ("leaf", "walking-beam", "spring-mounted-walking-beam", "hydro-pneumatic", "air-ride")
-#: Axles per group kind (hydro-pneumatic: as many as the layout gives).
-GROUP_AXLES = {"leaf": 1, "walking-beam": 2, "spring-mounted-walking-beam": 2, "air-ride": 1}
-#: Tandem kinds a TRUCK rear or a TRAILER may use (``tandem`` key).
-TANDEM_KINDS = ("walking-beam", "spring-mounted-walking-beam")
+# Suspension group kinds, their sub-models and axles per group: crane_model.suspensions.registry.
+
+
+def tandem_kinds() -> tuple[str, ...]:
+    """Kinds a TRUCK rear or a TRAILER tandem may use (``tandem`` key): every two-axle suspension."""
+    return tuple(t.name for t in templates() if t.axles == 2)
 
 
 @dataclass(frozen=True)
 class Group:
-    """One suspension group: its sub-model ``kind`` and the part's axles it carries (1-based)."""
+    """One suspension group: its sub-model ``kind`` (a registry kind name) and the part's axles it carries (1-based)."""
 
     kind: str
     axles: tuple[int, ...]
@@ -76,8 +78,8 @@ class PartEntry:
 
 # --------------------------------------------------------------- parameter sets
 #: Walking beams, report E.3 / Tables F.1-F.2: steering and drive tandems (both sides).
-WB_STEER = {"M_b": 1380.0, "I_b": 742.0}
-WB_DRIVE = {"M_b": 2222.0, "I_b": 1266.0}
+WB_STEER = dict(walking_beam.BEAMS["steering"])
+WB_DRIVE = dict(walking_beam.BEAMS["drive"])
 #: Carrier tire per axle (two wide-based singles), Table F.1 K_TIREC / B_TIREC.
 CARRIER_TIRE = {"k_t": 2.45e6, "b_t": 2.10e3}
 #: Dolly / trailer tire per axle (two dual pairs), Table F.1 K_TIRED / B_TIRED.
@@ -101,7 +103,7 @@ F3_DOLLY = {"mass": 4.20e3, "inertia": 6.23e3, "axle_spacing": [1.52, 3.99], "cg
 
 
 def _g(kind: str, *axles: int) -> Group:
-    return Group(kind, tuple(axles))
+    return Group(template(kind, "catalogue group kind").name, tuple(axles))
 
 
 CARRIERS: dict[str, PartEntry] = {
@@ -116,7 +118,7 @@ CARRIERS: dict[str, PartEntry] = {
         ),
         PartEntry(
             "5-AC-WB-IF", "carrier", "crane", "5 axles, leaf-spring front axle and two walking-beam tandems",
-            (_g("leaf", 1), _g("walking-beam", 2, 3), _g("walking-beam", 4, 5)),
+            (_g("leaf-spring", 1), _g("walking-beam", 2, 3), _g("walking-beam", 4, 5)),
             {"mass": 4.80e4, "inertia": 4.2e5, "axle_spacing": [2.5, 1.52, 4.2, 1.52], "cg": 5.0, "pin": 7.5},
             ({"m_a": 635.0, "k_s": 5.2e5, "b_s": 6.34e3, **CARRIER_TIRE}, {**WB_STEER, **CARRIER_TIRE}, {**WB_DRIVE, **CARRIER_TIRE}),
             source=(
@@ -154,7 +156,7 @@ CARRIERS: dict[str, PartEntry] = {
         ),
         PartEntry(
             "TRUCK", "carrier", "truck", "3-axle tractor: leaf-spring front axle, walking-beam tandem rear (plain or spring mounted)",
-            (_g("leaf", 1), _g("spring-mounted-walking-beam", 2, 3)),
+            (_g("leaf-spring", 1), _g("spring-mounted-walking-beam", 2, 3)),
             {"mass": 5.07e3, "inertia": 3.55e4, "axle_spacing": [5.981, 1.5], "cg": 0.661, "pin": 6.731},
             (
                 {"m_a": 635.0, "k_s": 5.2e5, "b_s": 6.34e3, "k_t": 1.64e6, "b_t": 2.10e3},
@@ -171,7 +173,7 @@ DOLLIES: dict[str, PartEntry] = {
     for e in (
         PartEntry(
             "1-AD-IF", "dolly", "crane", "1 axle, leaf spring; fixed rigidly to the boom",
-            (_g("leaf", 1),),
+            (_g("leaf-spring", 1),),
             {"mass": 1.20e3, "inertia": 0.0, "axle_spacing": [], "cg": 0.0, "pin": 0.0},
             (dict(DOLLY_LEAF),),
             attachment="fixed",
@@ -187,7 +189,7 @@ DOLLIES: dict[str, PartEntry] = {
         ),
         PartEntry(
             "3-AD-WB-IR", "dolly", "crane", "3 axles, walking-beam pair and a leaf-spring rear axle; pivots on a pin",
-            (_g("walking-beam", 1, 2), _g("leaf", 3)),
+            (_g("walking-beam", 1, 2), _g("leaf-spring", 3)),
             F2_DOLLY,
             ({**WB_STEER, **DOLLY_TIRE}, dict(DOLLY_LEAF)),
             source="report Table F.1 dolly (its suspension line: axles 5-6 walking beam, 7 independent); beam masses E.3 (steering)",
@@ -215,7 +217,7 @@ DOLLIES: dict[str, PartEntry] = {
         ),
         PartEntry(
             "3-AD-LS-I", "dolly", "crane", "3 axles, three independent leaf springs; pivots on a pin",
-            (_g("leaf", 1), _g("leaf", 2), _g("leaf", 3)),
+            (_g("leaf-spring", 1), _g("leaf-spring", 2), _g("leaf-spring", 3)),
             F2_DOLLY,
             tuple(dict(DOLLY_LEAF) for _ in range(3)),
             source="report Tables F.1 / F.2 (first table) dolly",

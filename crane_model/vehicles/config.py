@@ -50,8 +50,8 @@ from typing import Any
 from ..core.errors import InputError
 from ..laws.joint import JOINT_MODES
 from .booms import BOOM_KEYS
-from .catalogue import CARRIERS, DOLLIES, TANDEM_KINDS, split_boom_code
-from .groups import parameter_units
+from ..suspensions.registry import canonical, template
+from .catalogue import CARRIERS, DOLLIES, split_boom_code, tandem_kinds
 from .units import to_si
 
 PRESET_DIR = Path(__file__).resolve().parents[1] / "data" / "vehicles"
@@ -164,47 +164,56 @@ def _part(doc: Any, code: str | None, catalogue: dict, role: str, pr: _Problems)
             if all(v is not None for v in vals):
                 out["axle_spacing"] = vals
     entry = catalogue.get(code) if code else None
+    if entry is not None and "axle_spacing" in out:
+        sp = out["axle_spacing"]
+        if len(sp) != entry.n_axles - 1 or any(not s > 0 for s in sp):
+            pr.add(f"{role}.axle_spacing", doc["axle_spacing"], f"{entry.n_axles - 1} distances > 0 m (one between each pair of axles)")
+            out.pop("axle_spacing")
     tandem = doc.get("tandem")
     if tandem is not None:
         if entry is not None and entry.tandem_default is None:
             pr.add(f"{role}.tandem", tandem, f"no tandem option for {code} (only TRUCK and TRAILER)")
-        elif tandem not in TANDEM_KINDS:
-            pr.add(f"{role}.tandem", tandem, f"one of {TANDEM_KINDS}")
+        elif not isinstance(tandem, str) or canonical(tandem) not in tandem_kinds():
+            pr.add(f"{role}.tandem", tandem, f"one of {tandem_kinds()}")
         else:
-            out["tandem"] = tandem
+            out["tandem"] = canonical(tandem)
     if entry is None:
         return out
     kinds = []
     for g in entry.groups:
-        kinds.append(out["tandem"] if ("tandem" in out and g.kind in TANDEM_KINDS) else g.kind)
+        kinds.append(out["tandem"] if ("tandem" in out and g.kind in tandem_kinds()) else g.kind)
 
     def params(table: Any, path: str, allowed_kinds: list[str]) -> dict:
+        """The group keys of ``table`` checked against the templates of ``allowed_kinds``: unit, range, option."""
         if not isinstance(table, dict):
             pr.add(path, table, "a table of suspension parameters")
             return {}
-        units: dict[str, str | None] = {}
-        for k in allowed_kinds:
-            units.update(parameter_units(k))
+        temps = [template(k) for k in allowed_kinds]
+        keys = sorted({k for t in temps for k in t.keys})
         res = {}
         for key, value in table.items():
-            if key not in units:
-                pr.add(f"{path}.{key}", value, f"a parameter of {'/'.join(sorted(set(allowed_kinds)))}: {sorted(units)}")
-            elif units[key] is None:
-                if value not in ("level", "fixed"):
-                    pr.add(f"{path}.{key}", value, "'level' or 'fixed'")
-                else:
-                    res[key] = value
+            owners = [t for t in temps if key in t.keys]
+            if not owners:
+                pr.add(f"{path}.{key}", value, f"a parameter of {'/'.join(sorted(set(allowed_kinds)))}: {keys}")
+                continue
+            unit = owners[0].unit(key)
+            v = value if unit is None else pr.quantity(value, unit, f"{path}.{key}")
+            if v is None:
+                continue
+            try:
+                for t in owners:
+                    v = t.check(key, v, f"{path}.{key}")
+            except InputError as exc:
+                pr.add(exc.field, value, exc.allowed)
             else:
-                v = pr.quantity(value, units[key], f"{path}.{key}")
-                if v is not None:
-                    res[key] = v
+                res[key] = v
         return res
 
     if "suspension" in doc:
         common = params(doc["suspension"], f"{role}.suspension", kinds)
         # a common key must fit every group it is applied to
         for key in list(common):
-            if not all(key in parameter_units(k) for k in kinds):
+            if not all(key in template(k).keys for k in kinds):
                 pr.add(f"{role}.suspension.{key}", common.pop(key), "a parameter every group has (set it per group in [groups.N])")
         out["suspension"] = common
     if "groups" in doc:

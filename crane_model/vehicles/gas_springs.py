@@ -10,8 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-#: Component kind -> (the kind written out, key of the area, the area's parameter).
-_KINDS = {"hydro_pneumatic": ("hydro-pneumatic", "piston_area_m2", "A_p"), "air_ride": ("air-ride", "bag_area_m2", "A")}
+from ..suspensions.registry import templates
+
+
+def _gas_kinds() -> dict[str, tuple[str, str]]:
+    """Component kind -> (key of the area, the area's parameter) of every gas-spring suspension template."""
+    return {t.name: t.gas_spring for t in templates() if t.gas_spring is not None}
 
 
 def gas_spring_states(system, x: np.ndarray, p: np.ndarray) -> list[dict]:
@@ -23,17 +27,18 @@ def gas_spring_states(system, x: np.ndarray, p: np.ndarray) -> list[dict]:
     ``..., "bag_area_m2"}`` for an air bag. Values are per side (one
     accumulator or bag); at the static equilibrium ``x`` they are the static state.
     """
-    springs = [c for c in system.components if c.kind in _KINDS]
+    kinds = _gas_kinds()
+    springs = [c for c in system.components if c.kind in kinds]
     if not springs:
         return []
     y = np.asarray(system.output_function()(np.asarray(x, dtype=float), np.zeros(system.nu), np.asarray(p, dtype=float))).ravel()
     names = list(system.parameter_names)
     out = []
     for c in springs:
-        kind, area_key, area_param = _KINDS[c.kind]
+        area_key, area_param = kinds[c.kind]
         out.append({
             "name": c.name,
-            "kind": kind,
+            "kind": c.kind,
             "static_pressure_Pa": float(y[system.output_index(f"{c.name}.p_gauge")]),
             "gas_volume_m3": float(y[system.output_index(f"{c.name}.V_gas")]),
             area_key: float(p[names.index(f"{c.name}.{area_param}")]),

@@ -20,7 +20,7 @@ from crane_model.vehicles.groups import build_group
 
 
 def _rigid_two_body(v):
-    """Carrier + boom (+ pinned dolly) with the boom as a plain rigid body (build_rigid_body)."""
+    """Carrier + boom (+ pinned dolly) with the boom as a plain rigid body (build_rigid_body), and the groups' values."""
     fe = v.modal.boom
     u = np.zeros(fe.n_dof)
     r = np.zeros(fe.n_dof)
@@ -32,29 +32,30 @@ def _rigid_two_body(v):
     x_cg = (u @ fe.M @ r) / m
     inertia = r @ fe.M @ r - m * x_cg**2
     boom = build_rigid_body("boom", m, inertia, {"carrier": fe.nodes_m[fe.carrier_node] - x_cg, "dolly": fe.nodes_m[fe.dolly_node] - x_cg})
-    comps, conns = [boom], []
+    comps, conns, values = [boom], [], {}
     for role, entry, params in (("carrier", CARRIERS[v.carrier], v.config.carrier_params), ("dolly", DOLLIES[v.dolly], v.config.dolly_params)):
-        body, groups = _part_data(entry, params, role)
+        body, groups = _part_data(entry, params)
         xs = _axle_positions(body["axle_spacing"])
         x0 = v.axles[0].x_m if role == "carrier" else next(a.x_m for a in v.axles if a.group == "dolly")
         points = {"pin": body["pin"] - body["cg"]}
         for i, ((kind, gp), g) in enumerate(zip(groups, entry.groups)):
             bg = build_group(f"{role}_{i + 1}", kind, [xs[a - 1] for a in g.axles], gp, x0)
             comps.append(bg.component)
+            values |= bg.overrides
             for port, x in bg.mounts:
                 points[f"{role}_{i + 1}_{port}"] = x - body["cg"]
                 conns.append((f"{role}_{i + 1}.{port}", f"{role}.{role}_{i + 1}_{port}"))
         comps.append(build_rigid_body(role, body["mass"], body["inertia"], points))
         comps.append(build_pin(f"{role}_pin"))
         conns += [(f"{role}_pin.a", f"{role}.pin"), (f"{role}_pin.b", f"boom.{role}")]
-    return assemble("rigid_two_body", comps, conns)
+    return assemble("rigid_two_body", comps, conns), values
 
 
 @pytest.mark.parametrize("boom", ["rigid:lattice", "rigid:telescoping"])
 def test_rigid_boom_limit_equals_rigid_body_model(boom):
     v = vehicle("4-AC-WB", "3-AD-LS-I", boom)
-    ref = _rigid_two_body(v)
-    eq_v, eq_r = solve_equilibrium(v.system, v.parameter_vector()), solve_equilibrium(ref)
+    ref, values = _rigid_two_body(v)
+    eq_v, eq_r = solve_equilibrium(v.system, v.parameter_vector()), solve_equilibrium(ref, ref.parameter_vector(values))
     order = [ref.tire_names.index(n) for n in v.system.tire_names]
     np.testing.assert_allclose(eq_v.tire_forces, eq_r.tire_forces[order], rtol=1e-8)
     f_v = sorted(m.freq_hz for m in modes(linearize(v.system, eq_v)) if 0.05 < m.freq_hz < 100)
@@ -75,7 +76,7 @@ def test_flexible_boom_tends_to_rigid_limit():
     # swap the boom component for the stiff one, same connections
     comps = [build_boom("boom", modal, stiff.boom_points) if c.name == "boom" else c for c in stiff.system.components]
     sys_stiff = assemble("stiff_boom", comps, stiff.system.connections)
-    f_stiff = sorted(m.freq_hz for m in modes(linearize(sys_stiff, p=sys_stiff.default_parameters())) if 0.05 < m.freq_hz < 5)
+    f_stiff = sorted(m.freq_hz for m in modes(linearize(sys_stiff, p=sys_stiff.parameter_vector(stiff.parameters))) if 0.05 < m.freq_hz < 5)
     np.testing.assert_allclose(f_stiff, f_rigid, rtol=2e-3)
 
 

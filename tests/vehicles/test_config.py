@@ -33,7 +33,7 @@ def test_units_are_converted_to_si():
     assert c.boom_params["dolly_position"] == pytest.approx(6.7056)
     assert c.speed_m_s == pytest.approx(20.1168)
     v = build_vehicle(c)
-    assert v.system.default_parameters()[v.system.parameter_index("dolly_3.k_s")] == pytest.approx(c.dolly_params["groups"]["3"]["k_s"])
+    assert v.parameter_vector()[v.system.parameter_index("dolly_3.k_s")] == pytest.approx(c.dolly_params["groups"]["3"]["k_s"])
 
 
 def test_every_problem_is_reported_with_its_path():
@@ -95,8 +95,8 @@ def test_write_config_round_trip(name, tmp_path):
 def test_truck_tandem_choice_changes_the_model():
     plain, wbm = load_config("truck-semi"), load_config("truck-semi-wbm")
     kinds = [c.kind for c in build_vehicle(plain).system.components]
-    assert "walking_beam" in kinds and "spring_mounted_walking_beam" not in kinds
-    assert "spring_mounted_walking_beam" in [c.kind for c in build_vehicle(wbm).system.components]
+    assert "walking-beam" in kinds and "spring-mounted-walking-beam" not in kinds
+    assert "spring-mounted-walking-beam" in [c.kind for c in build_vehicle(wbm).system.components]
 
 
 def test_joint_mode_is_read_checked_and_written(tmp_path):

@@ -54,7 +54,7 @@ def test_energy_conserved_with_walking_beam_pitch_excited(name):
     s = v.system
     over = {n: 0.0 for n in s.parameter_names if n.split(".")[-1] in DAMPING}
     eq = solve_equilibrium(s, s.parameter_vector({**v.parameters, **over}))
-    beams = [c.name for c in s.components if "walking_beam" in c.kind]
+    beams = [c.name for c in s.components if "walking-beam" in c.kind]
     assert len(beams) == 2
     x0 = eq.x.copy()
     for j, b in enumerate(beams):

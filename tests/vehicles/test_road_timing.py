@@ -68,7 +68,7 @@ def check_timing(system, p, positions, lead_s):
 
 
 def beam_pairs(system) -> list[tuple[str, str]]:
-    return [(f"{c.name}.tire_1", f"{c.name}.tire_2") for c in system.components if "walking_beam" in c.kind]
+    return [(f"{c.name}.tire_1", f"{c.name}.tire_2") for c in system.components if "walking-beam" in c.kind]
 
 
 def tire_lead(system, p) -> np.ndarray:

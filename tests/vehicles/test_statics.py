@@ -16,14 +16,14 @@ G = 9.81
 
 
 def _groups(entry, params, role):
-    body, groups = _part_data(entry, params, role)
+    body, groups = _part_data(entry, params)
     xs = _axle_positions(body["axle_spacing"])
     return body, [(kind, [xs[a - 1] for a in g.axles], gp) for (kind, gp), g in zip(groups, entry.groups)]
 
 
 def _fixed_group_loads(kind: str, p: dict, node_force: float) -> list[float]:
     """Tire loads of a group fixed under a boom node that it pushes up with ``node_force`` (N)."""
-    if kind == "leaf":
+    if kind == "leaf-spring":
         return [node_force + p["m_a"] * G]
     return [0.5 * (node_force + p["M_b"] * G)] * 2  # beam on its centre pin: equal tire loads
 

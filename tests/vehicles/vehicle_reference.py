@@ -81,7 +81,7 @@ def part_tire_loads(
     net.load(point(body["pin"]), pin_load)
     tires: list[tuple[float, dict[int, float]]] = []
     for kind, xs, p in groups:
-        if kind == "leaf":
+        if kind == "leaf-spring":
             a = net.dof()
             net.spring(p["k_t"], {a: 1.0})
             pt = point(xs[0])

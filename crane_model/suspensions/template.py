@@ -1,0 +1,202 @@
+"""The record every suspension sub-model declares about itself: :class:`Template`.
+
+A suspension module (``crane_model/suspensions/<name>.py``) builds its
+component (``build_<name>``) and declares one module-level ``TEMPLATE``:
+
+* its kind name (one spelling, the user-facing one) and the other spellings
+  still accepted (``aliases``, listed once, here);
+* its parameter table: the keys a configuration may set, each with unit,
+  default, range and description (the same declarations the component is
+  built from, ``core.params``), plus string ``options`` and numeric ``extras``
+  that shape the build without being runtime parameters;
+* how many axles one group carries;
+* ``group``: build the sub-model as one suspension group of a vehicle part,
+  with its mounts, axle positions and mass terms;
+* ``quarter_truck``: the sub-model under the quarter-truck block of report
+  Chapter 6 and the parameter values of one quarter-truck case.
+
+The component is always built with its declared defaults; every value a
+configuration or a case sets comes back as ``overrides`` {full parameter
+name: SI value}, and reaches the model only through
+``System.parameter_vector(overrides)``.
+
+:mod:`.registry` collects the templates; the catalogue, the vehicle groups,
+configuration checks, the quarter truck and the CLI read them from there.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+from ..core.component import Component
+from ..core.errors import InputError
+from ..core.variables import param
+
+#: A parameter declaration: keyword arguments of :func:`crane_model.core.variables.param`.
+Spec = Mapping[str, object]
+
+
+@dataclass(frozen=True)
+class Group:
+    """One suspension group built for a vehicle part.
+
+    Attributes:
+        component: the sub-model, built with its declared defaults.
+        overrides: {full parameter name: SI value} the configuration sets for it.
+        mounts: ``(port, x)`` per port, x behind the part's first axle (m).
+        axle_x: per tire (component order), x behind the part's first axle (m).
+        mass_terms: ``(parameter local name, multiplier)``; the sum of value x
+            multiplier is the group's runtime mass (kg).
+        sizing: None, or a function that, given the static value of an output
+            of the assembled system by full name (SI), returns parameter
+            overrides sized from the statics (a hydro-pneumatic ram area for
+            its operating pressure, report 6.3.4 / 6.4.3).
+    """
+
+    component: Component
+    overrides: dict[str, float]
+    mounts: tuple[tuple[str, float], ...]
+    axle_x: tuple[float, ...]
+    mass_terms: tuple[tuple[str, float], ...]
+    sizing: Callable[[Callable[[str], float]], dict[str, float]] | None = None
+
+
+@dataclass(frozen=True)
+class QuarterTruckCase:
+    """What one quarter-truck case asks of a suspension (report Chapter 6), SI.
+
+    The quarter truck is the both-sides model of one side of a tandem
+    (crane_model.studies.quarter_truck): a heave-only block ``sprung`` with
+    points ``front`` (x = 0) and ``rear`` (x = ``spacing_m``).
+
+    Attributes:
+        tire_k_side, tire_b_side: tire stiffness (N/m) and damping (N s/m) of one side.
+        axle: ``"steering"`` or ``"drive"`` (report E.1 / E.3 tables).
+        unsprung_kg: unsprung mass of one axle, both sides (kg).
+        sprung_kg_side: sprung mass on one side of the tandem (kg).
+        line_diameter_m, line_length_m: hydraulic line (m).
+        pressure_pa: static gauge operating pressure rams are sized for (Pa).
+        gravity: gravitational acceleration the sizing uses (m/s^2).
+    """
+
+    tire_k_side: float
+    tire_b_side: float
+    axle: str
+    unsprung_kg: float
+    sprung_kg_side: float
+    line_diameter_m: float
+    line_length_m: float
+    pressure_pa: float
+    gravity: float
+
+
+@dataclass(frozen=True)
+class QuarterTruckLayout:
+    """The sub-model(s) under the quarter-truck block: components, connections to ``sprung.front`` / ``sprung.rear``."""
+
+    components: tuple[Component, ...]
+    connections: tuple[tuple[str, str], ...]
+
+
+@dataclass(frozen=True)
+class Template:
+    """Everything the rest of crane-sim needs to know about one suspension sub-model.
+
+    Attributes:
+        name: the kind name (``"leaf-spring"``); the component's ``kind``.
+        aliases: other accepted spellings (old names in user files and on the CLI).
+        description: one line.
+        parameters: {key: declaration} a configuration may set (SI units).
+        options: {key: accepted strings, the first the default} (``gas_charge``).
+        extras: {key: declaration} of numeric keys that are not runtime
+            parameters (``pressure``, the sizing pressure).
+        axles: axles one group carries; None for any number >= 1.
+        group: ``group(name, axle_x, values, x_offset, joints) -> Group`` with
+            ``axle_x`` the axles behind the part's first axle (m), ``values``
+            the group's SI values (keys of ``parameters``, ``options``,
+            ``extras``), ``x_offset`` the part's first axle behind the
+            vehicle's front axle (m) and ``joints`` ``"stiff"`` or ``"exact"``.
+        quarter_truck: ``quarter_truck(joints, air_charge, spacing_m) -> QuarterTruckLayout``.
+        quarter_truck_values: ``(QuarterTruckCase) -> {full name: SI value}``.
+        gas_spring: ``(area key, area parameter)`` of a gas spring reported by
+            ``simulate --json`` (``gas_springs``), or None.
+        variant: ``(joints, air_charge) -> suffix`` of the quarter-truck system
+            name for a variant of the model (``"_fixed"``), default none.
+        order: place in listings (CLI choices, tables): report order first, then by name.
+    """
+
+    name: str
+    aliases: tuple[str, ...]
+    description: str
+    parameters: Mapping[str, Spec]
+    group: Callable[..., Group]
+    quarter_truck: Callable[[str, str, float], QuarterTruckLayout]
+    quarter_truck_values: Callable[[QuarterTruckCase], dict[str, float]]
+    options: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    extras: Mapping[str, Spec] = field(default_factory=dict)
+    axles: int | None = 1
+    gas_spring: tuple[str, str] | None = None
+    variant: Callable[[str, str], str] = lambda joints, air_charge: ""
+    order: int = 100
+
+    @property
+    def spellings(self) -> tuple[str, ...]:
+        """The kind name and its aliases."""
+        return (self.name, *self.aliases)
+
+    def unit(self, key: str) -> str | None:
+        """SI unit of a group key (None: a string option); KeyError for a key the sub-model does not have."""
+        if key in self.options:
+            return None
+        spec = self.parameters.get(key) or self.extras[key]
+        return str(spec["unit"])
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        """Every key a configuration may give a group of this kind."""
+        return (*self.parameters, *self.options, *self.extras)
+
+    def check(self, key: str, value: object, field_name: str) -> object:
+        """``value`` of group key ``key`` checked against the declaration (range, or the option's strings).
+
+        Raises:
+            InputError: naming ``field_name``, the value and what is allowed.
+        """
+        if key in self.options:
+            if value not in self.options[key]:
+                raise InputError(field_name, value, " or ".join(repr(o) for o in self.options[key]))
+            return value
+        spec = dict(self.parameters.get(key) or self.extras[key])
+        spec.pop("derived", None)
+        return param(key, **spec).check(value, field_name)  # type: ignore[arg-type]
+
+    def check_axles(self, name: str, axle_x: Sequence[float]) -> list[float]:
+        """The group's axle positions (m) as floats; InputError when their number does not fit."""
+        xs = [float(x) for x in axle_x]
+        if (self.axles is None and not xs) or (self.axles is not None and len(xs) != self.axles):
+            allowed = "one or more axles" if self.axles is None else f"{self.axles} axle{'s' if self.axles > 1 else ''} for {self.name}"
+            raise InputError(f"{name}.axles", len(xs), allowed)
+        if not all(math.isfinite(x) for x in xs):
+            raise InputError(f"{name}.axles", xs, "finite positions (m)")
+        return xs
+
+
+def split_values(template: Template, values: Mapping[str, object]) -> tuple[dict[str, float], dict[str, object]]:
+    """``values`` of a group split into (runtime parameters {local: SI float}, options and extras with defaults filled in)."""
+    params: dict[str, float] = {}
+    other: dict[str, object] = {k: v[0] for k, v in template.options.items()}
+    for key, value in values.items():
+        if key not in template.keys:
+            raise InputError(f"{template.name} group key {key}", value, f"one of {sorted(template.keys)}")
+        if key in template.parameters:
+            params[key] = float(value)  # type: ignore[arg-type]
+        else:
+            other[key] = value
+    return params, other
+
+
+def full_names(name: str, local: Mapping[str, float]) -> dict[str, float]:
+    """{``name.key``: value} of a component's local parameter values."""
+    return {f"{name}.{k}": float(v) for k, v in local.items()}
