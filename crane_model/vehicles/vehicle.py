@@ -41,7 +41,10 @@ class Vehicle:
         axles: one per tire output, same order as ``system.tire_outputs``.
         connection_outputs: output names of the boom connection forces (pins, or
             the suspension force on the boom node of a fixed dolly), N, up on the boom.
-        parameters: runtime parameter values {full name: SI value} set by the configuration.
+        parameters: runtime parameter overrides {full name: SI value}: the configuration resolved
+            once (catalogue defaults merged with its part tables, suspension groups, bodies, values
+            sized from the statics, its ``[parameters]``). The components keep their declared
+            defaults; :meth:`parameter_vector` is how these values reach the model.
         mass_terms: ``(parameter name, multiplier)``; sum of value x multiplier = runtime masses (kg).
         fixed_mass_kg: mass in the boom's finite-element model (boom, load block, lumped dolly), kg.
         modal: the boom's modal model (None without a boom).
