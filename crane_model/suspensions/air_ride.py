@@ -57,7 +57,17 @@ from ..core.params import make_parameters
 from ..core.variables import state
 from ..laws.gas import charge_parameters, gas_energy, gas_pressure
 from ..laws.tire import tire_contact
-from .template import Group, QuarterTruckCase, QuarterTruckLayout, Template, full_names, split_values
+from .template import (
+    Group,
+    QuarterTruckCase,
+    QuarterTruckLayout,
+    Template,
+    full_names,
+    split_values,
+)
+
+#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
+KIND = "air-ride"
 
 #: Static bag gauge pressure and volume: report Appendix E.5 (Holland RL-250).
 STATIC_PRESSURE = 6.90e5
@@ -124,7 +134,7 @@ def build_air_ride(
     energy = 0.5 * m_a * v.sym**2 + m_a * g * z.sym + e_tire + gas_energy(V, C, gam, p_atm)
     return Component(
         name=name,
-        kind="air-ride",
+        kind=KIND,
         states=(z, v, road),
         derivatives=(v.sym, (tire.force - r * f_bag) / m_a - g, v_road),
         parameters=tuple(P.values()) + (GRAVITY, P_ATM, LIFT_OFF),
@@ -173,7 +183,7 @@ def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
 
 
 TEMPLATE = Template(
-    name="air-ride",
+    name=KIND,
     aliases=("air_ride",),
     description="air-ride trailing arm, air bag and damper, per side (report 3.8)",
     parameters={**PARAMETERS, **CHARGE_PARAMETERS["fixed"]},

@@ -73,7 +73,17 @@ from ..laws.fluid_line import line_inertance, line_resistance
 from ..laws.gas import charge_parameters, gas_energy, gas_pressure
 from ..laws.joint import check_joints, joint_force
 from ..laws.tire import tire_contact
-from .template import Group, QuarterTruckCase, QuarterTruckLayout, Template, full_names, split_values
+from .template import (
+    Group,
+    QuarterTruckCase,
+    QuarterTruckLayout,
+    Template,
+    full_names,
+    split_values,
+)
+
+#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
+KIND = "hydro-pneumatic"
 
 #: Default static gauge pressure: report Appendix E.4 and Sec. 6.4 (10342 kPa, 1500 psi).
 STATIC_PRESSURE = 1.0342e7
@@ -207,7 +217,7 @@ def build_hydro_pneumatic(
     residuals = (sum(r[2].sym for r in rams) / A_p,) if gas_charge == "level" else ()
     return Component(
         name=name,
-        kind="hydro-pneumatic",
+        kind=KIND,
         states=tuple(states),
         derivatives=tuple(derivs),
         parameters=tuple(P.values()) + (GRAVITY, P_ATM, LIFT_OFF),
@@ -266,7 +276,7 @@ def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
 
 
 TEMPLATE = Template(
-    name="hydro-pneumatic",
+    name=KIND,
     aliases=("hydro_pneumatic",),
     description="hydro-pneumatic group: N rams on one accumulator, per side (report 3.6-3.7)",
     parameters={**PARAMETERS, **CHARGE_PARAMETERS["fixed"]},

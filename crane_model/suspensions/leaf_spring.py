@@ -24,7 +24,17 @@ from ..core.params import make_parameters
 from ..core.variables import state
 from ..laws.spring_damper import spring_damper_force, spring_energy
 from ..laws.tire import tire_contact
-from .template import Group, QuarterTruckCase, QuarterTruckLayout, Template, full_names, split_values
+from .template import (
+    Group,
+    QuarterTruckCase,
+    QuarterTruckLayout,
+    Template,
+    full_names,
+    split_values,
+)
+
+#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
+KIND = "leaf-spring"
 
 #: Defaults per axle (both sides): report Appendix E.1 (two wide-based singles,
 #: 2 x 1.225e6 N/m = Table F.1's K_TIREC; steering axle) and E.2.
@@ -53,7 +63,7 @@ def build_leaf_spring(name: str, params: Mapping[str, float] | None = None, *, t
     energy = 0.5 * m_a * v.sym**2 + m_a * g * z.sym + spring_energy(z.sym - top_z, k_s) + e_tire
     return Component(
         name=name,
-        kind="leaf-spring",
+        kind=KIND,
         states=(z, v, road),
         derivatives=(v.sym, (tire.force - f_s) / m_a - g, v_road),
         parameters=tuple(P.values()) + (GRAVITY, LIFT_OFF),
@@ -90,7 +100,7 @@ def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
 
 
 TEMPLATE = Template(
-    name="leaf-spring",
+    name=KIND,
     aliases=("leaf", "leaf_spring", "LS"),
     description="independent leaf-spring axle (report 3.4)",
     parameters=PARAMETERS,

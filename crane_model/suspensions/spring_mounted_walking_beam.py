@@ -15,6 +15,9 @@ from ..core.variables import Parameter
 from ..laws.spring_damper import spring_damper_force, spring_energy
 from .walking_beam import beam_template, build_walking_beam
 
+#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
+KIND = "spring-mounted-walking-beam"
+
 #: Mount defaults: report Table F.4, K_BD = 4.0e6 N/m and B_BD = 8.0e4 (printed
 #: "N/m", read N s/m: SPEC erratum 9).
 MOUNT_PARAMETERS = {
@@ -38,13 +41,13 @@ def build_spring_mounted_walking_beam(
         tire_x=tire_x,
         mount=spring_mount,
         mount_parameters=MOUNT_PARAMETERS,
-        kind="spring-mounted-walking-beam",
+        kind=KIND,
         description="walking-beam tandem on a spring and damper (report 7.5)",
     )
 
 
 TEMPLATE = beam_template(
-    "spring-mounted-walking-beam", ("spring-mount-walking-beam", "spring_mounted_walking_beam"),
+    KIND, ("spring-mount-walking-beam", "spring_mounted_walking_beam"),
     "walking-beam tandem on a spring and damper (report 7.5)", build_spring_mounted_walking_beam, MOUNT_PARAMETERS,
     uses_joints=False, order=3,
 )

@@ -28,7 +28,17 @@ from ..core.params import make_parameters
 from ..core.variables import Parameter, state
 from ..laws.joint import check_joints, joint_force
 from ..laws.tire import tire_contact
-from .template import Group, QuarterTruckCase, QuarterTruckLayout, Template, full_names, split_values
+from .template import (
+    Group,
+    QuarterTruckCase,
+    QuarterTruckLayout,
+    Template,
+    full_names,
+    split_values,
+)
+
+#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
+KIND = "walking-beam"
 
 #: Beam and tire defaults per tandem (both sides): report Appendix E.1 and E.3
 #: (steering axles, two wide-based singles per axle = Table F.1's K_TIREC). E.3's inertia unit "kg" is kg m^2 (erratum 10 style).
@@ -58,7 +68,7 @@ def build_walking_beam(
     tire_x: tuple[float, float] = (0.0, 1.52),
     mount: MountLaw | None = None,
     mount_parameters: Mapping[str, dict] | None = None,
-    kind: str = "walking-beam",
+    kind: str = KIND,
     description: str = "walking-beam tandem pinned to the body (report 3.5)",
     joints: str = "stiff",
 ) -> Component:
@@ -154,6 +164,6 @@ def beam_template(name: str, aliases: tuple[str, ...], description: str, build: 
 
 
 TEMPLATE = beam_template(
-    "walking-beam", ("walking_beam",), "walking-beam tandem pinned to the body (report 3.5)", build_walking_beam,
+    KIND, ("walking_beam",), "walking-beam tandem pinned to the body (report 3.5)", build_walking_beam,
     PIN_PARAMETERS, uses_joints=True, order=2,
 )

@@ -39,9 +39,9 @@ from ..boom import ModalBoom
 from ..boom.component import build_boom
 from ..core.errors import InputError
 from ..equilibrium import solve_equilibrium
-from .booms import crane_boom_fe, reduce, trailer_fe
 from ..suspensions.registry import template
 from ..suspensions.template import Group
+from .booms import crane_boom_fe, reduce, trailer_fe
 from .catalogue import (
     BOOMS,
     PartEntry,

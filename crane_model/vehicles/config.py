@@ -49,8 +49,8 @@ from typing import Any
 
 from ..core.errors import InputError
 from ..laws.joint import JOINT_MODES
-from .booms import BOOM_KEYS
 from ..suspensions.registry import canonical, template
+from .booms import BOOM_KEYS
 from .catalogue import CARRIERS, DOLLIES, split_boom_code, tandem_kinds
 from .units import to_si
 

@@ -25,7 +25,14 @@ from crane_model.equilibrium import solve_equilibrium
 from crane_model.laws.tire import tire_contact
 from crane_model.linear import linearize, modes
 from crane_model.suspensions import registry
-from crane_model.suspensions.template import Group, QuarterTruckCase, QuarterTruckLayout, Template, full_names, split_values
+from crane_model.suspensions.template import (
+    Group,
+    QuarterTruckCase,
+    QuarterTruckLayout,
+    Template,
+    full_names,
+    split_values,
+)
 
 KIND = "test-linear-axle"
 PARAMETERS = {
@@ -101,7 +108,13 @@ def test_a_spelling_cannot_be_claimed_twice(registered):
 
 
 def test_quarter_truck_with_a_registered_suspension_matches_the_two_mass_closed_form(registered):
-    from crane_model.studies.quarter_truck import AXLES, QuarterTruckCase, TIRES, build_quarter_truck, case_overrides
+    from crane_model.studies.quarter_truck import (
+        AXLES,
+        TIRES,
+        QuarterTruckCase,
+        build_quarter_truck,
+        case_overrides,
+    )
 
     case = QuarterTruckCase("test_linear_axle")  # an alias resolves to the kind name
     assert case.suspension == KIND
@@ -124,7 +137,8 @@ def test_quarter_truck_with_a_registered_suspension_matches_the_two_mass_closed_
 
 def test_vehicle_group_and_vehicle_with_a_registered_suspension(registered, monkeypatch):
     from crane_model.vehicles import ConfigError, build_vehicle, config_from_dict
-    from crane_model.vehicles.catalogue import CARRIERS, Group as CatalogueGroup, PartEntry
+    from crane_model.vehicles.catalogue import CARRIERS, PartEntry
+    from crane_model.vehicles.catalogue import Group as CatalogueGroup
     from crane_model.vehicles.groups import build_group
 
     grp = build_group("g", KIND, [1.0], {"k": 5.0e5}, 2.0)
