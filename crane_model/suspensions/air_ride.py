@@ -57,17 +57,9 @@ from ..core.params import make_parameters
 from ..core.variables import state
 from ..laws.gas import charge_parameters, gas_energy, gas_pressure
 from ..laws.tire import tire_contact
-from .template import (
-    Group,
-    QuarterTruckCase,
-    QuarterTruckLayout,
-    Template,
-    full_names,
-    split_values,
-)
+from . import template as tpl
 
-#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
-KIND = "air-ride"
+KIND = "air-ride"  # the kind name (files, CLI, Component.kind); other spellings: TEMPLATE.aliases
 
 #: Static bag gauge pressure and volume: report Appendix E.5 (Holland RL-250).
 STATIC_PRESSURE = 6.90e5
@@ -156,25 +148,25 @@ def build_air_ride(
     )
 
 
-def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") -> Group:
+def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") -> tpl.Group:
     """One trailing-arm axle: port ``pin`` ``la`` ahead of the axle, port ``bag`` ``ls`` behind the pin."""
     (x,) = TEMPLATE.check_axles(name, axle_x)
-    local, other = split_values(TEMPLATE, values)
+    local, other = tpl.split_values(TEMPLATE, values)
     comp = build_air_ride(name, tire_x=x_offset + x, gas_charge=str(other["gas_charge"]), sides=2)
     la = float(local.get("la", PARAMETERS["la"]["default"]))
     ls = float(local.get("ls", PARAMETERS["ls"]["default"]))
-    return Group(comp, full_names(name, local), (("pin", x - la), ("bag", x - la + ls)), (x,), (("m_a", 2.0),))
+    return tpl.Group(comp, tpl.full_names(name, local), (("pin", x - la), ("bag", x - la + ls)), (x,), (("m_a", 2.0),))
 
 
-def _quarter_truck(joints: str, air_charge: str, spacing_m: float) -> QuarterTruckLayout:
+def _quarter_truck(joints: str, air_charge: str, spacing_m: float) -> tpl.QuarterTruckLayout:
     """Two trailing-arm axles, pin and bag of each on the block (front, rear); bags ``air_charge``."""
     charge = "fixed" if air_charge == "fixed" else "level"
     parts = (build_air_ride("axle_1", tire_x=0.0, gas_charge=charge), build_air_ride("axle_2", tire_x=spacing_m, gas_charge=charge))
     conns = (("axle_1.pin", "sprung.front"), ("axle_1.bag", "sprung.front"), ("axle_2.pin", "sprung.rear"), ("axle_2.bag", "sprung.rear"))
-    return QuarterTruckLayout(parts, conns)
+    return tpl.QuarterTruckLayout(parts, conns)
 
 
-def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
+def _quarter_truck_values(case: tpl.QuarterTruckCase) -> dict[str, float]:
     """Per-side tire and unsprung mass (half the axle) on each arm."""
     o: dict[str, float] = {}
     for a in ("axle_1", "axle_2"):
@@ -182,7 +174,7 @@ def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
     return o
 
 
-TEMPLATE = Template(
+TEMPLATE = tpl.Template(
     name=KIND,
     aliases=("air_ride",),
     description="air-ride trailing arm, air bag and damper, per side (report 3.8)",

@@ -73,17 +73,9 @@ from ..laws.fluid_line import line_inertance, line_resistance
 from ..laws.gas import charge_parameters, gas_energy, gas_pressure
 from ..laws.joint import check_joints, joint_force
 from ..laws.tire import tire_contact
-from .template import (
-    Group,
-    QuarterTruckCase,
-    QuarterTruckLayout,
-    Template,
-    full_names,
-    split_values,
-)
+from . import template as tpl
 
-#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
-KIND = "hydro-pneumatic"
+KIND = "hydro-pneumatic"  # the kind name (files, CLI, Component.kind); other spellings: TEMPLATE.aliases
 
 #: Default static gauge pressure: report Appendix E.4 and Sec. 6.4 (10342 kPa, 1500 psi).
 STATIC_PRESSURE = 1.0342e7
@@ -233,7 +225,7 @@ def build_hydro_pneumatic(
     )
 
 
-def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") -> Group:
+def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") -> tpl.Group:
     """N rams on one accumulator per side: port ``top_i`` over axle i.
 
     The group key ``pressure`` (Pa) sizes the piston area so the static gauge
@@ -242,7 +234,7 @@ def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") ->
     A_p, so the statics of the model with the configured area give them.
     """
     xs = TEMPLATE.check_axles(name, axle_x)
-    local, other = split_values(TEMPLATE, values)
+    local, other = tpl.split_values(TEMPLATE, values)
     comp = build_hydro_pneumatic(name, n_rams=len(xs), tire_x=[x_offset + x for x in xs], gas_charge=str(other["gas_charge"]),
                                  sides=2, joints=joints)
     pressure = other.get("pressure")
@@ -256,16 +248,16 @@ def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") ->
             return {f"{name}.A_p": piston_area_for_pressure(f, pressure)}
 
     mounts = tuple((f"top_{i + 1}", x) for i, x in enumerate(xs))
-    return Group(comp, full_names(name, local), mounts, tuple(xs), (("m_a", 2.0 * len(xs)),), sizing)
+    return tpl.Group(comp, tpl.full_names(name, local), mounts, tuple(xs), (("m_a", 2.0 * len(xs)),), sizing)
 
 
-def _quarter_truck(joints: str, air_charge: str, spacing_m: float) -> QuarterTruckLayout:
+def _quarter_truck(joints: str, air_charge: str, spacing_m: float) -> tpl.QuarterTruckLayout:
     """Two rams on one accumulator (per side), under the block's front and rear points."""
     parts = (build_hydro_pneumatic("tandem", n_rams=2, tire_x=(0.0, spacing_m), joints=joints),)
-    return QuarterTruckLayout(parts, (("tandem.top_1", "sprung.front"), ("tandem.top_2", "sprung.rear")))
+    return tpl.QuarterTruckLayout(parts, (("tandem.top_1", "sprung.front"), ("tandem.top_2", "sprung.rear")))
 
 
-def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
+def _quarter_truck_values(case: tpl.QuarterTruckCase) -> dict[str, float]:
     """Per-side tire and unsprung mass; rams sized for the case's pressure from the sprung weight; the case's line."""
     load_per_ram = case.sprung_kg_side * case.gravity / 2
     return {
@@ -275,7 +267,7 @@ def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
     }
 
 
-TEMPLATE = Template(
+TEMPLATE = tpl.Template(
     name=KIND,
     aliases=("hydro_pneumatic",),
     description="hydro-pneumatic group: N rams on one accumulator, per side (report 3.6-3.7)",

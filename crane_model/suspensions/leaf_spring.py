@@ -24,17 +24,9 @@ from ..core.params import make_parameters
 from ..core.variables import state
 from ..laws.spring_damper import spring_damper_force, spring_energy
 from ..laws.tire import tire_contact
-from .template import (
-    Group,
-    QuarterTruckCase,
-    QuarterTruckLayout,
-    Template,
-    full_names,
-    split_values,
-)
+from . import template as tpl
 
-#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
-KIND = "leaf-spring"
+KIND = "leaf-spring"  # the kind name (files, CLI, Component.kind); other spellings: TEMPLATE.aliases
 
 #: Defaults per axle (both sides): report Appendix E.1 (two wide-based singles,
 #: 2 x 1.225e6 N/m = Table F.1's K_TIREC; steering axle) and E.2.
@@ -77,21 +69,21 @@ def build_leaf_spring(name: str, params: Mapping[str, float] | None = None, *, t
 
 
 
-def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") -> Group:
+def _group(name: str, axle_x, values, x_offset: float, joints: str = "stiff") -> tpl.Group:
     """One leaf-spring axle: port ``top`` over its axle."""
     (x,) = TEMPLATE.check_axles(name, axle_x)
-    local, _ = split_values(TEMPLATE, values)
+    local, _ = tpl.split_values(TEMPLATE, values)
     comp = build_leaf_spring(name, tire_x=x_offset + x)
-    return Group(comp, full_names(name, local), (("top", x),), (x,), (("m_a", 1.0),))
+    return tpl.Group(comp, tpl.full_names(name, local), (("top", x),), (x,), (("m_a", 1.0),))
 
 
-def _quarter_truck(joints: str, air_charge: str, spacing_m: float) -> QuarterTruckLayout:
+def _quarter_truck(joints: str, air_charge: str, spacing_m: float) -> tpl.QuarterTruckLayout:
     """Two leaf-spring axles, under the block's front and rear points."""
     parts = (build_leaf_spring("axle_1", tire_x=0.0), build_leaf_spring("axle_2", tire_x=spacing_m))
-    return QuarterTruckLayout(parts, (("axle_1.top", "sprung.front"), ("axle_2.top", "sprung.rear")))
+    return tpl.QuarterTruckLayout(parts, (("axle_1.top", "sprung.front"), ("axle_2.top", "sprung.rear")))
 
 
-def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
+def _quarter_truck_values(case: tpl.QuarterTruckCase) -> dict[str, float]:
     """Per-axle values (both sides): tires twice one side's."""
     o: dict[str, float] = {}
     for a in ("axle_1", "axle_2"):
@@ -99,7 +91,7 @@ def _quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
     return o
 
 
-TEMPLATE = Template(
+TEMPLATE = tpl.Template(
     name=KIND,
     aliases=("leaf", "leaf_spring", "LS"),
     description="independent leaf-spring axle (report 3.4)",

@@ -15,8 +15,7 @@ from ..core.variables import Parameter
 from ..laws.spring_damper import spring_damper_force, spring_energy
 from .walking_beam import beam_template, build_walking_beam
 
-#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
-KIND = "spring-mounted-walking-beam"
+KIND = "spring-mounted-walking-beam"  # the kind name (files, CLI, Component.kind); other spellings: TEMPLATE.aliases
 
 #: Mount defaults: report Table F.4, K_BD = 4.0e6 N/m and B_BD = 8.0e4 (printed
 #: "N/m", read N s/m: SPEC erratum 9).

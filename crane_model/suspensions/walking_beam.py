@@ -28,17 +28,9 @@ from ..core.params import make_parameters
 from ..core.variables import Parameter, state
 from ..laws.joint import check_joints, joint_force
 from ..laws.tire import tire_contact
-from .template import (
-    Group,
-    QuarterTruckCase,
-    QuarterTruckLayout,
-    Template,
-    full_names,
-    split_values,
-)
+from . import template as tpl
 
-#: The kind name (configuration files, CLI, ``Component.kind``); other spellings: ``TEMPLATE.aliases``.
-KIND = "walking-beam"
+KIND = "walking-beam"  # the kind name (files, CLI, Component.kind); other spellings: TEMPLATE.aliases
 
 #: Beam and tire defaults per tandem (both sides): report Appendix E.1 and E.3
 #: (steering axles, two wide-based singles per axle = Table F.1's K_TIREC). E.3's inertia unit "kg" is kg m^2 (erratum 10 style).
@@ -120,7 +112,7 @@ def build_walking_beam(
 
 
 def beam_template(name: str, aliases: tuple[str, ...], description: str, build: Callable[..., Component],
-                  mount_parameters: Mapping[str, dict], uses_joints: bool, order: int) -> Template:
+                  mount_parameters: Mapping[str, dict], uses_joints: bool, order: int) -> tpl.Template:
     """The template of a walking-beam tandem built by ``build`` (pinned or spring mounted).
 
     ``uses_joints``: ``build`` takes ``joints`` (the pin: stiff spring or exact); ``order``: place in listings.
@@ -129,27 +121,27 @@ def beam_template(name: str, aliases: tuple[str, ...], description: str, build: 
     def joint_kw(joints: str) -> dict:
         return {"joints": joints} if uses_joints else {}
 
-    def group(gname: str, axle_x, values, x_offset: float, joints: str = "stiff") -> Group:
+    def group(gname: str, axle_x, values, x_offset: float, joints: str = "stiff") -> tpl.Group:
         """Port ``top`` at the beam centre, midway between its two axles; the span ``L`` defaults to the axle spacing."""
         xs = template.check_axles(gname, axle_x)
-        local, _ = split_values(template, values)
+        local, _ = tpl.split_values(template, values)
         local.setdefault("L", xs[1] - xs[0])
         comp = build(gname, tire_x=(x_offset + xs[0], x_offset + xs[1]), **joint_kw(joints))
         centre = 0.5 * (xs[0] + xs[1])
         half = 0.5 * float(local["L"])
-        return Group(comp, full_names(gname, local), (("top", centre),), (centre - half, centre + half), (("M_b", 1.0),))
+        return tpl.Group(comp, tpl.full_names(gname, local), (("top", centre),), (centre - half, centre + half), (("M_b", 1.0),))
 
-    def quarter_truck(joints: str, air_charge: str, spacing_m: float) -> QuarterTruckLayout:
+    def quarter_truck(joints: str, air_charge: str, spacing_m: float) -> tpl.QuarterTruckLayout:
         """One tandem, its centre on the block."""
-        return QuarterTruckLayout((build("tandem", tire_x=(0.0, spacing_m), **joint_kw(joints)),), (("tandem.top", "sprung.front"),))
+        return tpl.QuarterTruckLayout((build("tandem", tire_x=(0.0, spacing_m), **joint_kw(joints)),), (("tandem.top", "sprung.front"),))
 
-    def quarter_truck_values(case: QuarterTruckCase) -> dict[str, float]:
+    def quarter_truck_values(case: tpl.QuarterTruckCase) -> dict[str, float]:
         """Tires per axle (twice one side's) and the beam of the case's axle (:data:`BEAMS`)."""
         beam = BEAMS[case.axle]
         return {"tandem.k_t": 2 * case.tire_k_side, "tandem.b_t": 2 * case.tire_b_side,
                 "tandem.M_b": beam["M_b"], "tandem.I_b": beam["I_b"]}
 
-    template = Template(
+    template = tpl.Template(
         name=name,
         aliases=aliases,
         description=description,

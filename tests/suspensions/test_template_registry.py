@@ -35,13 +35,11 @@ from crane_model.suspensions.template import (
 )
 
 KIND = "test-linear-axle"
-PARAMETERS = {
-    "m": dict(unit="kg", default=500.0, description="axle mass", positive=True),
-    "k": dict(unit="N/m", default=4.0e5, description="suspension spring", positive=True),
-    "c": dict(unit="N*s/m", default=5.0e3, description="suspension damper", nonnegative=True),
-    "k_t": dict(unit="N/m", default=2.0e6, description="tire stiffness", positive=True),
-    "b_t": dict(unit="N*s/m", default=1.0e3, description="tire damping", nonnegative=True),
-}
+#: (unit, default, lower bound open?) per parameter: axle mass, suspension spring and damper, tire spring and damper.
+_DECL = {"m": ("kg", 500.0, True), "k": ("N/m", 4.0e5, True), "c": ("N*s/m", 5.0e3, False),
+         "k_t": ("N/m", 2.0e6, True), "b_t": ("N*s/m", 1.0e3, False)}
+PARAMETERS = {n: dict(unit=u, default=d, description=f"linear axle {n}", positive=pos, nonnegative=not pos)
+              for n, (u, d, pos) in _DECL.items()}
 
 
 def build_linear_axle(name: str, *, tire_x: float = 0.0) -> Component:
