@@ -16,12 +16,6 @@ from ..suspensions.registry import template
 from ..suspensions.template import Group
 
 
-def parameter_units(kind: str) -> dict[str, str | None]:
-    """{key: SI unit} a group of ``kind`` accepts (None: a string option)."""
-    t = template(kind, "group kind")
-    return {k: t.unit(k) for k in t.keys}
-
-
 def build_group(
     name: str, kind: str, axle_x: Sequence[float], params: Mapping[str, object], x_offset: float, *, joints: str = "stiff"
 ) -> Group:

@@ -27,7 +27,8 @@ def test_energy_conserved_without_damping():
     x0 = eq.x.copy()
     x0[s.state_index("body.v")] = 0.05  # a push, small enough to keep the tire on the road
     t = np.linspace(0, 1.0, 1001)
-    x, y, _, _ = integrate(model, t, np.zeros((1, 1000)), x0, eq.p, rtol=1e-11, atol=1e-13)
+    run = integrate(model, t, np.zeros((1, 1000)), x0, eq.p, rtol=1e-11, atol=1e-13)
+    x, y = run.x, run.y
     E = np.asarray(s.energy_function().map(len(t))(x, np.zeros((1, len(t))), np.tile(eq.p[:, None], (1, len(t))))).ravel()
     assert y[s.tire_outputs[0]].min() > 0
     swing = 0.5 * 4000.0 * 0.05**2
@@ -49,7 +50,8 @@ def test_damping_dissipates_what_the_dampers_absorb():
     x0 = eq.x.copy()
     x0[s.state_index("body.v")] = 0.05
     t = np.linspace(0, 1.0, 1001)
-    x, y, _, _ = integrate(model, t, np.zeros((1, 1000)), x0, eq.p, rtol=1e-11, atol=1e-13)
+    run = integrate(model, t, np.zeros((1, 1000)), x0, eq.p, rtol=1e-11, atol=1e-13)
+    x, y = run.x, run.y
     E = np.asarray(s.energy_function().map(len(t))(x, np.zeros((1, len(t))), np.tile(eq.p[:, None], (1, len(t))))).ravel()
     assert y[s.tire_outputs[0]].min() > 0
     b_s, b_t = eq.p[s.parameter_index("axle.b_s")], eq.p[s.parameter_index("axle.b_t")]

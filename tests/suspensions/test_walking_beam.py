@@ -61,7 +61,8 @@ def test_energy_conserved_with_beam_pitch_excited():
     x0[s.state_index("tandem.theta")] = 2e-3
     x0[s.state_index("body.v")] = 0.02
     t = time_grid(0.5, 1e-3)
-    x, y, _, _ = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-11, atol=1e-13)
+    run = integrate(compile_system(s), t, np.zeros((s.nu, len(t) - 1)), x0, eq.p, rtol=1e-11, atol=1e-13)
+    x, y = run.x, run.y
     E = s.energy_function()
     e = np.array([float(E(x[:, k], np.zeros(s.nu), eq.p)) for k in range(len(t))])
     swing = e[0] - float(E(eq.x, np.zeros(s.nu), eq.p))
