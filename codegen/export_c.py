@@ -128,10 +128,11 @@ def kernel_set(em: ExportModel, *, fmu: bool = False) -> list[ca.Function]:
 
 def _static_kernels(em: ExportModel) -> list[ca.Function]:
     """Static residual g(w, p) and dense dg/dw, w = [x; derived parameters]."""
-    from crane_model.equilibrium import _static_functions
+    from crane_model.equilibrium import static_equations, static_jacobian
 
     s, m = em.system, em.model
-    G, Jg, nd, _ = _static_functions(s)
+    G, nd = static_equations(s)
+    Jg = static_jacobian(s)
     w = ca.SX.sym("w", s.nx + nd)
     p = ca.SX.sym("p", s.np)
     return [

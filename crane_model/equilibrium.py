@@ -65,6 +65,24 @@ def _static_functions(system: System) -> tuple[ca.Function, ca.Function, int, ca
     return G, J, len(derived), system.output_function()
 
 
+def static_equations(system: System) -> tuple[ca.Function, int]:
+    """The static equations ``g(w, p) = 0`` of ``system`` and the number of derived parameters.
+
+    ``w`` = (every state, then the derived parameters in ``system.derived_parameters``
+    order), ``p`` the full runtime parameter vector (its derived entries are
+    ignored: ``w`` carries them). The equations :func:`solve_equilibrium`
+    solves, for implicit differentiation of the equilibrium (dw/dp).
+    """
+    G, _, n_derived, _ = _static_functions(system)
+    return G, n_derived
+
+
+def static_jacobian(system: System) -> ca.Function:
+    """``(w, p) -> dg/dw``, the Jacobian of :func:`static_equations` (the one Newton's method in
+    :func:`solve_equilibrium` uses; the C export generates it as ``<model>_static_jac``)."""
+    return _static_functions(system)[1]
+
+
 def solve_equilibrium(
     system: System, p: np.ndarray | None = None, *, tol: float = 1e-9, max_iter: int = 60
 ) -> Equilibrium:

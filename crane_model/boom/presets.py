@@ -119,7 +119,8 @@ class _Checker:
         return value
 
 
-def _read(path: Path) -> dict[str, Any]:
+def read_boom_file(path: Path) -> dict[str, Any]:
+    """The TOML document of a boom file; a file that is not valid TOML or not readable is bad input."""
     try:
         with path.open("rb") as fh:
             return tomllib.load(fh)
@@ -249,4 +250,4 @@ def load_boom(name_or_path: str | Path, elements: int | None = None) -> BoomFE:
         BoomDataError: bad data, listing every problem with its field path.
     """
     path = resolve_boom_path(name_or_path)
-    return boom_from_dict(_read(path), source=str(path), elements=elements)
+    return boom_from_dict(read_boom_file(path), source=str(path), elements=elements)

@@ -6,7 +6,7 @@ import argparse
 
 
 def command(args: argparse.Namespace) -> int:
-    from ..results.compare import compare_runs
+    from ..plots.compare import compare_runs
     from ..results.files import check_output_dir
 
     out = check_output_dir(args.out if args.out else "comparison")

@@ -6,7 +6,7 @@ import argparse
 
 
 def command(args: argparse.Namespace) -> int:
-    from ..results.report_html import write_report
+    from ..plots.report_html import write_report
     from ..results.rundir import load_run
     from .plot import parse_floats, run_modes
 

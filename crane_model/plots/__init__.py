@@ -22,7 +22,7 @@ dlc                    :func:`.loads.dlc_plot`
 connections            :func:`.time_histories.connection_force_plot`
 =====================  ====================================================
 
-Several runs: :func:`crane_model.results.compare.compare_runs` (same axle
+Several runs: :func:`crane_model.plots.compare.compare_runs` (same axle
 layout) and :func:`.axle_comparison.rear_axle_comparison` (one chosen axle
 per run, any layouts: report Figure 7.30).
 """

@@ -1,6 +1,6 @@
 """One axle per run, side by side, across vehicles with different axle layouts (report 7.6, Figure 7.30).
 
-:func:`crane_model.results.compare.compare_runs` refuses runs whose axle
+:func:`crane_model.plots.compare.compare_runs` refuses runs whose axle
 layouts differ, by design: axle 4 of a lattice crane and axle 4 of a truck are
 not the same thing. The report compares six vehicles (cases 1-6: four cranes,
 two truck and semi-trailer combinations) at one *chosen* axle each, the last

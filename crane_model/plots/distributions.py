@@ -57,7 +57,8 @@ def histogram_data(run: RunData, i: int, bins: int = 50) -> Histogram:
     return Histogram(edges, counts, delta, counts / area)
 
 
-def _curve(run: RunData, i: int, n: int = 400, width: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+def gaussian_curve(run: RunData, i: int, n: int = 400, width: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+    """The Gaussian of axle ``i``'s tire force (its mean and std): ``n`` forces (kN) over mean +- ``width`` std, density (1/kN)."""
     s = run.statistics[i]
     m, sd = s.mean_N / KN, max(s.std_N / KN, 1e-12)
     x = np.linspace(m - width * sd, m + width * sd, n)
@@ -95,7 +96,7 @@ def gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si
     fig, ax = plt.subplots(figsize=(10, 4.2))
     cs = colours(run.n_axles)
     for i in idx:
-        x, y = _curve(run, i)
+        x, y = gaussian_curve(run, i)
         s = run.statistics[i]
         ax.plot(c * x, y / c, color=cs[i], label=f"{run.axles[i].label}: {c * s.mean_N / KN:.1f} ± {c * s.std_N / KN:.2f} {name}")
     ax.set_xlabel(f"tire force ({name})")
@@ -116,7 +117,7 @@ def histogram_gaussian_plot(run, axles=None, *, bins: int = 100, title: str | No
         h = histogram_data(run, i, bins)
         ax.bar(c * h.edges_kN[:-1], h.density / c, width=c * h.delta_kN, align="edge", color=cs[i], alpha=0.5,
                label=f"{run.axles[i].label} rescaled histogram")
-        x, y = _curve(run, i)
+        x, y = gaussian_curve(run, i)
         ax.plot(c * x, y / c, color="k", lw=1.2, label="Gaussian")
         ax.set_xlabel(f"tire force ({name})")
         ax.set_ylabel(f"probability density (1/{name})")

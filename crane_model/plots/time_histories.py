@@ -65,15 +65,4 @@ def connection_force_plot(run, *, title: str | None = None, units: str = "si"):
     return finish(fig, title or f"{run.name}: boom connection forces (up on the boom)")
 
 
-def connection_statistics(run: RunData) -> list[dict]:
-    """Mean and standard deviation (N) of every connection force after the start."""
-    if run.connection_forces is None:
-        return []
-    k = run.keep
-    return [
-        {"name": n, "mean_N": float(f[k].mean()), "std_N": float(f[k].std())}
-        for n, f in zip(run.connection_names, run.connection_forces)
-    ]
-
-
-__all__ = ["connection_force_plot", "connection_statistics", "force_plot", "road_plot"]
+__all__ = ["connection_force_plot", "force_plot", "road_plot"]

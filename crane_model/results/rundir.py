@@ -1,7 +1,7 @@
 """A run held in memory for the output routines: read back from a run directory or taken from a RunResult.
 
 Every figure, table, comparison and report of :mod:`crane_model.plots`,
-:mod:`crane_model.results.compare` and :mod:`crane_model.results.report_html`
+:mod:`crane_model.results.compare`, :mod:`crane_model.plots.compare` and :mod:`crane_model.plots.report_html`
 works on a :class:`RunData`, so they do the same thing for a run just
 computed (``from_result``) and for one written earlier by
 ``crane-sim simulate`` (``load_run``; layout in :mod:`.run_files`).

@@ -50,6 +50,25 @@ class AxleStatistics:
         }
 
 
+@dataclass(frozen=True)
+class ConnectionStatistics:
+    """One boom connection's force (N, up on the boom): its first sample (the static force) and, after the start, mean and std."""
+
+    name: str
+    static_N: float
+    mean_N: float
+    std_N: float
+
+
+def connection_statistics(run) -> list[ConnectionStatistics]:
+    """Every boom connection of ``run`` (a :class:`~crane_model.results.rundir.RunData`): static, mean and std (N) after the start."""
+    if run.connection_forces is None:
+        return []
+    keep = run.keep
+    return [ConnectionStatistics(n, float(f[0]), float(f[keep].mean()), float(f[keep].std()))
+            for n, f in zip(run.connection_names, run.connection_forces)]
+
+
 def window_starts(tire_x_m: Sequence[float], speed_m_s: float, start_time_s: float, settle_s: float = 0.0) -> np.ndarray:
     """Start (s) of each tire's statistics window: t_i = start_time + d_i / V + settle.
 

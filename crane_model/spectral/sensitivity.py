@@ -43,7 +43,7 @@ import scipy.sparse
 from ..assembly import System
 from ..core.constants import JOINT_RATE, LIFT_OFF
 from ..core.errors import InputError
-from ..equilibrium import _static_functions, solve_equilibrium
+from ..equilibrium import solve_equilibrium, static_equations
 from ..linear import linearize
 from ..results.damage import (
     DAMAGE_EXPONENT,
@@ -90,7 +90,7 @@ def _derivative_functions(system: System) -> tuple[ca.Function, ca.Function, ca.
                    ca.vec(ca.jacobian(yt, x)), ca.vec(ca.jacobian(yt, u)), yt)
     M = ca.substitute(M, u, ca.DM.zeros(system.nu)) if system.nu else M
     dM = ca.jacobian(M, ca.vertcat(x, p))
-    G, _, n_derived, _ = _static_functions(system)
+    G, n_derived = static_equations(system)
     w = ca.SX.sym("w", system.nx + n_derived)
     ps = ca.SX.sym("p", system.np)
     g = G(w, ps)

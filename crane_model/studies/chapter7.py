@@ -18,7 +18,7 @@ study:
   frequency (first free-free bending with the load block), mapped exactly onto
   the runtime factor on E I: scale = (f / f0)^2, f0 the unscaled boom's.
 * :func:`run_cases`: the configuration cases, compared with
-  :func:`~crane_model.results.compare.compare_runs` (same axle layout).
+  :func:`~crane_model.plots.compare.compare_runs` (same axle layout).
 * :func:`run_rear_axle_comparison`: report 7.6, cases 1-6 at the rear carrier
   (truck drive) axle (:func:`~crane_model.plots.axle_comparison.rear_axle_comparison`).
 
@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
+from ..results.statistics import connection_statistics
 
 #: Figures written for every run of a study (forces.png, a full time history, is left out: large and not in the report's figures).
 RUN_FIGURES = ("psd", "power", "load", "dlc", "histogram_gaussian", "connections")
@@ -444,14 +445,6 @@ def run_sweeps(s: Chapter7Study, out_dir, *, duration: float, points: int, vehic
     return results, lines
 
 
-def connection_statistics(run) -> dict[str, tuple[float, float, float]]:
-    """Per boom connection of ``run``: (static = first sample, mean, std) of its force after the start (N)."""
-    if run.connection_forces is None:
-        return {}
-    keep = run.keep
-    return {n: (float(f[0]), float(f[keep].mean()), float(f[keep].std())) for n, f in zip(run.connection_names, run.connection_forces)}
-
-
 def case_lines(s: Chapter7Study, runs, labels) -> list[str]:
     """Per case: static load and mean std per vehicle part, rear-axle std, connection force mean and std (kN)."""
     parts = list(dict.fromkeys(runs[0].groups))
@@ -468,16 +461,16 @@ def case_lines(s: Chapter7Study, runs, labels) -> list[str]:
         for p in parts:
             cols = [i for i, g in enumerate(r.groups) if g == p]
             row += f" {r.statistics[cols[-1]].std_N / 1e3:18.2f}"
-        cs = connection_statistics(r)
+        cs = {c.name: c for c in connection_statistics(r)}
         for c in conns:
-            row += f" {cs[c][1] / 1e3:14.1f} / {cs[c][2] / 1e3:7.2f}" if c in cs else f" {'-':>24}"
+            row += f" {cs[c].mean_N / 1e3:14.1f} / {cs[c].std_N / 1e3:7.2f}" if c in cs else f" {'-':>24}"
         lines.append(row)
     return lines
 
 
 def run_cases(s: Chapter7Study, out_dir, *, duration: float, lean: bool = False, dpi: float | None = None) -> dict:
     """The configuration cases of study ``s``: run directories ``out_dir/<case>`` and the comparison ``out_dir/compare``."""
-    from ..results.compare import compare_connection_plot, compare_runs
+    from ..plots.compare import compare_connection_plot, compare_runs
     from ..results.files import atomic_write_text
     from ..vehicles import load_config
 

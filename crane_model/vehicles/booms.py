@@ -33,7 +33,7 @@ from ..boom.defaults import (
     STEEL_RHO_KG_M3,
 )
 from ..boom.fe_model import BeamElement
-from ..boom.presets import _read, boom_from_dict, resolve_boom_path
+from ..boom.presets import boom_from_dict, read_boom_file, resolve_boom_path
 from ..core.errors import InputError
 from .catalogue import BOOMS
 
@@ -57,7 +57,7 @@ def crane_boom_fe(code: str, params: Mapping[str, object]) -> BoomFE:
         raise InputError(f"boom.{unknown[0]}", params[unknown[0]], f"one of {sorted(CRANE_KEYS)}")
     preset = str(params.get("preset", BOOMS[code].defaults["preset"]))
     path = resolve_boom_path(preset)
-    doc = _read(path)
+    doc = read_boom_file(path)
     if doc.get("type") != code:
         raise InputError("boom.preset", preset, f"a {code} boom file (this one is type {doc.get('type')!r})")
     doc = copy.deepcopy(doc)

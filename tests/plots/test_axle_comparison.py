@@ -10,7 +10,7 @@ from crane_model.plots.axle_comparison import (
     rear_axle_comparison,
     rear_carrier_axle,
 )
-from crane_model.results.compare import compare_connection_plot
+from crane_model.plots.compare import compare_connection_plot
 from crane_model.results.rundir import AxleInfo, RunData
 
 

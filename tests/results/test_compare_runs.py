@@ -7,11 +7,8 @@ import pytest
 
 from crane_model.cli import main
 from crane_model.core.errors import InputError
-from crane_model.results.compare import (
-    check_comparable,
-    compare_runs,
-    layout_difference,
-)
+from crane_model.plots.compare import compare_runs
+from crane_model.results.compare import check_comparable, layout_difference
 
 
 def _variant(run, name, scale):

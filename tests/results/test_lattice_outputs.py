@@ -8,7 +8,7 @@ import pytest
 
 from crane_model.cli import main
 from crane_model.plots import load_plot, psd_plot
-from crane_model.results.compare import compare_runs
+from crane_model.plots.compare import compare_runs
 from crane_model.results.rundir import load_run
 
 
@@ -57,7 +57,7 @@ def test_lattice_compare_two_runs(lattice_dirs, tmp_path):
 
 
 def test_lattice_report(lattice_dirs):
-    from crane_model.results.report_html import render_report
+    from crane_model.plots.report_html import render_report
 
     text = render_report(lattice_dirs[0], what="load,power")
     assert text.count("<img ") == 2 and "carrier tandem 1" in text and "Carrier vs Dolly" in text

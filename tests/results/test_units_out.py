@@ -109,7 +109,7 @@ def test_console_quarter_truck_units_us(tmp_path):
 
 
 def test_compare_figures_in_lbf(qt_run):
-    from crane_model.results.compare import compare_runs
+    from crane_model.plots.compare import compare_runs
 
     res = compare_runs([qt_run, qt_run], ["a", "b"], what="gaussian,load", units="us")
     load = res["figures"]["load"].axes[0]

@@ -14,8 +14,9 @@ import os
 from datetime import UTC, datetime
 from pathlib import Path
 
-from .files import atomic_write_text
-from .rundir import RunData, as_run
+from ..results.files import atomic_write_text
+from ..results.rundir import RunData, as_run
+from ..results.statistics import connection_statistics
 
 CAPTIONS = {
     "road": "Road elevation under the front axle.",
@@ -43,7 +44,7 @@ pre{background:#f7f7f7;border:1px solid #ddd;padding:.6em;overflow:auto;font-siz
 
 def figure_png_base64(fig, dpi: int = 100) -> str:
     """PNG bytes of a matplotlib figure, base64 text; the figure is closed."""
-    from ..plots.common import pyplot
+    from .common import pyplot
 
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
@@ -90,21 +91,19 @@ def _config_table(run: RunData) -> str:
 
 
 def _connection_table(run: RunData) -> str:
-    from ..plots.time_histories import connection_statistics
-
     st = connection_statistics(run)
     if not st:
         return ""
     rows = ['<table class="connections"><caption>Boom connection forces</caption><tr><th class=l>connection</th><th>mean (kN)</th><th>std (kN)</th></tr>']
-    rows += [f"<tr><td class=l>{html.escape(c['name'])}</td><td>{c['mean_N'] / 1e3:.2f}</td><td>{c['std_N'] / 1e3:.3f}</td></tr>" for c in st]
+    rows += [f"<tr><td class=l>{html.escape(c.name)}</td><td>{c.mean_N / 1e3:.2f}</td><td>{c.std_N / 1e3:.3f}</td></tr>" for c in st]
     rows.append("</table>")
     return "\n".join(rows)
 
 
 def render_report(run, *, what=None, axles=None, mode_freqs_hz=None, title: str | None = None) -> str:
     """HTML text of the report of ``run`` (RunData, run directory or RunResult)."""
-    from ..plots import make_figure, parse_what
-    from ..plots.power import power_tables, power_tables_html
+    from . import make_figure, parse_what
+    from .power import power_tables, power_tables_html
 
     run = as_run(run)
     names = parse_what(what)

@@ -8,7 +8,7 @@ import subprocess
 import pytest
 
 from crane_model.cli import main
-from crane_model.results.report_html import render_report
+from crane_model.plots.report_html import render_report
 
 FIGURES = {"road", "forces", "histogram", "gaussian", "histogram_gaussian", "normalised_gaussian", "psd", "power", "load", "dlc", "connections"}
 
