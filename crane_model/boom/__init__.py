@@ -11,7 +11,8 @@ Public API:
     modal_reduce, ModalBoom, free_frequencies_hz, supported_frequencies_hz
     support_forces, solve_static                       -- statics
     scale_to_frequency, first_bending_hz               -- stiffness scaling
-    summary, plot_modes, run                           -- boom tool / CLI
+
+The ``crane-sim boom`` command (summary, mode plot) is :mod:`crane_model.commands.boom`.
 """
 
 from .defaults import (
@@ -35,7 +36,6 @@ from .presets import BoomDataError, boom_preset_names, load_boom
 from .scaling import first_bending_hz, scale_to_frequency
 from .statics import solve_static, support_forces
 from .telescoping import Sleeve, telescoping_boom
-from .tool import plot_modes, run, summary
 
 __all__ = [
     "BENDING_DAMPING_RATIO",
@@ -59,12 +59,9 @@ __all__ = [
     "lattice_boom",
     "load_boom",
     "modal_reduce",
-    "plot_modes",
     "rigid_body_modes",
-    "run",
     "scale_to_frequency",
     "solve_static",
-    "summary",
     "support_forces",
     "supported_frequencies_hz",
     "telescoping_boom",

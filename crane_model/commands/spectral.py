@@ -35,7 +35,7 @@ def load_target(target: str, sets: list[str] | None = None, joints: str | None =
     A vehicle's ``--set`` values may carry units (as ``simulate``'s); a quarter truck's are SI numbers (as ``export-c``'s).
     """
     if target.startswith(QUARTER_TRUCK):
-        from ..export_cli import resolve_target
+        from .export import resolve_target
 
         tgt = resolve_target(target, parse_set(sets))
         n = len(tgt.system.tire_outputs)

@@ -15,7 +15,12 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
-from ..results.compare import check_comparable, comparison_csv, comparison_table, load_runs
+from ..results.compare import (
+    check_comparable,
+    comparison_csv,
+    comparison_table,
+    load_runs,
+)
 from ..results.files import atomic_write_text
 from ..results.units_out import output_units
 from .common import KN, colours, finish, pyplot, save, subplots

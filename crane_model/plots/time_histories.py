@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..core.errors import InputError
-from ..results.rundir import RunData, as_run
+from ..results.rundir import as_run
 from .common import colours, finish, pyplot, subplots
 from .common import units as _units
 

@@ -15,8 +15,6 @@ results, never the reverse).
 
 from __future__ import annotations
 
-import numpy as np
-
 from ..core.errors import InputError
 from .rundir import RunData, as_run
 

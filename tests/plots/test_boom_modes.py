@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from crane_model.boom.tool import load_boom, modal_reduce
+from crane_model.boom import load_boom, modal_reduce
 from crane_model.plots.boom_modes import boom_mode_figure, mode_curve, sleeve_chains
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -64,7 +64,7 @@ def test_the_tool_plot_has_one_curve_per_mode(tmp_path, monkeypatch):
     """The figure ``crane-sim boom --plot`` saves (caught at savefig): as many curves as modes, not modes x elements."""
     from matplotlib.figure import Figure
 
-    from crane_model.boom.tool import plot_modes
+    from crane_model.commands.boom import plot_modes
 
     saved = []
     orig = Figure.savefig

@@ -19,19 +19,18 @@ from typing import Any
 
 import numpy as np
 
-from crane_model.core.errors import CraneSimError, InputError
-
-from .defaults import BENDING_DAMPING_RATIO, MODAL_CUTOFF_HZ
-from .fe_model import BoomFE
-from .modal import (
+from ..boom.defaults import BENDING_DAMPING_RATIO, MODAL_CUTOFF_HZ
+from ..boom.fe_model import BoomFE
+from ..boom.modal import (
     ModalBoom,
     free_frequencies_hz,
     modal_reduce,
     supported_frequencies_hz,
 )
-from .presets import load_boom
-from .scaling import boom_frequency_hz
-from .statics import support_forces
+from ..boom.presets import load_boom
+from ..boom.scaling import boom_frequency_hz
+from ..boom.statics import support_forces
+from ..core.errors import CraneSimError, InputError
 
 MIN_LISTED_FREQUENCIES = 3
 """Frequency lists hold every frequency up to the cut-off, and at least this many."""
@@ -184,8 +183,8 @@ def _load(args: argparse.Namespace) -> tuple[BoomFE, ModalBoom]:
         return boom, modal_reduce(boom, cutoff_hz=cutoff, rigid=args.rigid)
     import dataclasses
 
-    from crane_model.vehicles import load_config
-    from crane_model.vehicles.assemble_vehicle import boom_model
+    from ..vehicles import load_config
+    from ..vehicles.assemble_vehicle import boom_model
 
     config = load_config(args.boom)
     if config.boom not in (None, "none") and config.boom.endswith("trailer"):

@@ -8,7 +8,7 @@ import pytest
 from crane_model.boom.fe_model import BeamElement, BoomFE
 from crane_model.boom.modal import modal_reduce
 from crane_model.boom.statics import support_forces
-from crane_model.boom.tool import run, summary
+from crane_model.commands.boom import run, summary
 
 KEYS = {"mass_kg", "free_free_hz", "supported_hz", "support_forces_N", "nodes_m", "elements", "tip_mass_kg",
         "tip_node", "carrier_node", "dolly_node", "pins"}

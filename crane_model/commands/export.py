@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .core.errors import CraneSimError, InputError
+from ..core.errors import CraneSimError, InputError
 
 QUARTER_TRUCK = "quarter-truck:"
 
@@ -41,12 +41,12 @@ def resolve_target(target: str, overrides: dict[str, float] | None = None) -> Ta
     """
     overrides = overrides or {}
     if target.startswith(QUARTER_TRUCK):
-        from .studies.quarter_truck import build_quarter_truck
+        from ..studies.quarter_truck import build_quarter_truck
 
         system = build_quarter_truck(target[len(QUARTER_TRUCK):])
         return Target(system, system.parameter_vector(overrides), codes=target)
     try:
-        from .vehicles import build_vehicle, load_config  # type: ignore[import-not-found]
+        from ..vehicles import build_vehicle, load_config  # type: ignore[import-not-found]
     except ImportError:
         raise InputError("target", target, "quarter-truck:<suspension> (whole-vehicle presets need crane_model.vehicles)") from None
     vehicle = build_vehicle(load_config(target))
@@ -59,7 +59,7 @@ def resolve_target(target: str, overrides: dict[str, float] | None = None) -> Ta
 
 
 def _overrides(items: Sequence[str]) -> dict[str, float]:
-    from .api import parse_set
+    from ..api import parse_set
 
     return parse_set(list(items))
 
@@ -121,7 +121,7 @@ def run_export_fmu(argv: Sequence[str] | None = None) -> int:
             if not args.profile:
                 raise InputError("--profile", None, "a road file for --road internal (docs/roads.md: one column FILE@SPACING_M, "
                                  "distance,elevation CSV, FILE.erd#CHANNEL, or 't,z' in s, m)")
-            from .roads.spec import front_axle_samples
+            from ..roads.spec import front_axle_samples
 
             profile = front_axle_samples(args.profile, speed)
         r = export_fmu(tgt.system, tgt.p, args.out, road=args.road, profile=profile, speed=speed, codes=tgt.codes, overwrite=args.force)

@@ -1,0 +1,11 @@
+"""Flag values and help texts that several subcommands share (their wording is the CLI's; kept in one place)."""
+
+JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1e10 N/m springs, faithful) or exact (rigid joints "
+               "as a DAE for IDAS, no kHz modes; at the default tolerances not faster: GMK6250 5 s 3.9 s against 2.6 s stiff, and the "
+               "first exact run of a vehicle generates and compiles much more C, GMK6250 about 36 s, then cached; faster only at loose "
+               "tolerances, docs/joints.md); default: the configuration's, stiff")
+
+
+UNITS = ("si", "us")
+UNITS_HELP = ("units of the printed table and JSON and of the figures: si (kN, mm, kg, m/s; default) or us (lbf, in, lb, mph; "
+              "JSON keys then say their unit, e.g. static_lbf). Run-directory files stay SI")
