@@ -289,7 +289,7 @@ def create_app(runs_dir: str | Path, *, testing: bool = False) -> Flask:
 
     @app.get("/report/<path:ref>")
     def report(ref):
-        from ..results.report_html import write_report
+        from ..plots.report_html import write_report
 
         d = folder.run_dir(ref)
         path = write_report(run_data(ref), d / "report.html")
