@@ -48,7 +48,7 @@ from crane_model import __version__
 from crane_model.assembly import System
 from crane_model.core.constants import LIFT_OFF
 from crane_model.core.errors import CraneSimError, InputError
-from crane_model.results.files import default_mode, replace_directory
+from crane_model.results.files import new_directory
 
 from .generate import c_identifier
 
@@ -440,19 +440,13 @@ def export_c(
     final = check_target(Path(out_dir), kind="directory", overwrite=overwrite)
     em = prepare(system, p, x0=x0, speed=speed, codes=codes)
     files = c_project_files(em, linsol=linsol)
-    tmp = Path(tempfile.mkdtemp(dir=final.parent, prefix=f".{final.name}.tmp-"))
-    try:
+    exe = None
+    with new_directory(final) as tmp:
         for name in sorted(files):
             (tmp / name).write_text(files[name])
-        exe = None
         if build:
             run_make(tmp)
             exe = final / f"{em.model}_sim"
-        os.chmod(tmp, default_mode(directory=True))  # mkdtemp makes it 0700; the umask decides
-        replace_directory(tmp, final)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return CExport(final, em.model, tuple(sorted(files)), exe)
 
 

@@ -26,7 +26,7 @@ import shutil
 import stat
 import sys
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from ..core.errors import InputError
@@ -182,3 +182,31 @@ def replace_directory(tmp: Path, final: Path, *, in_place: Callable[[Path, Path]
             raise
     finally:
         shutil.rmtree(old, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def new_directory(final: Path, *, in_place: Callable[[Path, Path], None] | None = None,
+                  field: str | None = None) -> Iterator[Path]:
+    """Build a directory under a temporary name beside ``final``, then put it in place of ``final``.
+
+    Yields the temporary directory to fill. On a clean exit it gets the usual
+    directory mode (the umask decides; mkdtemp makes it 0700) and replaces
+    ``final`` through :func:`replace_directory` (``in_place`` as there); on any
+    error it is removed, so nothing is written. With ``field``, a parent folder
+    where no temporary directory can be made is an :class:`InputError` naming
+    that field; otherwise the OSError propagates.
+    """
+    parent = final.parent if str(final.parent) else Path(".")
+    try:
+        tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{final.name}.tmp-"))
+    except OSError as e:
+        if field is None:
+            raise
+        raise InputError(field, str(final), f"a writable directory ({e.strerror})") from None
+    try:
+        yield tmp
+        os.chmod(tmp, default_mode(directory=True))
+        replace_directory(tmp, final, in_place=in_place)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise

@@ -24,7 +24,6 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -33,9 +32,8 @@ from ..core.errors import InputError
 from .files import (
     atomic_copy,
     check_output_dir,
-    default_mode,
     make_dirs,
-    replace_directory,
+    new_directory,
 )
 
 RUN_MARKER = "summary.json"
@@ -98,11 +96,7 @@ def write_run_dir(
     out = check_run_dir(out_dir)
     parent = out.parent if str(out.parent) else Path(".")
     make_dirs(parent, "--out")
-    try:
-        tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.tmp-"))
-    except OSError as e:
-        raise InputError("--out", str(out), f"a writable directory ({e.strerror})") from None
-    try:
+    with new_directory(out, in_place=_replace_in_place, field="--out") as tmp:
         _csv(tmp / "tire_forces.csv", ["t_s", *[f"{a}_N" for a in axle_labels]], [t, *tire_forces])
         try:
             import pyarrow as pa
@@ -121,9 +115,4 @@ def write_run_dir(
         for name, src in (files or {}).items():
             shutil.copyfile(src, tmp / name)
         (tmp / RUN_MARKER).write_text(json.dumps(summary, indent=2) + "\n")
-        os.chmod(tmp, default_mode(directory=True))  # mkdtemp makes it 0700
-        replace_directory(tmp, out, in_place=_replace_in_place)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return out
