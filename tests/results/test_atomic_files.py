@@ -16,6 +16,7 @@ from crane_model.results.files import (
     check_output_dir,
     current_umask,
     default_mode,
+    new_directory,
 )
 
 
@@ -129,3 +130,27 @@ def test_check_output_dir(tmp_path):
         check_output_dir(tmp_path / "f")
     with pytest.raises(InputError, match="is a file"):
         check_output_dir(tmp_path / "f" / "sub")
+
+
+def test_new_directory_replaces_the_earlier_one_or_leaves_it(tmp_path, umask):
+    """A finished directory takes the place of the earlier one (umask mode); a failed one leaves the earlier one and no trace."""
+    umask(0o027)
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "old.txt").write_text("old")
+    with pytest.raises(RuntimeError), new_directory(out) as tmp:
+        (tmp / "half.txt").write_text("half")
+        raise RuntimeError("failed while writing")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"] and (out / "old.txt").read_text() == "old"
+    with new_directory(out) as tmp:
+        (tmp / "new.txt").write_text("new")
+    assert sorted(p.name for p in out.iterdir()) == ["new.txt"] and sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+    assert mode(out) == 0o750
+
+
+def test_new_directory_in_an_unwritable_folder_names_the_field(tmp_path):
+    with pytest.raises(InputError, match="--out"), new_directory(tmp_path / "missing" / "run", field="--out"):
+        pass
+    with pytest.raises(OSError), new_directory(tmp_path / "missing" / "run"):
+        pass
+
