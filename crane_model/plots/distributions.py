@@ -71,13 +71,18 @@ def _per_kN(units: str) -> tuple[float, str]:
     return KN / f.per, f.name
 
 
-def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None, units: str = "si"):
-    """Histogram of the tire force (occurrences per interval) per selected axle, one panel each."""
-    c, name = _per_kN(units)
+def _axle_panels(run, axles):
+    """(run as RunData, the selected axle indices, figure, one axes per selected axle, a colour per axle)."""
     run = as_run(run)
     idx = run.select(axles)
     fig, axs = subplots(len(idx), sharex=False)
-    cs = colours(run.n_axles)
+    return run, idx, fig, axs, colours(run.n_axles)
+
+
+def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None, units: str = "si"):
+    """Histogram of the tire force (occurrences per interval) per selected axle, one panel each."""
+    c, name = _per_kN(units)
+    run, idx, fig, axs, cs = _axle_panels(run, axles)
     for ax, i in zip(axs, idx):
         h = histogram_data(run, i, bins)
         ax.bar(c * h.edges_kN[:-1], h.counts, width=c * h.delta_kN, align="edge", color=cs[i], alpha=0.8, label=run.axles[i].label)
@@ -109,10 +114,7 @@ def gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si
 def histogram_gaussian_plot(run, axles=None, *, bins: int = 100, title: str | None = None, units: str = "si"):
     """Rescaled histogram (area 1, D.1-D.2) with the Gaussian (D.3) superimposed, one panel per axle (Fig. D.4)."""
     c, name = _per_kN(units)
-    run = as_run(run)
-    idx = run.select(axles)
-    fig, axs = subplots(len(idx), sharex=False)
-    cs = colours(run.n_axles)
+    run, idx, fig, axs, cs = _axle_panels(run, axles)
     for ax, i in zip(axs, idx):
         h = histogram_data(run, i, bins)
         ax.bar(c * h.edges_kN[:-1], h.density / c, width=c * h.delta_kN, align="edge", color=cs[i], alpha=0.5,

@@ -210,10 +210,7 @@ def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray
         inner = (lambda f, k=k: progress((k + f) / n)) if progress else None
         res = run(system, p, rd, speed=speed, duration=duration, seed=seed, start_time=start_time, dt=dt,
                   groups=groups, suspension_groups=suspension_groups, progress=inner)
-        static.append([s.static_N for s in res.statistics])
-        mean.append([s.mean_N for s in res.statistics])
-        std.append([s.std_N for s in res.statistics])
-        shares.append(res.power_share)
+        _record(res, static, mean, std, shares)
         if progress:
             progress((k + 1) / n)
     gr = tuple(groups or ["vehicle"] * len(system.tire_names))
@@ -226,6 +223,14 @@ def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray
         part_share={p: [float(s.get(p, np.nan)) for s in shares] for p in parts}, road=rd.name, speed_m_s=speed,
         duration_s=duration, wall_s=time.perf_counter() - t0, library=(str(getattr(lib, "library", "") or ""),),
     )
+
+
+def _record(res, static: list, mean: list, std: list, shares: list) -> None:
+    """Append one point's per-axle static load, mean and std (N) and its power shares."""
+    static.append([s.static_N for s in res.statistics])
+    mean.append([s.mean_N for s in res.statistics])
+    std.append([s.std_N for s in res.statistics])
+    shares.append(res.power_share)
 
 
 class _Monotonic:
@@ -353,10 +358,7 @@ def sweep_config(config, key: str, values, *, road=None, speed=None, duration=No
         res = run(vehicle.system, vehicle.parameter_vector(), rd, speed=speed, duration=duration, seed=seed,
                   start_time=cfg.start_time_s, dt=dt, groups=g, suspension_groups=[a.suspension for a in vehicle.axles],
                   progress=inner)
-        static.append([s.static_N for s in res.statistics])
-        mean.append([s.mean_N for s in res.statistics])
-        std.append([s.std_N for s in res.statistics])
-        shares.append(res.power_share)
+        _record(res, static, mean, std, shares)
         if progress:
             progress((k + 1) / n)
     parts = list(dict.fromkeys(groups))
