@@ -26,7 +26,7 @@ A ``seed`` argument (``--seed``) overrides a table's ``seed``.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -128,23 +128,51 @@ def _from_string(spec: str, v: float, dur: float, seed: int | None, t0: float, b
         number = None
     if number is not None:
         return _random(roughness_to_A(number), v, dur, seed, t0)
-    if low.startswith(("iso:", "iso8608:")):
-        parts = s.split(":")
-        if len(parts) not in (2, 3):
-            raise InputError("road", spec, "iso:A..H or iso:A..H:slope|spectral")
-        method = parts[2] if len(parts) == 3 else "slope"
-        if method.strip().lower() not in ISO_METHODS:
-            raise InputError("road", spec, "iso:A..H or iso:A..H:slope|spectral")
-        return make_iso_road(parts[1], speed=v, seed=seed, end_time=dur, start_time=t0, method=method)
-    if low.startswith("sine:"):
-        fields = [f.strip() for f in s[5:].split(",")]
-        if len(fields) not in (2, 3) or any(not f for f in fields):
-            raise InputError("road", spec, "sine:F_HZ,AMP_M or sine:F_HZ,AMP_M,STOP_S")
-        f = check_finite("road.frequency_hz", fields[0], "a number > 0 Hz")
-        amp = check_finite("road.amplitude_m", fields[1], "a number > 0 m")
-        stop = check_finite("road.stop_s", fields[2], "a time in s") if len(fields) == 3 else None
-        return SineRoad(f, amp, v, start_time=t0, stop_s=stop)
+    for prefix, parse in STRING_ROADS.items():
+        if low.startswith(prefix + ":"):
+            return parse(spec, s, v, dur, seed, t0)
     return _profile_from_string(spec, s, v, t0, base)
+
+
+def _iso_string(spec: str, s: str, v: float, dur: float, seed: int | None, t0: float) -> Road:
+    """``iso:C[:slope|:spectral]`` (also ``iso8608:``): an ISO 8608 road of class C."""
+    parts = s.split(":")
+    if len(parts) not in (2, 3):
+        raise InputError("road", spec, "iso:A..H or iso:A..H:slope|spectral")
+    method = parts[2] if len(parts) == 3 else "slope"
+    if method.strip().lower() not in ISO_METHODS:
+        raise InputError("road", spec, "iso:A..H or iso:A..H:slope|spectral")
+    return make_iso_road(parts[1], speed=v, seed=seed, end_time=dur, start_time=t0, method=method)
+
+
+def _sine_string(spec: str, s: str, v: float, dur: float, seed: int | None, t0: float) -> Road:
+    """``sine:F_HZ,AMP_M[,STOP_S]``: a sine road."""
+    fields = [f.strip() for f in s[5:].split(",")]
+    if len(fields) not in (2, 3) or any(not f for f in fields):
+        raise InputError("road", spec, "sine:F_HZ,AMP_M or sine:F_HZ,AMP_M,STOP_S")
+    f = check_finite("road.frequency_hz", fields[0], "a number > 0 Hz")
+    amp = check_finite("road.amplitude_m", fields[1], "a number > 0 m")
+    stop = check_finite("road.stop_s", fields[2], "a time in s") if len(fields) == 3 else None
+    return SineRoad(f, amp, v, start_time=t0, stop_s=stop)
+
+
+#: A road string's parser: (the spec as given, the spec stripped, speed m/s, duration s, seed, start time s) -> Road.
+StringRoad = Callable[[str, str, float, float, "int | None", float], Road]
+
+#: road strings ``PREFIX:...`` -> their parser, tried in order after the roughness names and numbers, before files.
+STRING_ROADS: dict[str, StringRoad] = {}
+
+
+def register_road(prefix: str, parse: StringRoad) -> None:
+    """Make ``PREFIX:...`` a road string everywhere a road is given (``--road``, sweeps; a new road type's one registration)."""
+    if not prefix or ":" in prefix or prefix != prefix.lower():
+        raise InputError("road prefix", prefix, "a lower-case word without ':'")
+    STRING_ROADS[prefix] = parse
+
+
+register_road("iso", _iso_string)
+register_road("iso8608", _iso_string)
+register_road("sine", _sine_string)
 
 
 def split_profile_spec(s: str, base: str | Path | None = None) -> tuple[Path, float | None, str | None]:
