@@ -79,6 +79,14 @@ def _axle_panels(run, axles):
     return run, idx, fig, axs, colours(run.n_axles)
 
 
+def _one_axes(run, axles):
+    """(run as RunData, the selected axle indices, figure, its one axes, a colour per axle)."""
+    run = as_run(run)
+    idx = run.select(axles)
+    fig, ax = pyplot().subplots(figsize=(10, 4.2))
+    return run, idx, fig, ax, colours(run.n_axles)
+
+
 def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None, units: str = "si"):
     """Histogram of the tire force (occurrences per interval) per selected axle, one panel each."""
     c, name = _per_kN(units)
@@ -95,11 +103,7 @@ def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None,
 def gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
     """Gaussian curve (mean, std of the force) of every selected axle on one axes, one line per axle."""
     c, name = _per_kN(units)
-    run = as_run(run)
-    idx = run.select(axles)
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(10, 4.2))
-    cs = colours(run.n_axles)
+    run, idx, fig, ax, cs = _one_axes(run, axles)
     for i in idx:
         x, y = gaussian_curve(run, i)
         s = run.statistics[i]
@@ -138,11 +142,7 @@ def normalised_gaussian_data(run: RunData, i: int, n: int = 400, width: float = 
 
 def normalised_gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
     """Gaussian of F / F_static per selected axle on one axes (see the module note)."""
-    run = as_run(run)
-    idx = run.select(axles)
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(10, 4.2))
-    cs = colours(run.n_axles)
+    run, idx, fig, ax, cs = _one_axes(run, axles)
     for i in idx:
         x, y = normalised_gaussian_data(run, i)
         ax.plot(x, y, color=cs[i], label=run.axles[i].label)
