@@ -9,9 +9,9 @@ import pytest
 from export_helpers import needs_sundials
 
 from codegen.export_c import write_road_file
-from crane_model.commands import export as export_cli
 from crane_model.assembly import assemble
 from crane_model.bodies.rigid_body import build_rigid_body
+from crane_model.commands import export as export_cli
 from crane_model.suspensions.leaf_spring import build_leaf_spring
 
 
