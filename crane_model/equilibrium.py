@@ -77,6 +77,12 @@ def static_equations(system: System) -> tuple[ca.Function, int]:
     return G, n_derived
 
 
+def static_jacobian(system: System) -> ca.Function:
+    """``(w, p) -> dg/dw``, the Jacobian of :func:`static_equations` (the one Newton's method in
+    :func:`solve_equilibrium` uses; the C export generates it as ``<model>_static_jac``)."""
+    return _static_functions(system)[1]
+
+
 def solve_equilibrium(
     system: System, p: np.ndarray | None = None, *, tol: float = 1e-9, max_iter: int = 60
 ) -> Equilibrium:

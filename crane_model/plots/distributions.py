@@ -57,7 +57,8 @@ def histogram_data(run: RunData, i: int, bins: int = 50) -> Histogram:
     return Histogram(edges, counts, delta, counts / area)
 
 
-def _curve(run: RunData, i: int, n: int = 400, width: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+def gaussian_curve(run: RunData, i: int, n: int = 400, width: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
+    """The Gaussian of axle ``i``'s tire force (its mean and std): ``n`` forces (kN) over mean +- ``width`` std, density (1/kN)."""
     s = run.statistics[i]
     m, sd = s.mean_N / KN, max(s.std_N / KN, 1e-12)
     x = np.linspace(m - width * sd, m + width * sd, n)
@@ -70,13 +71,26 @@ def _per_kN(units: str) -> tuple[float, str]:
     return KN / f.per, f.name
 
 
-def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None, units: str = "si"):
-    """Histogram of the tire force (occurrences per interval) per selected axle, one panel each."""
-    c, name = _per_kN(units)
+def _axle_panels(run, axles):
+    """(run as RunData, the selected axle indices, figure, one axes per selected axle, a colour per axle)."""
     run = as_run(run)
     idx = run.select(axles)
     fig, axs = subplots(len(idx), sharex=False)
-    cs = colours(run.n_axles)
+    return run, idx, fig, axs, colours(run.n_axles)
+
+
+def _one_axes(run, axles):
+    """(run as RunData, the selected axle indices, figure, its one axes, a colour per axle)."""
+    run = as_run(run)
+    idx = run.select(axles)
+    fig, ax = pyplot().subplots(figsize=(10, 4.2))
+    return run, idx, fig, ax, colours(run.n_axles)
+
+
+def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None, units: str = "si"):
+    """Histogram of the tire force (occurrences per interval) per selected axle, one panel each."""
+    c, name = _per_kN(units)
+    run, idx, fig, axs, cs = _axle_panels(run, axles)
     for ax, i in zip(axs, idx):
         h = histogram_data(run, i, bins)
         ax.bar(c * h.edges_kN[:-1], h.counts, width=c * h.delta_kN, align="edge", color=cs[i], alpha=0.8, label=run.axles[i].label)
@@ -89,13 +103,9 @@ def histogram_plot(run, axles=None, *, bins: int = 50, title: str | None = None,
 def gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
     """Gaussian curve (mean, std of the force) of every selected axle on one axes, one line per axle."""
     c, name = _per_kN(units)
-    run = as_run(run)
-    idx = run.select(axles)
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(10, 4.2))
-    cs = colours(run.n_axles)
+    run, idx, fig, ax, cs = _one_axes(run, axles)
     for i in idx:
-        x, y = _curve(run, i)
+        x, y = gaussian_curve(run, i)
         s = run.statistics[i]
         ax.plot(c * x, y / c, color=cs[i], label=f"{run.axles[i].label}: {c * s.mean_N / KN:.1f} ± {c * s.std_N / KN:.2f} {name}")
     ax.set_xlabel(f"tire force ({name})")
@@ -108,15 +118,12 @@ def gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si
 def histogram_gaussian_plot(run, axles=None, *, bins: int = 100, title: str | None = None, units: str = "si"):
     """Rescaled histogram (area 1, D.1-D.2) with the Gaussian (D.3) superimposed, one panel per axle (Fig. D.4)."""
     c, name = _per_kN(units)
-    run = as_run(run)
-    idx = run.select(axles)
-    fig, axs = subplots(len(idx), sharex=False)
-    cs = colours(run.n_axles)
+    run, idx, fig, axs, cs = _axle_panels(run, axles)
     for ax, i in zip(axs, idx):
         h = histogram_data(run, i, bins)
         ax.bar(c * h.edges_kN[:-1], h.density / c, width=c * h.delta_kN, align="edge", color=cs[i], alpha=0.5,
                label=f"{run.axles[i].label} rescaled histogram")
-        x, y = _curve(run, i)
+        x, y = gaussian_curve(run, i)
         ax.plot(c * x, y / c, color="k", lw=1.2, label="Gaussian")
         ax.set_xlabel(f"tire force ({name})")
         ax.set_ylabel(f"probability density (1/{name})")
@@ -135,11 +142,7 @@ def normalised_gaussian_data(run: RunData, i: int, n: int = 400, width: float = 
 
 def normalised_gaussian_plot(run, axles=None, *, title: str | None = None, units: str = "si"):
     """Gaussian of F / F_static per selected axle on one axes (see the module note)."""
-    run = as_run(run)
-    idx = run.select(axles)
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(10, 4.2))
-    cs = colours(run.n_axles)
+    run, idx, fig, ax, cs = _one_axes(run, axles)
     for i in idx:
         x, y = normalised_gaussian_data(run, i)
         ax.plot(x, y, color=cs[i], label=run.axles[i].label)

@@ -171,7 +171,7 @@ def test_compare_checks_the_layouts_as_compare_does(client, screen_run, qt_dir):
     refused = client.post("/api/compare", json={"runs": ["lattice-k600", "quarter-truck"]})
     assert refused.status_code == 400
     from crane_model.core.errors import InputError
-    from crane_model.results.compare import compare_runs
+    from crane_model.plots.compare import compare_runs
 
     with pytest.raises(InputError) as exc:
         compare_runs([client.runs / "lattice-k600", client.runs / "quarter-truck"])
