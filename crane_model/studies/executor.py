@@ -242,8 +242,10 @@ class Executor:
         from distributed import Client, LocalCluster
 
         if self.scheduler is None:
+            # CRITICAL: at shutdown a worker's last heartbeat finds the scheduler gone and logs a traceback at ERROR;
+            # a point's failure is a "failed" row and a lost worker is retried, so nothing a user needs is silenced.
             self.cluster = LocalCluster(n_workers=self.workers or default_workers(), threads_per_worker=1, processes=True,
-                                        host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.ERROR,
+                                        host="127.0.0.1", dashboard_address="127.0.0.1:0", silence_logs=logging.CRITICAL,
                                         env=self.worker_env)
             self.client = Client(self.cluster)
             return self
