@@ -162,6 +162,23 @@ def boom_frequency_scales(boom, values_hz) -> tuple[list[float], str]:
     return scales, f"{FREQUENCY_PARAMETER} [{SCALE_PARAMETER} = (f / {f0:.4g} Hz)^2, free-free]"
 
 
+def point_vectors(system, param: str | Sequence[str], values, p0: np.ndarray) -> tuple[list[str], list[int], list[float], list[np.ndarray]]:
+    """The parameter vectors of a sweep: ``p0`` with the (tied) parameter ``param`` at each value (SI).
+
+    Checks the names, that tied parameters share one unit, that there is a value, and every value's
+    range up front; returns (names, their indices, the values, one vector per value).
+    """
+    names = tied_names(param)
+    idx = [check_parameter(system, n) for n in names]
+    units = {getattr(system.parameters[k], "unit", "") or "" for k in idx}
+    if len(units) > 1:
+        raise InputError("--param", " = ".join(names), f"parameters with one unit (these have {', '.join(sorted(units))})")
+    values = [float(v) for v in values]
+    if not values:
+        raise InputError("--values", values, "at least one value")
+    return names, idx, values, [system.parameter_vector(dict.fromkeys(names, v), base=p0) for v in values]
+
+
 def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray | None = None, road="average",
           speed: float = 20.0, duration: float = 10.0, seed: int | None = 1, start_time: float = 1.0, dt: float = 1e-3,
           groups: list[str] | None = None, suspension_groups: list[str] | None = None, name: str | None = None,
@@ -193,17 +210,9 @@ def sweep(system, param: str | Sequence[str], values, *, base: dict | np.ndarray
         return dataclasses.replace(r, param=label, unit="Hz", values=np.array(values_hz))
     from ..run import compiled, run
 
-    names = tied_names(param)
-    idx = [check_parameter(system, n) for n in names]
-    units = {getattr(system.parameters[k], "unit", "") or "" for k in idx}
-    if len(units) > 1:
-        raise InputError("--param", " = ".join(names), f"parameters with one unit (these have {', '.join(sorted(units))})")
-    i = idx[0]
-    values = [float(v) for v in values]
-    if not values:
-        raise InputError("--values", values, "at least one value")
     p0 = system.parameter_vector(base) if isinstance(base, dict) or base is None else np.asarray(base, dtype=float)
-    ps = [system.parameter_vector(dict.fromkeys(names, v), base=p0) for v in values]  # range-checks every value up front
+    names, idx, values, ps = point_vectors(system, param, values, p0)
+    i = idx[0]
     rd = road if hasattr(road, "elevation") else make_road(road, speed=speed, duration=duration, seed=seed, start_time=start_time)
     t0 = time.perf_counter()
     static, mean, std, shares = [], [], [], []
@@ -254,18 +263,9 @@ def sweep_distributed(executor, target, param: str | Sequence[str], values, *, b
     if isinstance(param, str) and param == FREQUENCY_PARAMETER:
         scales, label = boom_frequency_scales(built.boom, values_out)
         param, values, unit_override = SCALE_PARAMETER, scales, "Hz"
-    names = tied_names(param)
-    idx = [check_parameter(system, n) for n in names]
-    units = {getattr(system.parameters[k], "unit", "") or "" for k in idx}
-    if len(units) > 1:
-        raise InputError("--param", " = ".join(names), f"parameters with one unit (these have {', '.join(sorted(units))})")
-    values = [float(v) for v in values]
-    if not values:
-        raise InputError("--values", values, "at least one value")
     if not isinstance(road, str):
         raise InputError("road", road, "a road spec (text) for a sweep on workers")
-    p0 = system.parameter_vector({**built.base, **(base or {})})
-    ps = [system.parameter_vector(dict.fromkeys(names, v), base=p0) for v in values]
+    names, idx, values, ps = point_vectors(system, param, values, system.parameter_vector({**built.base, **(base or {})}))
     key = {"target": target.key, "duration_s": float(duration).hex(), "dt_s": float(dt).hex(), "settle_s": 0.0.hex(),
            "start_time_s": float(start_time).hex()}
     if (engine, rtol, atol) != ("casadi", 1e-8, 1e-10):  # other settings, other points (the defaults keep their ids)
