@@ -62,13 +62,16 @@ def compare_time_domain(
     start_time: float = 1.0,
     rtol: float = 1e-6,
     atol: float = 1e-8,
+    engine: str = "casadi",
     suspension_groups: Sequence[str] | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> Comparison:
     """Spectral std of every tire and the time-domain std over ``seeds`` runs of ``duration`` s after ``start_time``.
 
+    ``road`` is a road string or table (each seed builds its own road from it).
     ``rtol``/``atol`` of the integrator: 1e-6/1e-8 changes a 30 s std by ~1e-5
     relative against run()'s tight default and halves the cost.
+    ``engine``: the integration engine of :func:`crane_model.run.run` ("casadi", "c", "auto").
     """
     from ..run import run
 
@@ -77,7 +80,7 @@ def compare_time_domain(
     stds = []
     for seed in seeds:
         sim = run(system, p, road, speed=speed, duration=start_time + duration, seed=seed, start_time=start_time,
-                  rtol=rtol, atol=atol).simulation
+                  rtol=rtol, atol=atol, engine=engine).simulation
         stds.append(window_std(sim.t, sim.tire_forces, delays, start_time))
         if progress:
             progress(f"seed {seed}: {sim.wall_s:.1f} s wall")
