@@ -1,7 +1,7 @@
 """Spectral std per tire against the nonlinear time-domain model, every preset (issue 17's validation table).
 
     python examples/spectral_validation.py [--seeds 10] [--duration 60] [--flagged-seeds N] [--engine auto]
-        [--rtol 1e-6] [--atol 1e-8] [--joints stiff|exact] [--only a,b] [--out FILE.md]
+        [--rtol 1e-6] [--atol 1e-8] [--joints stiff|exact] [--only a,b] [--out FILE.md] [--json FILE.json]
 
 Default targets: the 5 quarter trucks and the 6 presets. Each on its
 configuration's road and speed; the time-domain std per tire is the mean over
@@ -10,7 +10,9 @@ Targets whose tires lift off more than 1 % of the time (Gaussian P(F < 0) of
 the spectral answer, known before any run) are flagged: the linear answer does
 not hold there, and ``--flagged-seeds`` may run fewer seeds on them (the table's
 "run" column says how many ran). Progress and each target's rows go to stderr
-as it finishes; the table goes to stdout once, at the end (and to --out).
+as it finishes; the table goes to stdout once, at the end (and to --out);
+--json also writes every seed's time-domain std per tire (N), for paired
+comparisons on the same seeds (examples/spectral_linearity.py).
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from crane_model.commands.spectral import load_target
-from crane_model.results.files import atomic_write_text
+from crane_model.results.files import atomic_write_json, atomic_write_text
 from crane_model.spectral import spectral_statistics
 from crane_model.spectral.validation import Comparison, compare_time_domain
 
@@ -68,6 +70,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--joints", choices=("stiff", "exact"), default=None, help="default: each configuration's")
     ap.add_argument("--only", default=None, help="comma-separated targets (default all)")
     ap.add_argument("--out", default=None, help="also write the Markdown table to this file")
+    ap.add_argument("--json", default=None, help="also write per-seed stds (N) per target to this JSON file")
     args = ap.parse_args(argv)
     for field, value in (("--seeds", args.seeds), ("--flagged-seeds", args.flagged_seeds)):
         if value is not None and value < 2:
@@ -75,7 +78,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
     names = args.only.split(",") if args.only else list(QUARTER_TRUCKS + PRESETS)
     flagged_seeds = args.flagged_seeds or args.seeds
-    lines, walls = list(HEADER), []
+    lines, walls, per_target = list(HEADER), [], {}
     t_all = time.perf_counter()
     for name in names:
         t0 = time.perf_counter()
@@ -88,6 +91,9 @@ def main(argv: list[str] | None = None) -> int:
                                 progress=lambda m, name=name: print(f"  {name} {m}", file=sys.stderr, flush=True))
         rows = target_rows(name, f"{n} x {args.duration:g} s", c)
         lines += rows
+        per_target[name] = {"tires": list(c.names), "seeds": list(range(1, n + 1)), "duration_s": args.duration,
+                            "spectral_std_N": c.spectral_std_N.tolist(), "time_std_N": c.time_std_N.tolist(),
+                            "liftoff_probability": c.liftoff_probability.tolist(), "wall_s": time.perf_counter() - t0}
         walls.append(f"{name} {time.perf_counter() - t0:.0f} s")
         print(walls[-1] + "\n" + "\n".join(rows), file=sys.stderr, flush=True)
     head = (f"Engine {args.engine}, rtol {args.rtol:g}, atol {args.atol:g}, joints {args.joints or 'of the configuration'}; "
@@ -98,6 +104,9 @@ def main(argv: list[str] | None = None) -> int:
     text = "\n".join([head, ""] + lines + ["", foot]) + "\n"
     if args.out:
         atomic_write_text(args.out, text)
+    if args.json:
+        atomic_write_json(args.json, {"settings": {"engine": args.engine, "rtol": args.rtol, "atol": args.atol,
+                                                   "joints": args.joints}, "targets": per_target})
     print(text, end="")
     return 0
 
