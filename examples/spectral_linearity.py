@@ -1,7 +1,7 @@
 """Where a spectral / time-domain gap comes from: the spectral integral, or the model's nonlinearity (issue 17).
 
     python examples/spectral_linearity.py TARGET [--seeds 10] [--small-seeds 10] [--duration 60] [--linear-seeds 40] [--scale 0.1]
-        [--engine auto] [--rtol 1e-6] [--atol 1e-8] [--nonlinear FILE.json] [--out FILE.md]
+        [--engine auto] [--rtol 1e-6] [--atol 1e-8] [--nonlinear FILE.json] [--small FILE.json] [--out FILE.md]
 
 Per tire of TARGET (on its configuration's road and speed), four stds:
 
@@ -11,11 +11,12 @@ Per tire of TARGET (on its configuration's road and speed), four stds:
   on ``--linear-seeds`` seeds (cheap): S / L tests the spectral integral and its
   delays, with nothing nonlinear in between;
 * N, the nonlinear compiled model on seeds 1..``--seeds`` (read from a
-  ``spectral_validation.py --json`` file with ``--nonlinear``, or run here):
+  ``spectral_validation.py --json`` file with ``--nonlinear``, or run here)
   L / N per seed, paired on the same road, isolates the nonlinearity;
 * N_s, the nonlinear model on the same roads scaled by ``--scale`` in
   amplitude (roughness A times scale^2, the same random draws), seeds
-  1..``--small-seeds``: a linear
+  1..``--small-seeds`` (read from ``spectral_validation.py --road-scale S
+  --json`` with ``--small``, or run here): a linear
   system's std scales by exactly ``scale``, so ``scale L / N_s`` -> 1 says the
   gap of L / N is a nonlinearity of the model at full amplitude.
 
@@ -38,12 +39,14 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from crane_model.commands.spectral import load_target
+from crane_model.core.errors import InputError
 from crane_model.linear import linearize
 from crane_model.results.files import atomic_write_text
 from crane_model.roads.spec import make_road
 from crane_model.run import run
 from crane_model.simulate import time_grid
-from crane_model.spectral import road_spectrum, spectral_statistics
+from crane_model.spectral import spectral_statistics
+from crane_model.spectral.road import scaled_road
 from crane_model.spectral.linear_time import linear_tire_forces
 from crane_model.spectral.validation import window_std
 
@@ -68,6 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rtol", type=float, default=1e-6)
     ap.add_argument("--atol", type=float, default=1e-8)
     ap.add_argument("--nonlinear", default=None, help="spectral_validation.py --json file with this target's full-amplitude runs")
+    ap.add_argument("--small", default=None, help="spectral_validation.py --road-scale --json file with this target's small-amplitude runs")
     ap.add_argument("--out", default=None, help="also write the Markdown table here")
     args = ap.parse_args(argv)
     small_seeds = args.small_seeds or args.seeds
@@ -81,11 +85,11 @@ def main(argv: list[str] | None = None) -> int:
     t_all = time.perf_counter()
     tgt = load_target(args.target)
     system, p, speed = tgt.system, tgt.p, tgt.speed
-    rs = road_spectrum(tgt.road, speed)
-    if rs.kind != "held":
-        print(f"error: road={tgt.road!r}: a white-noise-slope road (its roughness A is scaled)", file=sys.stderr)
+    try:
+        small_road = scaled_road(tgt.road, speed, args.scale)
+    except InputError as e:
+        print(f"error: {e}", file=sys.stderr)
         return 2
-    small_road = repr(rs.A * args.scale**2)
     spec = spectral_statistics(system, p, tgt.road, speed=speed)
     spec_small = spectral_statistics(system, p, small_road, speed=speed)
     lin = linearize(system, p=p)
@@ -100,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     L = np.array(L)
     log(f"linear: {args.linear_seeds} seeds")
 
-    def nonlinear(road_spec: str, n_seeds: int) -> np.ndarray:
+    def nonlinear(road_spec, n_seeds: int) -> np.ndarray:
         out = []
         for seed in range(1, n_seeds + 1):
             sim = run(system, p, road_spec, speed=speed, duration=START_S + args.duration, seed=seed, start_time=START_S,
@@ -111,15 +115,20 @@ def main(argv: list[str] | None = None) -> int:
             log(f"nonlinear road {road_spec} seed {seed}: {sim.wall_s:.1f} s wall")
         return np.array(out)
 
-    if args.nonlinear:
-        d = json.loads(Path(args.nonlinear).read_text())["targets"][args.target]
-        if d["duration_s"] != args.duration or d["seeds"][: args.seeds] != list(range(1, args.seeds + 1)):
-            print(f"error: --nonlinear={args.nonlinear}: not seeds 1..{args.seeds} x {args.duration:g} s", file=sys.stderr)
-            return 2
-        N = np.array(d["time_std_N"])[: args.seeds]
-    else:
-        N = nonlinear(tgt.road, args.seeds)
-    Ns = nonlinear(small_road, small_seeds)
+    def saved(path: str, n_seeds: int, road) -> np.ndarray | None:
+        """Per-seed stds of seeds 1..n_seeds from a spectral_validation.py --json file (None: it has fewer/other runs)."""
+        d = json.loads(Path(path).read_text())["targets"][args.target]
+        if d["duration_s"] != args.duration or d["seeds"][:n_seeds] != list(range(1, n_seeds + 1)) or d["road"] != road:
+            print(f"error: {path}: {args.target} not run on seeds 1..{n_seeds} x {args.duration:g} s on road {road}", file=sys.stderr)
+            return None
+        return np.array(d["time_std_N"])[:n_seeds]
+
+    N = saved(args.nonlinear, args.seeds, tgt.road) if args.nonlinear else nonlinear(tgt.road, args.seeds)
+    if N is None:
+        return 2
+    Ns = saved(args.small, small_seeds, small_road) if args.small else nonlinear(small_road, small_seeds)
+    if Ns is None:
+        return 2
 
     n = args.seeds
     S_L, S_L_se = mean_sem(spec.std_N[None, :] / L)
@@ -130,7 +139,7 @@ def main(argv: list[str] | None = None) -> int:
     lines = [
         f"{args.target} on {tgt.road} at {speed:g} m/s; nonlinear: {n} seeds x {args.duration:g} s (engine {args.engine}, "
         f"rtol {args.rtol:g}); linear in time: {args.linear_seeds} seeds; small amplitude: {small_seeds} seeds, road x {args.scale:g} "
-        f"(A = {small_road} m); ratios: seed mean +- s.e.",
+        f"(A = {small_road['roughness']:.3g} m); ratios: seed mean +- s.e.",
         "",
         "| tire | S kN | S / N (full) | S / L (spectral integral) | L / N (nonlinearity, paired) | "
         f"{args.scale:g} L / N_s (paired) | S_s / N_s | P(F<0) |",

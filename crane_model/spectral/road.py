@@ -116,6 +116,25 @@ def road_spectrum(spec: str | Mapping[str, Any], speed: float) -> RoadSpectrum:
     raise InputError("road", spec if isinstance(spec, str) else dict(spec), STATIONARY_ROADS)
 
 
+def scaled_road(spec: str | Mapping[str, Any], speed: float, scale: float) -> dict[str, Any]:
+    """The white-noise-slope road ``spec`` with its amplitude times ``scale`` (> 0), as a road table.
+
+    Roughness A times scale^2, the same hold (f_max).
+    The seeded draws are the same uniform numbers times sqrt(A), so seed k of the
+    scaled road is seed k of ``spec`` times ``scale`` exactly (a linear vehicle's
+    response scales by ``scale``).
+
+    Raises:
+        InputError: ``scale`` not a finite number > 0, or ``spec`` not a white-noise-slope road.
+    """
+    if not (math.isfinite(scale) and scale > 0):
+        raise InputError("--road-scale", scale, "a finite factor > 0")
+    rs = road_spectrum(spec, speed)
+    if rs.kind != "held":
+        raise InputError("road", spec if isinstance(spec, str) else dict(spec), "a white-noise-slope road (good | average | poor | A) to scale")
+    return {"type": "random", "roughness": rs.A * scale**2, "f_max": 1.0 / rs.dt}
+
+
 def _label(spec: str | Mapping[str, Any], road) -> str:
     """The road's name without its seed (a spectrum has none)."""
     return road.name.rsplit(" seed=", 1)[0]
