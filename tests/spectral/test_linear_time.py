@@ -10,7 +10,7 @@ from crane_model.linear import linearize
 from crane_model.roads.spec import make_road
 from crane_model.run import run
 from crane_model.spectral import spectral_statistics
-from crane_model.spectral.linear_time import linear_tire_forces
+from crane_model.spectral.linear_time import linear_tire_forces, linear_tire_forces_on_roads
 from crane_model.spectral.road import scaled_road
 from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
 
@@ -61,11 +61,10 @@ def test_linear_steps_match_the_spectral_std():
     spec = spectral_statistics(system, p, "average", speed=V, lin=lin)
     t = np.linspace(0.0, 41.0, 10251)
     taus = np.asarray(system.tire_x) / V
-    stds = []
-    for seed in range(1, 7):
-        f = linear_tire_forces(lin, make_road("average", speed=V, duration=41.0, seed=seed), t, V)
-        stds.append([f[i, t >= 1.0 + taus[i]].std() for i in range(len(taus))])
-    stds = np.array(stds)
+    roads = [make_road("average", speed=V, duration=41.0, seed=seed) for seed in range(1, 7)]
+    F = linear_tire_forces_on_roads(lin, roads, t, V)
+    np.testing.assert_allclose(F[3], linear_tire_forces(lin, roads[3], t, V), rtol=1e-10)  # stepping together changes nothing
+    stds = np.array([[f[i, t >= 1.0 + taus[i]].std() for i in range(len(taus))] for f in F])
     sem = stds.std(axis=0, ddof=1) / math.sqrt(len(stds))
     ratio = spec.std_N / stds.mean(axis=0)
     assert np.all(np.abs(ratio - 1) < 3 * sem / stds.mean(axis=0) + 2e-3), (ratio, sem / stds.mean(axis=0))
