@@ -9,7 +9,10 @@ Per tire of TARGET (on its configuration's road and speed), four stds:
 * L, the same linearised vehicle stepped exactly through time on the same
   seeded roads as the nonlinear runs (:mod:`crane_model.spectral.linear_time`),
   on ``--linear-seeds`` seeds (cheap): S / L tests the spectral integral and its
-  delays, with nothing nonlinear in between;
+  delays, with nothing nonlinear in between; S / L_late takes each record from
+  ``--settle`` s after the tire's road arrival (the vehicle starts at rest: a
+  lightly damped mode needs a few of its decay times to reach its stationary
+  level, which lowers the std of a record that starts at the arrival);
 * N, the nonlinear compiled model on seeds 1..``--seeds`` (read from a
   ``spectral_validation.py --json`` file with ``--nonlinear``, or run here)
   L / N per seed, paired on the same road, isolates the nonlinearity;
@@ -47,11 +50,13 @@ from crane_model.run import run
 from crane_model.simulate import time_grid
 from crane_model.spectral import spectral_statistics
 from crane_model.spectral.road import scaled_road
-from crane_model.spectral.linear_time import linear_tire_forces
+from crane_model.spectral.linear_time import linear_tire_forces_on_roads
 from crane_model.spectral.validation import window_std
 
 START_S = 1.0
 DT_S = 1e-3
+#: Seeds of the linear model stepped together (memory ~ 20 MB per seed and minute of road).
+LINEAR_BATCH = 20
 
 
 def mean_sem(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -66,6 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--small-seeds", type=int, default=None, help="seeds of the small-amplitude runs (default --seeds)")
     ap.add_argument("--linear-seeds", type=int, default=40)
     ap.add_argument("--duration", type=float, default=60.0, help="s on the road (after the 1 s at rest)")
+    ap.add_argument("--settle", type=float, default=20.0, help="s after the road arrival where L_late starts")
     ap.add_argument("--scale", type=float, default=0.1, help="road amplitude factor of the small-amplitude runs")
     ap.add_argument("--engine", choices=("casadi", "c", "auto"), default="auto")
     ap.add_argument("--rtol", type=float, default=1e-6)
@@ -97,11 +103,17 @@ def main(argv: list[str] | None = None) -> int:
     t = time_grid(START_S + args.duration, DT_S)
     log = lambda m: print(f"  {args.target} {m}", file=sys.stderr, flush=True)  # noqa: E731
 
-    L = []
-    for seed in range(1, args.linear_seeds + 1):
-        road = make_road(tgt.road, speed=speed, duration=START_S + args.duration, seed=seed, start_time=START_S)
-        L.append(window_std(t, linear_tire_forces(lin, road, t, speed), delays, START_S))
-    L = np.array(L)
+    if not 0 < args.settle < args.duration - 10:
+        print(f"error: --settle={args.settle}: between 0 and duration - 10 s", file=sys.stderr)
+        return 2
+    L, L_late = [], []
+    for first in range(1, args.linear_seeds + 1, LINEAR_BATCH):
+        roads = [make_road(tgt.road, speed=speed, duration=START_S + args.duration, seed=seed, start_time=START_S)
+                 for seed in range(first, min(first + LINEAR_BATCH, args.linear_seeds + 1))]
+        for f in linear_tire_forces_on_roads(lin, roads, t, speed):
+            L.append(window_std(t, f, delays, START_S))
+            L_late.append(window_std(t, f, delays, START_S + args.settle))
+    L, L_late = np.array(L), np.array(L_late)
     log(f"linear: {args.linear_seeds} seeds")
 
     def nonlinear(road_spec, n_seeds: int) -> np.ndarray:
@@ -132,6 +144,7 @@ def main(argv: list[str] | None = None) -> int:
 
     n = args.seeds
     S_L, S_L_se = mean_sem(spec.std_N[None, :] / L)
+    S_Ll, S_Ll_se = mean_sem(spec.std_N[None, :] / L_late)
     L_N, L_N_se = mean_sem(L[:n] / N)
     sL_Ns, sL_Ns_se = mean_sem(args.scale * L[:small_seeds] / Ns)
     S_N, S_N_se = spec.std_N / N.mean(axis=0), spec.std_N * N.std(axis=0, ddof=1) / math.sqrt(n) / N.mean(axis=0) ** 2
@@ -141,12 +154,13 @@ def main(argv: list[str] | None = None) -> int:
         f"rtol {args.rtol:g}); linear in time: {args.linear_seeds} seeds; small amplitude: {small_seeds} seeds, road x {args.scale:g} "
         f"(A = {small_road['roughness']:.3g} m); ratios: seed mean +- s.e.",
         "",
-        "| tire | S kN | S / N (full) | S / L (spectral integral) | L / N (nonlinearity, paired) | "
+        f"| tire | S kN | S / N (full) | S / L (spectral integral) | S / L_late (from {args.settle:g} s) | L / N (nonlinearity, paired) | "
         f"{args.scale:g} L / N_s (paired) | S_s / N_s | P(F<0) |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for i, tire in enumerate(spec.names):
         lines.append(f"| {tire} | {spec.std_N[i] / 1e3:.3f} | {S_N[i]:.4f} +- {S_N_se[i]:.4f} | {S_L[i]:.4f} +- {S_L_se[i]:.4f} | "
+                     f"{S_Ll[i]:.4f} +- {S_Ll_se[i]:.4f} | "
                      f"{L_N[i]:.4f} +- {L_N_se[i]:.4f} | {sL_Ns[i]:.4f} +- {sL_Ns_se[i]:.4f} | {Ss_Ns[i]:.4f} | "
                      f"{spec.liftoff_probability[i]:.1e} |")
     lines += ["", f"Wall time {time.perf_counter() - t_all:.0f} s."]
