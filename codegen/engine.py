@@ -17,6 +17,8 @@ from .build import CompilerUnavailable, Library, build, find_compiler
 from .generate import GeneratedSource
 
 TEMPLATE = Path(__file__).with_name("templates") / "crane_engine.c"
+#: The serial vector operations the driver installs in its solver (see the file's head for why).
+NVECTOR = TEMPLATE.with_name("crane_nvector.c")
 
 #: Headers the driver includes, and where a Debian/Ubuntu system puts them.
 HEADERS = ("cvodes/cvodes.h", "idas/idas.h", "sunlinsol/sunlinsol_klu.h", "sunmatrix/sunmatrix_sparse.h")
@@ -50,7 +52,9 @@ def prelude(model: str, has_dae: bool) -> str:
     names = {"K_ODE": f"{model}_ode", "K_OUT": f"{model}_out", "K_ODE_JAC": f"{model}_ode_jac"}
     if has_dae:
         names.update({"K_DAE": f"{model}_dae", "K_DAE_JAC": f"{model}_dae_jac"})
-    lines = ["", "/* ---- crane-sim engine bound to the kernels above ---- */"]
+    lines = ["", "/* ---- crane-sim engine bound to the kernels above ---- */",
+             "/* The kernels above compile at the library's -O1; the vector loops and the driver below at -O3 (GCC). */",
+             "#if defined(__GNUC__) && !defined(__clang__)", '#pragma GCC optimize("O3")', "#endif"]
     if has_dae:
         lines.append("#define CRANE_HAS_DAE 1")
     for k, v in names.items():
@@ -59,8 +63,8 @@ def prelude(model: str, has_dae: bool) -> str:
 
 
 def engine_source(model: str, kernels: str, has_dae: bool) -> str:
-    """Kernels, prelude and driver as one C text."""
-    return kernels + prelude(model, has_dae) + TEMPLATE.read_text()
+    """Kernels, prelude, vector operations and driver as one C text."""
+    return kernels + prelude(model, has_dae) + NVECTOR.read_text() + TEMPLATE.read_text()
 
 
 def build_engine(model: str, kernel_file: Path, has_dae: bool) -> Library:

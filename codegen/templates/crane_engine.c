@@ -167,26 +167,51 @@ typedef struct {
     int cursor;
 } Road;
 
-/* Elevations y (m) and slopes u (m/s) at t; the segment starting at t (right limit), clipped to the ends. */
-static void road_at(Road *r, double t, double *y, double *u) {
-    int j = r->cursor, i;
+/* The segment [T[j], T[j+1]) holding t (right limit: a knot starts its segment), clipped to the ends. */
+static int road_segment(Road *r, double t) {
+    int j = r->cursor;
     while (j < r->nk - 2 && t >= r->T[j + 1]) j++;
     while (j > 0 && t < r->T[j]) j--;
     r->cursor = j;
-    {
-        double t0 = r->T[j], h = r->T[j + 1] - t0;
-        for (i = 0; i < r->nu; i++) {
-            const double *Yi = r->Y + (size_t)i * (size_t)r->nk;
-            double s = (Yi[j + 1] - Yi[j]) / h;
-            if (u) u[i] = s;
-            if (y) y[i] = Yi[j] + s * (t - t0);
-        }
-    }
+    return j;
+}
+
+/* The non-zeros of a dense row-major matrix (B0 and L0 touch only the tires' rows). */
+typedef struct {
+    int nnz;
+    int *row, *col;
+    double *val;
+} Sparse;
+
+static int sparse_init(Sparse *m, const double *a, int nrow, int ncol) {
+    int i, k, n = 0;
+    for (i = 0; i < nrow * ncol; i++) n += a[i] != 0.0;
+    m->nnz = 0;
+    m->row = (int *)malloc(sizeof(int) * (size_t)(n + 1));
+    m->col = (int *)malloc(sizeof(int) * (size_t)(n + 1));
+    m->val = (double *)malloc(sizeof(double) * (size_t)(n + 1));
+    if (!m->row || !m->col || !m->val) return -1;
+    for (i = 0; i < nrow; i++)
+        for (k = 0; k < ncol; k++)
+            if (a[(size_t)i * (size_t)ncol + k] != 0.0) {
+                m->row[m->nnz] = i; m->col[m->nnz] = k; m->val[m->nnz] = a[(size_t)i * (size_t)ncol + k];
+                m->nnz++;
+            }
+    return 0;
+}
+
+static void sparse_free(Sparse *m) { free(m->row); free(m->col); free(m->val); }
+
+/* out += M v */
+static void sparse_muladd(const Sparse *m, const double *v, double *out) {
+    int k;
+    for (k = 0; k < m->nnz; k++) out[m->row[k]] += m->val[k] * v[m->col[k]];
 }
 
 typedef struct {
     int nx, nu, nz, ny, dense;
-    const double *p, *B0, *L0; /* B0: nx*nu, L0: nz*nu, row-major */
+    const double *p;
+    Sparse B0, L0; /* B0 = df/du (nx x nu), L0 = d lam/du (nz x nu) */
     Road road;
     Kernel ode, out, ode_jac;
     VectorOut ode_v, out_v;
@@ -197,28 +222,38 @@ typedef struct {
     MatrixOut dae_jac_m;
     double *lam, *f;
 #endif
-    double *x, *u, *yr, *dx;
+    /* Per road segment (the road is linear in each): u its slopes, c = B0 Y(T[seg]), bu = B0 u, lu = L0 u. */
+    int seg;
+    double *x, *u, *yr, *c, *bu, *lu;
     char err[512];
 } Engine;
 
-/* x = z + B0 Y(t), u = road slope at t. */
-static void shifted_state(Engine *e, double t, const double *z) {
-    int i, k;
-    road_at(&e->road, t, e->yr, e->u);
-    for (i = 0; i < e->nx; i++) {
-        double s = z[i];
-        const double *b = e->B0 + (size_t)i * (size_t)e->nu;
-        for (k = 0; k < e->nu; k++) s += b[k] * e->yr[k];
-        e->x[i] = s;
+/* u, c, bu, lu for the road segment j. */
+static void road_segment_terms(Engine *e, int j) {
+    const Road *r = &e->road;
+    double h = r->T[j + 1] - r->T[j];
+    int i;
+    for (i = 0; i < r->nu; i++) {
+        const double *Yi = r->Y + (size_t)i * (size_t)r->nk;
+        e->yr[i] = Yi[j];
+        e->u[i] = (Yi[j + 1] - Yi[j]) / h;
     }
+    memset(e->c, 0, sizeof(double) * (size_t)e->nx);
+    sparse_muladd(&e->B0, e->yr, e->c);
+    memset(e->bu, 0, sizeof(double) * (size_t)e->nx);
+    sparse_muladd(&e->B0, e->u, e->bu);
+    memset(e->lu, 0, sizeof(double) * (size_t)(e->nz + 1));
+    sparse_muladd(&e->L0, e->u, e->lu);
+    e->seg = j;
 }
 
-static double b0u(const Engine *e, int i) {
-    const double *b = e->B0 + (size_t)i * (size_t)e->nu;
-    double s = 0.0;
-    int k;
-    for (k = 0; k < e->nu; k++) s += b[k] * e->u[k];
-    return s;
+/* x = z + B0 Y(t) (Y linear in the segment of t), and that segment's u, bu, lu. */
+static void shifted_state(Engine *e, double t, const double *z) {
+    int j = road_segment(&e->road, t), i;
+    double dt;
+    if (j != e->seg) road_segment_terms(e, j);
+    dt = t - e->road.T[j];
+    for (i = 0; i < e->nx; i++) e->x[i] = z[i] + e->c[i] + dt * e->bu[i];
 }
 
 static int cv_rhs(realtype t, N_Vector zv, N_Vector zdot, void *data) {
@@ -231,7 +266,7 @@ static int cv_rhs(realtype t, N_Vector zv, N_Vector zdot, void *data) {
     if (e->ode.f(e->ode.arg, e->ode.res, e->ode.iw, e->ode.w, 0)) return -1;
     vector_out_scatter(&e->ode_v, dz);
     for (i = 0; i < e->nx; i++) {
-        dz[i] -= b0u(e, i);
+        dz[i] -= e->bu[i];
         if (!isfinite(dz[i])) return 1; /* recoverable: CVODES retries with a smaller step */
     }
     return 0;
@@ -251,13 +286,8 @@ static int cv_jac(realtype t, N_Vector zv, N_Vector fy, SUNMatrix J, void *data,
 #ifdef CRANE_HAS_DAE
 /* lam = mu + L0 u (after shifted_state). */
 static void joint_forces(Engine *e, const double *mu) {
-    int i, k;
-    for (i = 0; i < e->nz; i++) {
-        const double *l = e->L0 + (size_t)i * (size_t)e->nu;
-        double s = mu[i];
-        for (k = 0; k < e->nu; k++) s += l[k] * e->u[k];
-        e->lam[i] = s;
-    }
+    int i;
+    for (i = 0; i < e->nz; i++) e->lam[i] = mu[i] + e->lu[i];
 }
 
 static int dae_eval(Engine *e, double t, const double *yy, double *f, double *g) {
@@ -277,7 +307,7 @@ static int ida_res(realtype t, N_Vector yyv, N_Vector ypv, N_Vector rrv, void *d
     double *rr = N_VGetArrayPointer(rrv);
     int i;
     if (dae_eval(e, t, N_VGetArrayPointer(yyv), rr, rr + e->nx)) return -1;
-    for (i = 0; i < e->nx; i++) rr[i] -= b0u(e, i) + yp[i];
+    for (i = 0; i < e->nx; i++) rr[i] -= e->bu[i] + yp[i];
     for (i = 0; i < e->nx + e->nz; i++)
         if (!isfinite(rr[i])) return 1;
     return 0;
@@ -348,10 +378,14 @@ CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double 
 #endif
     if (n_knots < 2 || n_out < 2) { snprintf(msg, (size_t)msg_len, "need >= 2 road knots and >= 2 output times"); return -1; }
     e.nx = nx; e.nu = nu; e.nz = dae ? nz : 0; e.ny = ny; e.dense = dense;
-    e.p = p; e.B0 = B0; e.L0 = L0;
+    e.p = p;
+    if (sparse_init(&e.B0, B0, nx, nu) || sparse_init(&e.L0, L0, dae ? nz : 0, nu)) { snprintf(msg, (size_t)msg_len, "out of memory"); return -1; }
     e.road.nk = n_knots; e.road.nu = nu; e.road.T = T; e.road.Y = Y; e.road.cursor = 0;
     e.x = (double *)calloc((size_t)nx + 1, sizeof(double));
-    e.dx = (double *)calloc((size_t)nx + 1, sizeof(double));
+    e.bu = (double *)calloc((size_t)nx + 1, sizeof(double));
+    e.c = (double *)calloc((size_t)nx + 1, sizeof(double));
+    e.lu = (double *)calloc((size_t)nz + 1, sizeof(double));
+    e.seg = -1;
     e.u = (double *)calloc((size_t)nu + 1, sizeof(double));
     e.yr = (double *)calloc((size_t)nu + 1, sizeof(double));
     kernel_init(&e.ode, K_ODE, K_ODE_work);
@@ -377,6 +411,7 @@ CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double 
     stats[8] = dense;
     if (SUNContext_Create(NULL, &ctx)) { snprintf(msg, (size_t)msg_len, "SUNContext_Create failed"); return -1; }
     yy = N_VNew_Serial(n, ctx);
+    if (yy) crane_fast_nvector(yy); /* before the solver clones it */
     memcpy(N_VGetArrayPointer(yy), x0, sizeof(double) * (size_t)nx);
     if (dense) J = SUNDenseMatrix(n, n, ctx);
     else J = SUNSparseMatrix(n, n, (sunindextype)jm->nnz, CSC_MAT, ctx);
@@ -400,11 +435,11 @@ CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double 
         double *y0 = N_VGetArrayPointer(yy), *p0, *idp;
         int i;
         memcpy(y0 + nx, mu0, sizeof(double) * (size_t)e.nz);
-        yp = N_VNew_Serial(n, ctx);
-        id = N_VNew_Serial(n, ctx);
+        yp = N_VClone(yy); /* clones: the fast vector operations too */
+        id = N_VClone(yy);
         p0 = N_VGetArrayPointer(yp); idp = N_VGetArrayPointer(id);
         if (dae_eval(&e, t_grid[0], y0, p0, e.f)) { snprintf(msg, (size_t)msg_len, "the DAE kernel failed at the start"); status = -1; goto done; }
-        for (i = 0; i < nx; i++) { p0[i] -= b0u(&e, i); idp[i] = 1.0; }
+        for (i = 0; i < nx; i++) { p0[i] -= e.bu[i]; idp[i] = 1.0; }
         for (i = nx; i < n; i++) { p0[i] = 0.0; idp[i] = 0.0; }
         mem = IDACreate(ctx);
         flag = IDASetErrHandlerFn(mem, on_error, &e);
@@ -480,7 +515,8 @@ done:
     vector_out_free(&e.dae_f); vector_out_free(&e.dae_g); matrix_out_free(&e.dae_jac_m);
     free(e.lam); free(e.f);
 #endif
-    free(e.x); free(e.dx); free(e.u); free(e.yr);
+    free(e.x); free(e.bu); free(e.c); free(e.lu); free(e.u); free(e.yr);
+    sparse_free(&e.B0); sparse_free(&e.L0);
     return status;
 }
 
