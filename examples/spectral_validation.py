@@ -95,6 +95,24 @@ def validate(argv: list[str] | None) -> int:
     flagged_seeds = args.flagged_seeds or args.seeds
     lines, walls, per_target = list(HEADER), [], {}
     t_all = time.perf_counter()
+
+    def write(final: bool) -> str:
+        """The table (and JSON) so far; --out/--json rewritten after every target, so an interrupted run keeps its finished targets."""
+        scale = "" if args.road_scale is None else f"every road's amplitude x {args.road_scale:g}; "
+        head = (f"{scale}Engine {args.engine}, rtol {args.rtol:g}, atol {args.atol:g}, joints {args.joints or 'of the configuration'}; "
+                f"{args.seeds} seeds x {args.duration:g} s per target ({flagged_seeds} where flagged: Gaussian P(F<0) > 1 %); "
+                "time-domain std from each tire's road arrival; ratio = spectral / time mean; "
+                "target: within 2 % (quarter trucks), 5 % (vehicles).")
+        done = "" if final else f" (partial: {len(walls)} of {len(names)} targets)"
+        foot = f"Wall time {time.perf_counter() - t_all:.0f} s in all{done}: " + ", ".join(walls) + "."
+        text = "\n".join([head, ""] + lines + ["", foot]) + "\n"
+        if args.out:
+            atomic_write_text(args.out, text)
+        if args.json:
+            atomic_write_json(args.json, {"settings": {"engine": args.engine, "rtol": args.rtol, "atol": args.atol,
+                                                       "joints": args.joints, "road_scale": args.road_scale}, "targets": per_target})
+        return text
+
     for name in names:
         t0 = time.perf_counter()
         tgt = load_target(name, joints=args.joints)
@@ -112,18 +130,8 @@ def validate(argv: list[str] | None) -> int:
                             "liftoff_probability": c.liftoff_probability.tolist(), "wall_s": time.perf_counter() - t0}
         walls.append(f"{name} {time.perf_counter() - t0:.0f} s")
         print(walls[-1] + "\n" + "\n".join(rows), file=sys.stderr, flush=True)
-    scale = "" if args.road_scale is None else f"every road's amplitude x {args.road_scale:g}; "
-    head = (f"{scale}Engine {args.engine}, rtol {args.rtol:g}, atol {args.atol:g}, joints {args.joints or 'of the configuration'}; "
-            f"{args.seeds} seeds x {args.duration:g} s per target ({flagged_seeds} where flagged: Gaussian P(F<0) > 1 %); "
-            "time-domain std from each tire's road arrival; ratio = spectral / time mean; "
-            "target: within 2 % (quarter trucks), 5 % (vehicles).")
-    foot = f"Wall time {time.perf_counter() - t_all:.0f} s in all: " + ", ".join(walls) + "."
-    text = "\n".join([head, ""] + lines + ["", foot]) + "\n"
-    if args.out:
-        atomic_write_text(args.out, text)
-    if args.json:
-        atomic_write_json(args.json, {"settings": {"engine": args.engine, "rtol": args.rtol, "atol": args.atol,
-                                                   "joints": args.joints, "road_scale": args.road_scale}, "targets": per_target})
+        write(final=False)
+    text = write(final=True)
     print(text, end="")
     return 0
 
