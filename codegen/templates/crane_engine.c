@@ -136,15 +136,16 @@ static int matrix_out_init(MatrixOut *m, const casadi_int *sp, char *msg, int ms
 
 static void matrix_out_free(MatrixOut *m) { free(m->diag); free(m->buf); }
 
-/* Copy the kernel's non-zeros into a SUNDIALS matrix (sparse CSC with the same pattern, or dense). */
-static void matrix_out_store(const MatrixOut *m, SUNMatrix J, int dense) {
+/* Store c * (the kernel's non-zeros) + d * I in a SUNDIALS matrix (sparse CSC with the same pattern, or dense). */
+static void matrix_out_store(const MatrixOut *m, SUNMatrix J, int dense, double c, double d) {
     casadi_int j, k, n = m->n;
     if (dense) {
         SUNMatZero(J);
         for (j = 0; j < n; j++) {
             realtype *col = SUNDenseMatrix_Column(J, (sunindextype)j);
-            if (!m->colind) { memcpy(col, m->buf + j * n, sizeof(double) * (size_t)n); continue; }
-            for (k = m->colind[j]; k < m->colind[j + 1]; k++) col[m->row[k]] = m->buf[k];
+            if (!m->colind) { for (k = 0; k < n; k++) col[k] = c * m->buf[j * n + k]; }
+            else for (k = m->colind[j]; k < m->colind[j + 1]; k++) col[m->row[k]] = c * m->buf[k];
+            col[j] += d;
         }
     } else {
         sunindextype *ptr = SUNSparseMatrix_IndexPointers(J), *idx = SUNSparseMatrix_IndexValues(J);
@@ -156,7 +157,8 @@ static void matrix_out_store(const MatrixOut *m, SUNMatrix J, int dense) {
             for (j = 0; j <= n; j++) ptr[j] = (sunindextype)m->colind[j];
             for (k = 0; k < m->nnz; k++) idx[k] = (sunindextype)m->row[k];
         }
-        memcpy(data, m->buf, sizeof(double) * (size_t)m->nnz);
+        for (k = 0; k < m->nnz; k++) data[k] = c * m->buf[k];
+        for (j = 0; j < n; j++) data[m->diag[j]] += d;
     }
 }
 
@@ -225,6 +227,8 @@ typedef struct {
     /* Per road segment (the road is linear in each): u its slopes, c = B0 Y(T[seg]), bu = B0 u, lu = L0 u. */
     int seg;
     double *x, *u, *yr, *c, *bu, *lu;
+    int jac_saved; /* CVODES: ode_jac_m.buf holds df/dz from an earlier point */
+    long n_jac;
     char err[512];
 } Engine;
 
@@ -272,14 +276,27 @@ static int cv_rhs(realtype t, N_Vector zv, N_Vector zdot, void *data) {
     return 0;
 }
 
-static int cv_jac(realtype t, N_Vector zv, N_Vector fy, SUNMatrix J, void *data, N_Vector t1, N_Vector t2, N_Vector t3) {
+/*
+ * CVODES' Newton matrix A = I - gamma df/dz, built here (the library's sparse copy and
+ * scale-add run unoptimised in some builds); df/dz is evaluated only when CVODES says the
+ * saved one is stale (jok false).
+ */
+static int cv_linsys(realtype t, N_Vector zv, N_Vector fy, SUNMatrix A, booleantype jok, booleantype *jcur, realtype gamma,
+                     void *data, N_Vector t1, N_Vector t2, N_Vector t3) {
     Engine *e = (Engine *)data;
     (void)fy; (void)t1; (void)t2; (void)t3;
-    shifted_state(e, t, N_VGetArrayPointer(zv));
-    e->ode_jac.arg[0] = e->x; e->ode_jac.arg[1] = e->u; e->ode_jac.arg[2] = e->p;
-    e->ode_jac.res[0] = e->ode_jac_m.buf;
-    if (e->ode_jac.f(e->ode_jac.arg, e->ode_jac.res, e->ode_jac.iw, e->ode_jac.w, 0)) return -1;
-    matrix_out_store(&e->ode_jac_m, J, e->dense);
+    if (!jok || !e->jac_saved) {
+        shifted_state(e, t, N_VGetArrayPointer(zv));
+        e->ode_jac.arg[0] = e->x; e->ode_jac.arg[1] = e->u; e->ode_jac.arg[2] = e->p;
+        e->ode_jac.res[0] = e->ode_jac_m.buf;
+        if (e->ode_jac.f(e->ode_jac.arg, e->ode_jac.res, e->ode_jac.iw, e->ode_jac.w, 0)) return -1;
+        e->jac_saved = 1;
+        e->n_jac++;
+        *jcur = SUNTRUE;
+    } else {
+        *jcur = SUNFALSE;
+    }
+    matrix_out_store(&e->ode_jac_m, A, e->dense, -gamma, 1.0);
     return 0;
 }
 
@@ -324,7 +341,7 @@ static int ida_jac(realtype t, realtype cj, N_Vector yyv, N_Vector ypv, N_Vector
     e->dae_jac.res[0] = e->dae_jac_m.buf;
     if (e->dae_jac.f(e->dae_jac.arg, e->dae_jac.res, e->dae_jac.iw, e->dae_jac.w, 0)) return -1;
     for (j = 0; j < e->nx; j++) e->dae_jac_m.buf[e->dae_jac_m.diag[j]] -= cj;
-    matrix_out_store(&e->dae_jac_m, J, e->dense);
+    matrix_out_store(&e->dae_jac_m, J, e->dense, 1.0, 0.0);
     return 0;
 }
 #endif
@@ -425,7 +442,7 @@ CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double 
         flag = flag || CVodeSetUserData(mem, &e);
         flag = flag || CVodeSStolerances(mem, rtol, atol);
         flag = flag || CVodeSetLinearSolver(mem, LS, J);
-        flag = flag || CVodeSetJacFn(mem, cv_jac);
+        flag = flag || CVodeSetLinSysFn(mem, cv_linsys);
         flag = flag || CVodeSetMaxNumSteps(mem, 10000000L);
         if (max_step > 0) flag = flag || CVodeSetMaxStep(mem, max_step);
         if (flag) { snprintf(msg, (size_t)msg_len, "CVODES set-up failed: %s", e.err); status = -1; goto done; }
@@ -489,7 +506,7 @@ CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double 
         if (!dae) {
             CVodeGetNumSteps(mem, &v[0]); CVodeGetNumRhsEvals(mem, &v[1]); CVodeGetNumLinSolvSetups(mem, &v[2]);
             CVodeGetNumErrTestFails(mem, &v[3]); CVodeGetNumNonlinSolvIters(mem, &v[4]);
-            CVodeGetNumNonlinSolvConvFails(mem, &v[5]); CVodeGetNumJacEvals(mem, &v[6]);
+            CVodeGetNumNonlinSolvConvFails(mem, &v[5]); v[6] = e.n_jac;
         }
 #ifdef CRANE_HAS_DAE
         else {
