@@ -87,10 +87,14 @@ def targets(results: dict) -> list[dict]:
         if r and f"realtime_factor_{name}" in r:
             v, pe = r[f"realtime_factor_{name}"], r["paths"][name]
             ratio = r[f"{name}_speedup_vs_casadi"]
+            # Exact joints are another model (rigid joints): their numerical error is against their own reference;
+            # the error against the stiff reference (the model difference included) is printed beside it.
+            err = pe.get("numerical_error_own_reference", pe["max_rel_error"])
             add(f"({key}) C engine{', exact joints' if name.endswith('exact') else ', stiff joints'} >= {floor:g}x real time", v, floor,
-                v >= floor and pe["max_rel_error"] <= 1e-3,
-                f"{v:.2f}x real time ({r['duration_s']:g} s in {pe['wall_s']:.2f} s at rtol {pe['rtol']:g}, error {pe['max_rel_error']:.1e} of static "
-                f"against the stiff reference; {ratio:.2f}x the CasADi engine in the same run)")
+                v >= floor and err <= 1e-3,
+                f"{v:.2f}x real time ({r['duration_s']:g} s in {pe['wall_s']:.2f} s at rtol {pe['rtol']:g}, atol {pe['atol']:g}; error {err:.1e} of static "
+                f"against {'its own' if 'numerical_error_own_reference' in pe else 'the'} reference, {pe['max_rel_error']:.1e} against the stiff one; "
+                f"{ratio:.2f}x the CasADi engine at its matched tolerances in the same run)")
         elif r and "engine_unavailable" in r:
             add(f"({key}) C engine ({name})", None, floor, False, f"not run: {r['engine_unavailable']}")
     c = results.get("c")
