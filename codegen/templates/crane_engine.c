@@ -16,7 +16,7 @@
  * CVODES (BDF, Newton) on z. Exact joints: IDAS on (z, mu), the joint forces
  * lam = mu + L0 u with L0 = d lam / du (mu does not jump either):
  *     0 = f(x, lam, u, p) - B0 u - dz/dt,   0 = g(x, lam, u, p).
- * Linear solver: KLU on the generated sparse Jacobian, or SUNDIALS dense LU.
+ * Linear solver: KLU on the generated sparse Jacobian, or the dense LU below (small systems).
  */
 #include <math.h>
 #include <stdio.h>
@@ -27,7 +27,6 @@
 #include <idas/idas.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_types.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
@@ -140,7 +139,7 @@ static void matrix_out_free(MatrixOut *m) { free(m->diag); free(m->buf); }
 static void matrix_out_store(const MatrixOut *m, SUNMatrix J, int dense, double c, double d) {
     casadi_int j, k, n = m->n;
     if (dense) {
-        SUNMatZero(J);
+        memset(SUNDenseMatrix_Data(J), 0, sizeof(realtype) * (size_t)n * (size_t)n);
         for (j = 0; j < n; j++) {
             realtype *col = SUNDenseMatrix_Column(J, (sunindextype)j);
             if (!m->colind) { for (k = 0; k < n; k++) col[k] = c * m->buf[j * n + k]; }
@@ -160,6 +159,96 @@ static void matrix_out_store(const MatrixOut *m, SUNMatrix J, int dense, double 
         for (k = 0; k < m->nnz; k++) data[k] = c * m->buf[k];
         for (j = 0; j < n; j++) data[m->diag[j]] += d;
     }
+}
+
+/*
+ * Dense LU with partial pivoting (LAPACK's unblocked getrf/getrs, column-major, in place) as
+ * a SUNDIALS linear solver, for the small systems that take the dense path: SUNDIALS' own
+ * dense LU is part of the library and runs unoptimised in some builds.
+ */
+typedef struct {
+    sunindextype n;
+    sunindextype *piv;
+    sunindextype last_flag;
+} DenseLU;
+
+static SUNLinearSolver_Type dense_lu_type(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_DIRECT; }
+static SUNLinearSolver_ID dense_lu_id(SUNLinearSolver S) { (void)S; return SUNLINEARSOLVER_CUSTOM; }
+static int dense_lu_initialize(SUNLinearSolver S) { ((DenseLU *)S->content)->last_flag = 0; return SUNLS_SUCCESS; }
+static sunindextype dense_lu_lastflag(SUNLinearSolver S) { return ((DenseLU *)S->content)->last_flag; }
+
+static int dense_lu_setup(SUNLinearSolver S, SUNMatrix A) {
+    DenseLU *lu = (DenseLU *)S->content;
+    sunindextype n = lu->n, i, j, k, p;
+    realtype *a = SUNDenseMatrix_Data(A);
+    for (k = 0; k < n; k++) {
+        realtype *ck = a + k * n, big = fabs(ck[k]);
+        p = k;
+        for (i = k + 1; i < n; i++) if (fabs(ck[i]) > big) { big = fabs(ck[i]); p = i; }
+        lu->piv[k] = p;
+        if (ck[p] == 0.0) { lu->last_flag = k + 1; return SUNLS_LUFACT_FAIL; } /* singular: the solver retries smaller */
+        if (p != k) for (j = 0; j < n; j++) { realtype t = a[j * n + k]; a[j * n + k] = a[j * n + p]; a[j * n + p] = t; }
+        {
+            realtype r = 1.0 / ck[k];
+            for (i = k + 1; i < n; i++) ck[i] *= r;
+        }
+        for (j = k + 1; j < n; j++) {
+            realtype *cj = a + j * n, akj = cj[k];
+            if (akj != 0.0) for (i = k + 1; i < n; i++) cj[i] -= ck[i] * akj;
+        }
+    }
+    lu->last_flag = 0;
+    return SUNLS_SUCCESS;
+}
+
+static int dense_lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
+    DenseLU *lu = (DenseLU *)S->content;
+    sunindextype n = lu->n, i, k;
+    const realtype *a = SUNDenseMatrix_Data(A);
+    realtype *xd = N_VGetArrayPointer(x);
+    (void)tol;
+    if (x != b) memcpy(xd, N_VGetArrayPointer(b), sizeof(realtype) * (size_t)n);
+    for (k = 0; k < n; k++) if (lu->piv[k] != k) { realtype t = xd[k]; xd[k] = xd[lu->piv[k]]; xd[lu->piv[k]] = t; }
+    for (k = 0; k < n; k++) { /* L y = P b, unit diagonal */
+        const realtype *ck = a + k * n;
+        realtype xk = xd[k];
+        if (xk != 0.0) for (i = k + 1; i < n; i++) xd[i] -= ck[i] * xk;
+    }
+    for (k = n - 1; k >= 0; k--) { /* U x = y */
+        const realtype *ck = a + k * n;
+        realtype xk;
+        xd[k] /= ck[k];
+        xk = xd[k];
+        if (xk != 0.0) for (i = 0; i < k; i++) xd[i] -= ck[i] * xk;
+    }
+    lu->last_flag = 0;
+    return SUNLS_SUCCESS;
+}
+
+static int dense_lu_free(SUNLinearSolver S) {
+    if (!S) return SUNLS_SUCCESS;
+    if (S->content) { free(((DenseLU *)S->content)->piv); free(S->content); S->content = NULL; }
+    SUNLinSolFreeEmpty(S);
+    return SUNLS_SUCCESS;
+}
+
+static SUNLinearSolver dense_lu_new(sunindextype n, SUNContext ctx) {
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    DenseLU *lu;
+    if (!S) return NULL;
+    lu = (DenseLU *)calloc(1, sizeof(DenseLU));
+    if (lu) lu->piv = (sunindextype *)calloc((size_t)n + 1, sizeof(sunindextype));
+    if (!lu || !lu->piv) { free(lu); SUNLinSolFreeEmpty(S); return NULL; }
+    lu->n = n;
+    S->content = lu;
+    S->ops->gettype = dense_lu_type;
+    S->ops->getid = dense_lu_id;
+    S->ops->initialize = dense_lu_initialize;
+    S->ops->setup = dense_lu_setup;
+    S->ops->solve = dense_lu_solve;
+    S->ops->lastflag = dense_lu_lastflag;
+    S->ops->free = dense_lu_free;
+    return S;
 }
 
 /* The road under every tire: knots T[0..nk-1], elevations Y[i*nk + j] (tire i at T[j]). */
@@ -432,7 +521,7 @@ CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double 
     memcpy(N_VGetArrayPointer(yy), x0, sizeof(double) * (size_t)nx);
     if (dense) J = SUNDenseMatrix(n, n, ctx);
     else J = SUNSparseMatrix(n, n, (sunindextype)jm->nnz, CSC_MAT, ctx);
-    LS = dense ? SUNLinSol_Dense(yy, J, ctx) : SUNLinSol_KLU(yy, J, ctx);
+    LS = dense ? dense_lu_new(n, ctx) : SUNLinSol_KLU(yy, J, ctx);
     if (!yy || !J || !LS) { snprintf(msg, (size_t)msg_len, "out of memory setting up the linear solver"); status = -1; goto done; }
 
     if (!dae) {
