@@ -45,16 +45,17 @@ ROAD_START = 0.0
 #: models run at the same pair; their error is against the STIFF reference, so it includes the
 #: model difference (7-9.5e-4 of static on the GMK6250; see docs/performance.md).
 MATCHED_TOL = (1e-5, 1e-9)
-#: The C engine's paths run at the loosest pair that still meets ACCURACY with margin (issue 13: "<= 1e-3 of the
-#: static load against the reference"). Measured on the GMK6250, 5 s (numerical error against the same model at
-#: rtol 1e-9/1e-10): stiff joints 6.9e-4 at (1e-4, 1e-8) but 8.5e-3 at (1e-3, 1e-6); exact joints 3.8e-4 at (1e-3, 1e-7).
+#: The C engine's paths run at the loosest pair measured to meet ACCURACY with margin (issue 13: "<= 1e-3 of the
+#: static load against the reference"); numerical error against the same model at rtol 1e-9..1e-10, 5 s runs:
+#: GMK6250 stiff joints 6.9e-4 at (1e-4, 1e-8), 8.5e-3 at (1e-3, 1e-6); GMK6250 exact 2.6e-4 at (1e-4, 1e-7);
+#: hydro-pneumatic quarter truck exact 5.4e-3 at (1e-3, 1e-7), 1.4e-3 at (1e-4, 1e-8), 2.4e-4 at (1e-5, 1e-9).
 ENGINE_TOL = (1e-4, 1e-8)
-ENGINE_EXACT_TOL = (1e-3, 1e-7)
+ENGINE_TOL_QUARTER_TRUCK_EXACT = (1e-5, 1e-9)
 TOLERANCES = {
     "a": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL, "compiled_exact": MATCHED_TOL,
-          "engine": ENGINE_TOL, "engine_exact": ENGINE_EXACT_TOL},
+          "engine": ENGINE_TOL, "engine_exact": ENGINE_TOL_QUARTER_TRUCK_EXACT},
     "b": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL, "compiled_exact": MATCHED_TOL,
-          "engine": ENGINE_TOL, "engine_exact": ENGINE_EXACT_TOL},
+          "engine": ENGINE_TOL, "engine_exact": ENGINE_TOL},
     "c": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL},
 }
 
