@@ -60,12 +60,13 @@ def history_metric(t: np.ndarray, forces: np.ndarray, static: np.ndarray, delays
 def seeded_metrics(system: System, p: np.ndarray, road: str | Mapping[str, Any], *, speed: float, seeds: Sequence[int],
                    duration: float, metric: str, rows: Sequence[Sequence[int]], n: int = DAMAGE_EXPONENT,
                    start_time: float = 1.0, rtol: float = 1e-6, atol: float = 1e-8, damage_static_N: np.ndarray | None = None,
-                   progress: Callable[[str], None] | None = None) -> np.ndarray:
+                   engine: str = "casadi", progress: Callable[[str], None] | None = None) -> np.ndarray:
     """``metric`` of each row on each seeded road, shape (n_seeds, n_rows); ``duration`` s after ``start_time``.
 
     ``damage_static_N``: fixed static loads (N) the damage is normalised by (default each run's own,
     the relative damage; :func:`crane_model.spectral.optimize.absolute_damage` uses the baseline's).
-    ``rtol``/``atol``: see :func:`crane_model.spectral.validation.compare_time_domain`.
+    ``rtol``/``atol``: see :func:`crane_model.spectral.validation.compare_time_domain`; ``engine``: the
+    integration engine of :func:`crane_model.run.run` ("casadi", "c", "auto").
     """
     from ..run import run
 
@@ -73,7 +74,7 @@ def seeded_metrics(system: System, p: np.ndarray, road: str | Mapping[str, Any],
     out = []
     for seed in seeds:
         sim = run(system, p, road, speed=speed, duration=start_time + duration, seed=int(seed), start_time=start_time,
-                  rtol=rtol, atol=atol).simulation
+                  rtol=rtol, atol=atol, engine=engine).simulation
         static = np.asarray(sim.equilibrium.tire_forces, float)
         if metric == "damage" and damage_static_N is not None:
             static = np.asarray(damage_static_N, float)
