@@ -1,6 +1,6 @@
 """Flexible boom: tapered Euler-Bernoulli finite elements, modal reduction (report 2.2-2.4).
 
-Pure numpy/scipy data (element matrices derived with sympy); the CasADi
+Pure numpy/scipy data (element matrices in closed form); the CasADi
 component that couples the boom to carrier and dolly wraps :class:`ModalBoom`.
 
 Public API:

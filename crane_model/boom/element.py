@@ -12,65 +12,61 @@ Area and second moment of area vary linearly over the element::
 so ``dA`` and ``dI`` are the *changes* across the element (report erratum 6:
 Appendix A's ``A_2``/``I_2``), not end values.
 
-The matrices are derived here symbolically with sympy by integrating the
-Hermite cubic shape functions (report Eq. 2.5)::
+The matrices are the integrals of the Hermite cubic shape functions (report
+Eq. 2.5)::
 
     M_ij = int_0^L rho A(x) N_i N_j dx
     K_ij = int_0^L E I(x) N_i'' N_j'' dx
     f_i  = int_0^L rho A(x) N_i dx        (gravity: F = -g f, downward)
 
-The derivation runs once (cached) and is turned into numpy functions.
+written out here in closed form: each entry is linear in ``(A1, dA)`` or
+``(I1, dI)`` with rational coefficients times a power of ``L``. The rational
+coefficients were integrated symbolically; tests/boom/element_derivation.py
+keeps that sympy derivation and tests/boom/test_boom_element.py checks every
+coefficient here against it exactly (so no derivation runs at run time).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from functools import cache
-
 import numpy as np
-import sympy as sp
 
 from .defaults import GRAVITY_M_S2, STEEL_E_PA, STEEL_RHO_KG_M3
 
+#: power of L carried by each DOF in the mass matrix / gravity vector (rotations carry one L)
+_DOF_POWER = np.array([0, 1, 0, 1])
+_L_POWER_M = _DOF_POWER[:, None] + _DOF_POWER[None, :]
 
-@cache
-def symbolic_element() -> dict[str, sp.Matrix]:
-    """Derive the element matrices symbolically.
+#: M = rho L (A1 MASS_A1 + dA MASS_DA) L^(p_i + p_j)
+MASS_A1 = np.array([
+    [13 / 35, 11 / 210, 9 / 70, -13 / 420],
+    [11 / 210, 1 / 105, 13 / 420, -1 / 140],
+    [9 / 70, 13 / 420, 13 / 35, -11 / 210],
+    [-13 / 420, -1 / 140, -11 / 210, 1 / 105],
+])
+MASS_DA = np.array([
+    [3 / 35, 1 / 60, 9 / 140, -1 / 70],
+    [1 / 60, 1 / 280, 1 / 60, -1 / 280],
+    [9 / 140, 1 / 60, 2 / 7, -1 / 28],
+    [-1 / 70, -1 / 280, -1 / 28, 1 / 168],
+])
 
-    Returns:
-        ``{"N": shape functions (1x4), "M": mass (4x4), "K": stiffness (4x4),
-        "f": mass-weighted shape integrals (4x1, kg)}`` in the symbols
-        ``x, L, A1, dA, I1, dI, rho, E``.
-    """
-    x, L, A1, dA, I1, dI, rho, E = sp.symbols("x L A1 dA I1 dI rho E", real=True)
-    N = sp.Matrix([[
-        1 - 3 * x**2 / L**2 + 2 * x**3 / L**3,
-        x - 2 * x**2 / L + x**3 / L**2,
-        3 * x**2 / L**2 - 2 * x**3 / L**3,
-        -(x**2) / L + x**3 / L**2,
-    ]])
-    area = A1 + dA * x / L
-    inertia = I1 + dI * x / L
-    d2N = N.diff(x, 2)
+#: K = E / L^3 (I1 STIFFNESS_I1 + dI STIFFNESS_DI) L^(p_i + p_j)
+STIFFNESS_I1 = np.array([
+    [12.0, 6.0, -12.0, 6.0],
+    [6.0, 4.0, -6.0, 2.0],
+    [-12.0, -6.0, 12.0, -6.0],
+    [6.0, 2.0, -6.0, 4.0],
+])
+STIFFNESS_DI = np.array([
+    [6.0, 2.0, -6.0, 4.0],
+    [2.0, 1.0, -2.0, 1.0],
+    [-6.0, -2.0, 6.0, -4.0],
+    [4.0, 1.0, -4.0, 3.0],
+])
 
-    def integral(expr: sp.Expr) -> sp.Expr:
-        return sp.expand(sp.integrate(sp.expand(expr), (x, 0, L)))
-
-    M = sp.Matrix(4, 4, lambda i, j: integral(rho * area * N[i] * N[j]))
-    K = sp.Matrix(4, 4, lambda i, j: integral(E * inertia * d2N[i] * d2N[j]))
-    f = sp.Matrix(4, 1, lambda i, _: integral(rho * area * N[i]))
-    return {"N": N, "M": M, "K": K, "f": f}
-
-
-@cache
-def _numeric() -> dict[str, Callable[..., list]]:
-    L, A1, dA, I1, dI, rho, E = sp.symbols("L A1 dA I1 dI rho E", real=True)
-    sym = symbolic_element()
-    return {
-        "M": sp.lambdify((L, A1, dA, rho), sym["M"], "numpy"),
-        "K": sp.lambdify((L, I1, dI, E), sym["K"], "numpy"),
-        "f": sp.lambdify((L, A1, dA, rho), sym["f"], "numpy"),
-    }
+#: f = rho L (A1 GRAVITY_A1 + dA GRAVITY_DA) L^p_i
+GRAVITY_A1 = np.array([1 / 2, 1 / 12, 1 / 2, -1 / 12])
+GRAVITY_DA = np.array([3 / 20, 1 / 30, 7 / 20, -1 / 20])
 
 
 def _check_length(L: float) -> float:
@@ -92,7 +88,8 @@ def element_mass(L: float, A1: float, dA: float = 0.0, rho: float = STEEL_RHO_KG
         Mass matrix in kg (translational rows/columns), kg m (coupling) and
         kg m^2 (rotational), DOF order ``[w1, theta1, w2, theta2]``.
     """
-    return np.asarray(_numeric()["M"](_check_length(L), A1, dA, rho), dtype=float)
+    L = _check_length(L)
+    return rho * L * (A1 * MASS_A1 + dA * MASS_DA) * L**_L_POWER_M
 
 
 def element_stiffness(L: float, I1: float, dI: float = 0.0, E: float = STEEL_E_PA) -> np.ndarray:
@@ -107,7 +104,8 @@ def element_stiffness(L: float, I1: float, dI: float = 0.0, E: float = STEEL_E_P
     Returns:
         Stiffness matrix in N/m, N and N m per rad, DOF order ``[w1, theta1, w2, theta2]``.
     """
-    return np.asarray(_numeric()["K"](_check_length(L), I1, dI, E), dtype=float)
+    L = _check_length(L)
+    return E / L**3 * (I1 * STIFFNESS_I1 + dI * STIFFNESS_DI) * L**_L_POWER_M
 
 
 def element_gravity(
@@ -133,5 +131,6 @@ def element_gravity(
     Returns:
         ``[F_w1 (N), M_1 (N m), F_w2 (N), M_2 (N m)]``.
     """
-    f = np.asarray(_numeric()["f"](_check_length(L), A1, dA, rho), dtype=float).reshape(4)
+    L = _check_length(L)
+    f = rho * L * (A1 * GRAVITY_A1 + dA * GRAVITY_DA) * L**_DOF_POWER
     return -g * f

@@ -1,24 +1,71 @@
-"""Element matrices: textbook uniform limit, report Appendix A, gravity, rigid-body nullity."""
+"""Element matrices: the closed form against its sympy derivation, textbook uniform limit, report Appendix A,
+gravity, rigid-body nullity."""
 
+import functools
 
 import numpy as np
 import pytest
+import sympy as sp
 
+from crane_model.boom import element
 from crane_model.boom.element import (
     element_gravity,
     element_mass,
     element_stiffness,
-    symbolic_element,
 )
 
 
-def test_derivation_is_cached():
-    """The symbolic derivation runs once per process (its speed is a benchmark matter, not a test's)."""
-    symbolic_element.cache_clear()
-    first = symbolic_element()
-    assert symbolic_element() is first
-    info = symbolic_element.cache_info()
-    assert (info.misses, info.hits) == (1, 1)
+@functools.cache
+def symbolic_element() -> dict[str, sp.Matrix]:
+    """The derivation of crane_model/boom/element.py's closed form: Hermite cubics integrated against the
+    linearly varying A(x) = A1 + dA x/L and I(x) = I1 + dI x/L over 0 <= x <= L (report Eq. 2.5)."""
+    x, L, A1, dA, I1, dI, rho, E = sp.symbols("x L A1 dA I1 dI rho E", real=True)
+    N = sp.Matrix([[
+        1 - 3 * x**2 / L**2 + 2 * x**3 / L**3,
+        x - 2 * x**2 / L + x**3 / L**2,
+        3 * x**2 / L**2 - 2 * x**3 / L**3,
+        -(x**2) / L + x**3 / L**2,
+    ]])
+    area = A1 + dA * x / L
+    inertia = I1 + dI * x / L
+    d2N = N.diff(x, 2)
+
+    def integral(expr: sp.Expr) -> sp.Expr:
+        return sp.expand(sp.integrate(sp.expand(expr), (x, 0, L)))
+
+    M = sp.Matrix(4, 4, lambda i, j: integral(rho * area * N[i] * N[j]))
+    K = sp.Matrix(4, 4, lambda i, j: integral(E * inertia * d2N[i] * d2N[j]))
+    f = sp.Matrix(4, 1, lambda i, _: integral(rho * area * N[i]))
+    return {"M": M, "K": K, "f": f, "symbols": (L, A1, dA, I1, dI, rho, E)}
+
+
+def _closed_form(matrix: str, i: int, j: int) -> tuple:
+    """Entry (i, j) of the closed form as a sympy expression, its coefficients the exact rationals of the floats."""
+    L, A1, dA, I1, dI, rho, E = symbolic_element()["symbols"]
+    p = int(element._DOF_POWER[i] + (element._DOF_POWER[j] if matrix != "f" else 0))
+    if matrix == "M":
+        a, d, scale, x1, dx = element.MASS_A1[i, j], element.MASS_DA[i, j], rho * L * L**p, A1, dA
+    elif matrix == "K":
+        a, d, scale, x1, dx = element.STIFFNESS_I1[i, j], element.STIFFNESS_DI[i, j], E / L**3 * L**p, I1, dI
+    else:
+        a, d, scale, x1, dx = element.GRAVITY_A1[i], element.GRAVITY_DA[i], rho * L * L**p, A1, dA
+    return scale, x1, dx, float(a), float(d)
+
+
+@pytest.mark.parametrize("matrix", ["M", "K", "f"])
+def test_closed_form_is_the_symbolic_derivation(matrix):
+    """Every coefficient of the written-out matrices is the correctly rounded float of the derived rational, and the
+    derived entry has no other terms (so the closed form's structure, rho L (A1 a + dA d) L^p, is the integral's)."""
+    sym = symbolic_element()[matrix]
+    rows, cols = sym.shape
+    for i in range(rows):
+        for j in range(cols):
+            scale, x1, dx, a, d = _closed_form(matrix, i, j)
+            derived = sp.expand(sym[i, j] / scale)
+            ca, cd = derived.coeff(x1), derived.coeff(dx)
+            assert sp.expand(derived - ca * x1 - cd * dx) == 0, (matrix, i, j, derived)
+            assert ca.is_Rational and cd.is_Rational, (matrix, i, j, derived)
+            assert (float(ca), float(cd)) == (a, d), (matrix, i, j, ca, cd, a, d)
 
 
 @pytest.mark.parametrize("L", [0.7, 2.0, 5.3])
