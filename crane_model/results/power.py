@@ -14,7 +14,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import welch
 
 from .statistics import per_row_starts, window_mask
 
@@ -34,6 +33,8 @@ def force_psd(t: np.ndarray, forces: np.ndarray, *, start_s: float | Sequence[fl
     or one for every row. All rows use one segment length (``segment_s``, shortened to the
     shortest window), so they share one frequency grid.
     """
+    from scipy.signal import welch  # here, not at import: scipy.signal costs ~1 s of every start-up
+
     starts = per_row_starts(start_s, forces.shape[0])
     rows = [row[window_mask(t, t0)] for row, t0 in zip(forces, starts)]
     fs = 1.0 / float(t[1] - t[0])

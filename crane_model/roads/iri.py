@@ -13,7 +13,6 @@ agencies use (SPEC.md: report good / average / poor about 4, 9, 17 m/km).
 from __future__ import annotations
 
 import numpy as np
-from scipy import signal
 
 from crane_model.core.errors import InputError
 
@@ -57,6 +56,8 @@ def international_roughness_index(elevations: np.ndarray, spacing: float) -> flo
     t = np.arange(ys.size) * dx / IRI_SPEED
     slope = (ys[n11] - ys[0]) / (n11 * dx)
     x0 = np.array([ys[0], slope * IRI_SPEED, ys[0], slope * IRI_SPEED])
+    from scipy import signal  # here, not at import: scipy.signal costs ~1 s of every start-up
+
     _, rate, _ = signal.lsim(_golden_car(), ys, t, X0=x0)
     length = (ys.size - 1) * dx
     stroke = np.trapezoid(np.abs(rate), t)

@@ -34,8 +34,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.fft import irfft, next_fast_len
-from scipy.interpolate import CubicSpline
 
 from crane_model.core.errors import InputError
 
@@ -156,6 +154,9 @@ class SpectralRoad(SplineRoad):
             raise InputError("road.n_max", n_max, f"> n_min = {self.n_min:g} cycles/m")
         seed = check_seed("seed", seed)
         self.seed = random_seed() if seed is None else seed
+
+        from scipy.fft import irfft, next_fast_len  # here, not at import (start-up time of every command)
+        from scipy.interpolate import CubicSpline
 
         self.dx = 1.0 / (8.0 * self.n_max)
         length = self.speed * max(end - self.start_time, 0.0) + 2.0 * self.dx

@@ -32,7 +32,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from crane_model.core.errors import InputError
 
@@ -96,6 +95,8 @@ class ProfileRoad(SplineRoad):
         if self.padding:
             x = np.concatenate(([-self.spacing], x, [self.length + self.spacing]))
             y = np.concatenate(([y[0]], y, [y[-1]]))
+        from scipy.interpolate import CubicSpline  # here, not at import (start-up time of every command)
+
         self._spline = CubicSpline(x, y - self.samples[0])
         self._dspline = self._spline.derivative()
         self.end_time = self.start_time + self.length / self.speed

@@ -3,20 +3,43 @@
 A plain number is taken as SI. A string is parsed by pint and converted to
 the field's SI unit; a wrong dimension or an unparsable string is a problem
 naming the field. Conversion happens once, at the edge (loading a file).
+
+A string that is a plain decimal number followed by exactly the field's own
+unit as spelled here (``"2.45e6 N/m"`` for a field in ``N/m``) is read without
+pint: its value is the number itself, which is what pint returns for it too
+(tests/vehicles/test_units_fast_path.py checks the two agree). Building pint's
+registry costs about a second, which every preset (all written this way) would
+otherwise pay at each start.
 """
 
 from __future__ import annotations
 
 import functools
 import math
+import re
+from typing import TYPE_CHECKING
 
-import pint
+if TYPE_CHECKING:
+    import pint
+
+#: a decimal number (as Python's float() and pint both read it), one space, then the unit
+_NUMBER_UNIT = re.compile(r"([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?) (\S+)")
 
 
 @functools.cache
 def registry() -> pint.UnitRegistry:
     """The one pint registry (created on first use)."""
+    import pint
+
     return pint.UnitRegistry()
+
+
+def in_own_unit(value: str, unit: str) -> float | None:
+    """The number of ``"<number> <unit>"`` when the unit is spelled exactly as ``unit``, else None (pint reads it)."""
+    m = _NUMBER_UNIT.fullmatch(value.strip())
+    if m is None or m.group(2) != unit:
+        return None
+    return float(m.group(1))
 
 
 def to_si(value: object, unit: str) -> float:
@@ -29,7 +52,11 @@ def to_si(value: object, unit: str) -> float:
         raise ValueError("a number or a quantity string, not a boolean")
     if isinstance(value, (int, float)):
         v = float(value)
+    elif isinstance(value, str) and (own := in_own_unit(value, unit)) is not None:
+        v = own
     elif isinstance(value, str):
+        import pint
+
         ureg = registry()
         try:
             q = ureg.Quantity(value.strip())
