@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .statistics import per_row_starts, window_mask
+from .welch import welch_psd
 
 
 @dataclass(frozen=True)
@@ -33,13 +34,11 @@ def force_psd(t: np.ndarray, forces: np.ndarray, *, start_s: float | Sequence[fl
     or one for every row. All rows use one segment length (``segment_s``, shortened to the
     shortest window), so they share one frequency grid.
     """
-    from scipy.signal import welch  # here, not at import: scipy.signal costs ~1 s of every start-up
-
     starts = per_row_starts(start_s, forces.shape[0])
     rows = [row[window_mask(t, t0)] for row, t0 in zip(forces, starts)]
     fs = 1.0 / float(t[1] - t[0])
     nper = int(min(min(r.size for r in rows), max(16, round(segment_s * fs))))
-    spectra = [welch(r - r.mean(), fs=fs, nperseg=nper, detrend=False) for r in rows]
+    spectra = [welch_psd(r - r.mean(), fs, nper) for r in rows]
     return ForcePSD(spectra[0][0], np.array([p for _, p in spectra]))
 
 

@@ -102,7 +102,15 @@ def write_run_dir(
             import pyarrow as pa
             import pyarrow.parquet as pq
 
-            table = pa.table({"t_s": t, **{f"{a}_N": f for a, f in zip(axle_labels, tire_forces)}})
+            # columns from the arrays' buffers: pa.table/pa.array would import pandas (about 1 s) only to
+            # ask whether the data is a DataFrame; the file is byte for byte the same
+            def column(x: np.ndarray) -> pa.Array:
+                x = np.ascontiguousarray(x, dtype=np.float64)
+                return pa.Array.from_buffers(pa.float64(), x.size, [None, pa.py_buffer(x)])
+
+            table = pa.Table.from_arrays(
+                [column(t), *[column(f) for f in tire_forces]], names=["t_s", *[f"{a}_N" for a in axle_labels]]
+            )
             pq.write_table(table, tmp / "tire_forces.parquet")
             summary = {**summary, "parquet": True}
         except ImportError:
