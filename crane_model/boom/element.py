@@ -20,10 +20,10 @@ Eq. 2.5)::
     f_i  = int_0^L rho A(x) N_i dx        (gravity: F = -g f, downward)
 
 written out here in closed form: each entry is linear in ``(A1, dA)`` or
-``(I1, dI)`` with rational coefficients times a power of ``L``. The rational
-coefficients were integrated symbolically; tests/boom/element_derivation.py
-keeps that sympy derivation and tests/boom/test_boom_element.py checks every
-coefficient here against it exactly (so no derivation runs at run time).
+``(I1, dI)`` with rational coefficients times a power of ``L``, as sympy
+integrates them. tests/boom/test_boom_element.py keeps that sympy derivation
+and checks these entries against it (symbolically, and bit for bit against
+its lambdified numbers), so no derivation runs at run time.
 """
 
 from __future__ import annotations
@@ -32,41 +32,43 @@ import numpy as np
 
 from .defaults import GRAVITY_M_S2, STEEL_E_PA, STEEL_RHO_KG_M3
 
-#: power of L carried by each DOF in the mass matrix / gravity vector (rotations carry one L)
-_DOF_POWER = np.array([0, 1, 0, 1])
-_L_POWER_M = _DOF_POWER[:, None] + _DOF_POWER[None, :]
+# The entries below are the sympy derivation's expanded integrals, printed as Python in the order sympy prints
+# them (the same floating-point operations as the lambdify-generated functions used before, so the same bits).
+# They are plain arithmetic on their arguments: the test also calls them with sympy symbols.
 
-#: M = rho L (A1 MASS_A1 + dA MASS_DA) L^(p_i + p_j)
-MASS_A1 = np.array([
-    [13 / 35, 11 / 210, 9 / 70, -13 / 420],
-    [11 / 210, 1 / 105, 13 / 420, -1 / 140],
-    [9 / 70, 13 / 420, 13 / 35, -11 / 210],
-    [-13 / 420, -1 / 140, -11 / 210, 1 / 105],
-])
-MASS_DA = np.array([
-    [3 / 35, 1 / 60, 9 / 140, -1 / 70],
-    [1 / 60, 1 / 280, 1 / 60, -1 / 280],
-    [9 / 140, 1 / 60, 2 / 7, -1 / 28],
-    [-1 / 70, -1 / 280, -1 / 28, 1 / 168],
-])
 
-#: K = E / L^3 (I1 STIFFNESS_I1 + dI STIFFNESS_DI) L^(p_i + p_j)
-STIFFNESS_I1 = np.array([
-    [12.0, 6.0, -12.0, 6.0],
-    [6.0, 4.0, -6.0, 2.0],
-    [-12.0, -6.0, 12.0, -6.0],
-    [6.0, 2.0, -6.0, 4.0],
-])
-STIFFNESS_DI = np.array([
-    [6.0, 2.0, -6.0, 4.0],
-    [2.0, 1.0, -2.0, 1.0],
-    [-6.0, -2.0, 6.0, -4.0],
-    [4.0, 1.0, -4.0, 3.0],
-])
+def mass_entries(L, A1, dA, rho) -> list[list]:
+    """``M_ij = int_0^L rho A(x) N_i N_j dx`` (4x4 nested list, kg, kg m, kg m^2), closed form."""
+    return [
+        [(13/35)*A1*L*rho + (3/35)*L*dA*rho, (11/210)*A1*L**2*rho + (1/60)*L**2*dA*rho,
+         (9/70)*A1*L*rho + (9/140)*L*dA*rho, -13/420*A1*L**2*rho - 1/70*L**2*dA*rho],
+        [(11/210)*A1*L**2*rho + (1/60)*L**2*dA*rho, (1/105)*A1*L**3*rho + (1/280)*L**3*dA*rho,
+         (13/420)*A1*L**2*rho + (1/60)*L**2*dA*rho, -1/140*A1*L**3*rho - 1/280*L**3*dA*rho],
+        [(9/70)*A1*L*rho + (9/140)*L*dA*rho, (13/420)*A1*L**2*rho + (1/60)*L**2*dA*rho,
+         (13/35)*A1*L*rho + (2/7)*L*dA*rho, -11/210*A1*L**2*rho - 1/28*L**2*dA*rho],
+        [-13/420*A1*L**2*rho - 1/70*L**2*dA*rho, -1/140*A1*L**3*rho - 1/280*L**3*dA*rho,
+         -11/210*A1*L**2*rho - 1/28*L**2*dA*rho, (1/105)*A1*L**3*rho + (1/168)*L**3*dA*rho],
+    ]  # fmt: skip
 
-#: f = rho L (A1 GRAVITY_A1 + dA GRAVITY_DA) L^p_i
-GRAVITY_A1 = np.array([1 / 2, 1 / 12, 1 / 2, -1 / 12])
-GRAVITY_DA = np.array([3 / 20, 1 / 30, 7 / 20, -1 / 20])
+
+def stiffness_entries(L, I1, dI, E) -> list[list]:
+    """``K_ij = int_0^L E I(x) N_i'' N_j'' dx`` (4x4 nested list, N/m, N, N m), closed form."""
+    return [
+        [12*E*I1/L**3 + 6*E*dI/L**3, 6*E*I1/L**2 + 2*E*dI/L**2, -12*E*I1/L**3 - 6*E*dI/L**3, 6*E*I1/L**2 + 4*E*dI/L**2],
+        [6*E*I1/L**2 + 2*E*dI/L**2, 4*E*I1/L + E*dI/L, -6*E*I1/L**2 - 2*E*dI/L**2, 2*E*I1/L + E*dI/L],
+        [-12*E*I1/L**3 - 6*E*dI/L**3, -6*E*I1/L**2 - 2*E*dI/L**2, 12*E*I1/L**3 + 6*E*dI/L**3, -6*E*I1/L**2 - 4*E*dI/L**2],
+        [6*E*I1/L**2 + 4*E*dI/L**2, 2*E*I1/L + E*dI/L, -6*E*I1/L**2 - 4*E*dI/L**2, 4*E*I1/L + 3*E*dI/L],
+    ]  # fmt: skip
+
+
+def gravity_entries(L, A1, dA, rho) -> list:
+    """``f_i = int_0^L rho A(x) N_i dx`` (4 entries, kg, kg m), closed form."""
+    return [
+        (1/2)*A1*L*rho + (3/20)*L*dA*rho,
+        (1/12)*A1*L**2*rho + (1/30)*L**2*dA*rho,
+        (1/2)*A1*L*rho + (7/20)*L*dA*rho,
+        -1/12*A1*L**2*rho - 1/20*L**2*dA*rho,
+    ]  # fmt: skip
 
 
 def _check_length(L: float) -> float:
@@ -88,8 +90,7 @@ def element_mass(L: float, A1: float, dA: float = 0.0, rho: float = STEEL_RHO_KG
         Mass matrix in kg (translational rows/columns), kg m (coupling) and
         kg m^2 (rotational), DOF order ``[w1, theta1, w2, theta2]``.
     """
-    L = _check_length(L)
-    return rho * L * (A1 * MASS_A1 + dA * MASS_DA) * L**_L_POWER_M
+    return np.array(mass_entries(_check_length(L), A1, dA, rho), dtype=float)
 
 
 def element_stiffness(L: float, I1: float, dI: float = 0.0, E: float = STEEL_E_PA) -> np.ndarray:
@@ -104,8 +105,7 @@ def element_stiffness(L: float, I1: float, dI: float = 0.0, E: float = STEEL_E_P
     Returns:
         Stiffness matrix in N/m, N and N m per rad, DOF order ``[w1, theta1, w2, theta2]``.
     """
-    L = _check_length(L)
-    return E / L**3 * (I1 * STIFFNESS_I1 + dI * STIFFNESS_DI) * L**_L_POWER_M
+    return np.array(stiffness_entries(_check_length(L), I1, dI, E), dtype=float)
 
 
 def element_gravity(
@@ -131,6 +131,4 @@ def element_gravity(
     Returns:
         ``[F_w1 (N), M_1 (N m), F_w2 (N), M_2 (N m)]``.
     """
-    L = _check_length(L)
-    f = rho * L * (A1 * GRAVITY_A1 + dA * GRAVITY_DA) * L**_DOF_POWER
-    return -g * f
+    return -g * np.array(gravity_entries(_check_length(L), A1, dA, rho), dtype=float)

@@ -39,33 +39,43 @@ def symbolic_element() -> dict[str, sp.Matrix]:
     return {"M": M, "K": K, "f": f, "symbols": (L, A1, dA, I1, dI, rho, E)}
 
 
-def _closed_form(matrix: str, i: int, j: int) -> tuple:
-    """Entry (i, j) of the closed form as a sympy expression, its coefficients the exact rationals of the floats."""
-    L, A1, dA, I1, dI, rho, E = symbolic_element()["symbols"]
-    p = int(element._DOF_POWER[i] + (element._DOF_POWER[j] if matrix != "f" else 0))
-    if matrix == "M":
-        a, d, scale, x1, dx = element.MASS_A1[i, j], element.MASS_DA[i, j], rho * L * L**p, A1, dA
-    elif matrix == "K":
-        a, d, scale, x1, dx = element.STIFFNESS_I1[i, j], element.STIFFNESS_DI[i, j], E / L**3 * L**p, I1, dI
-    else:
-        a, d, scale, x1, dx = element.GRAVITY_A1[i], element.GRAVITY_DA[i], rho * L * L**p, A1, dA
-    return scale, x1, dx, float(a), float(d)
+CLOSED_FORM = {"M": (element.mass_entries, (0, 1, 2, 5)), "K": (element.stiffness_entries, (0, 3, 4, 6)),
+               "f": (element.gravity_entries, (0, 1, 2, 5))}  # the symbols each takes, from (L, A1, dA, I1, dI, rho, E)
 
 
 @pytest.mark.parametrize("matrix", ["M", "K", "f"])
 def test_closed_form_is_the_symbolic_derivation(matrix):
-    """Every coefficient of the written-out matrices is the correctly rounded float of the derived rational, and the
-    derived entry has no other terms (so the closed form's structure, rho L (A1 a + dA d) L^p, is the integral's)."""
-    sym = symbolic_element()[matrix]
-    rows, cols = sym.shape
-    for i in range(rows):
-        for j in range(cols):
-            scale, x1, dx, a, d = _closed_form(matrix, i, j)
-            derived = sp.expand(sym[i, j] / scale)
-            ca, cd = derived.coeff(x1), derived.coeff(dx)
-            assert sp.expand(derived - ca * x1 - cd * dx) == 0, (matrix, i, j, derived)
-            assert ca.is_Rational and cd.is_Rational, (matrix, i, j, derived)
-            assert (float(ca), float(cd)) == (a, d), (matrix, i, j, ca, cd, a, d)
+    """Called with symbols, each written-out entry is the derived integral: every coefficient the correctly
+    rounded float of the derived rational, and no term missing or extra."""
+    entries, which = CLOSED_FORM[matrix]
+    symbols = symbolic_element()["symbols"]
+    closed = sp.Matrix(entries(*(symbols[k] for k in which)))
+    derived = symbolic_element()[matrix]
+    assert closed.shape == derived.shape
+    for c, d in zip(closed, derived):
+        c, d = sp.expand(c), sp.expand(d)
+        c_terms, d_terms = c.as_coefficients_dict(), d.as_coefficients_dict()
+        assert set(c_terms) == set(d_terms), (matrix, c, d)
+        for monomial, coefficient in d_terms.items():
+            assert coefficient.is_Rational
+            assert float(c_terms[monomial]) == float(coefficient), (matrix, monomial, c_terms[monomial], coefficient)
+
+
+@pytest.mark.parametrize("matrix", ["M", "K", "f"])
+def test_closed_form_has_the_bits_of_the_lambdified_derivation(matrix):
+    """The numbers are those of the derivation turned into NumPy by sympy.lambdify (what the model used before),
+    bit for bit, so no result of the model moves."""
+    entries, which = CLOSED_FORM[matrix]
+    symbols = symbolic_element()["symbols"]
+    args = tuple(symbols[k] for k in which)
+    lambdified = sp.lambdify(args, symbolic_element()[matrix], "numpy")
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        L, a, da = rng.uniform(0.05, 8.0), rng.uniform(1e-4, 0.05), rng.uniform(-0.02, 0.02)
+        scale = 7850.0 if matrix != "K" else 2.1e11
+        values = (L, a, da, scale)
+        expected = np.asarray(lambdified(*values), dtype=float).reshape(np.shape(entries(*values)))
+        np.testing.assert_array_equal(np.array(entries(*values), dtype=float), expected)
 
 
 @pytest.mark.parametrize("L", [0.7, 2.0, 5.3])
