@@ -12,65 +12,63 @@ Area and second moment of area vary linearly over the element::
 so ``dA`` and ``dI`` are the *changes* across the element (report erratum 6:
 Appendix A's ``A_2``/``I_2``), not end values.
 
-The matrices are derived here symbolically with sympy by integrating the
-Hermite cubic shape functions (report Eq. 2.5)::
+The matrices are the integrals of the Hermite cubic shape functions (report
+Eq. 2.5)::
 
     M_ij = int_0^L rho A(x) N_i N_j dx
     K_ij = int_0^L E I(x) N_i'' N_j'' dx
     f_i  = int_0^L rho A(x) N_i dx        (gravity: F = -g f, downward)
 
-The derivation runs once (cached) and is turned into numpy functions.
+written out here in closed form: each entry is linear in ``(A1, dA)`` or
+``(I1, dI)`` with rational coefficients times a power of ``L``, as sympy
+integrates them. tests/boom/test_boom_element.py keeps that sympy derivation
+and checks these entries against it (symbolically, and bit for bit against
+its lambdified numbers), so no derivation runs at run time.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from functools import cache
-
 import numpy as np
-import sympy as sp
 
 from .defaults import GRAVITY_M_S2, STEEL_E_PA, STEEL_RHO_KG_M3
 
-
-@cache
-def symbolic_element() -> dict[str, sp.Matrix]:
-    """Derive the element matrices symbolically.
-
-    Returns:
-        ``{"N": shape functions (1x4), "M": mass (4x4), "K": stiffness (4x4),
-        "f": mass-weighted shape integrals (4x1, kg)}`` in the symbols
-        ``x, L, A1, dA, I1, dI, rho, E``.
-    """
-    x, L, A1, dA, I1, dI, rho, E = sp.symbols("x L A1 dA I1 dI rho E", real=True)
-    N = sp.Matrix([[
-        1 - 3 * x**2 / L**2 + 2 * x**3 / L**3,
-        x - 2 * x**2 / L + x**3 / L**2,
-        3 * x**2 / L**2 - 2 * x**3 / L**3,
-        -(x**2) / L + x**3 / L**2,
-    ]])
-    area = A1 + dA * x / L
-    inertia = I1 + dI * x / L
-    d2N = N.diff(x, 2)
-
-    def integral(expr: sp.Expr) -> sp.Expr:
-        return sp.expand(sp.integrate(sp.expand(expr), (x, 0, L)))
-
-    M = sp.Matrix(4, 4, lambda i, j: integral(rho * area * N[i] * N[j]))
-    K = sp.Matrix(4, 4, lambda i, j: integral(E * inertia * d2N[i] * d2N[j]))
-    f = sp.Matrix(4, 1, lambda i, _: integral(rho * area * N[i]))
-    return {"N": N, "M": M, "K": K, "f": f}
+# The entries below are the sympy derivation's expanded integrals, printed as Python in the order sympy prints
+# them (the same floating-point operations as the lambdify-generated functions used before, so the same bits).
+# They are plain arithmetic on their arguments: the test also calls them with sympy symbols.
 
 
-@cache
-def _numeric() -> dict[str, Callable[..., list]]:
-    L, A1, dA, I1, dI, rho, E = sp.symbols("L A1 dA I1 dI rho E", real=True)
-    sym = symbolic_element()
-    return {
-        "M": sp.lambdify((L, A1, dA, rho), sym["M"], "numpy"),
-        "K": sp.lambdify((L, I1, dI, E), sym["K"], "numpy"),
-        "f": sp.lambdify((L, A1, dA, rho), sym["f"], "numpy"),
-    }
+def mass_entries(L, A1, dA, rho) -> list[list]:
+    """``M_ij = int_0^L rho A(x) N_i N_j dx`` (4x4 nested list, kg, kg m, kg m^2), closed form."""
+    return [
+        [(13/35)*A1*L*rho + (3/35)*L*dA*rho, (11/210)*A1*L**2*rho + (1/60)*L**2*dA*rho,
+         (9/70)*A1*L*rho + (9/140)*L*dA*rho, -13/420*A1*L**2*rho - 1/70*L**2*dA*rho],
+        [(11/210)*A1*L**2*rho + (1/60)*L**2*dA*rho, (1/105)*A1*L**3*rho + (1/280)*L**3*dA*rho,
+         (13/420)*A1*L**2*rho + (1/60)*L**2*dA*rho, -1/140*A1*L**3*rho - 1/280*L**3*dA*rho],
+        [(9/70)*A1*L*rho + (9/140)*L*dA*rho, (13/420)*A1*L**2*rho + (1/60)*L**2*dA*rho,
+         (13/35)*A1*L*rho + (2/7)*L*dA*rho, -11/210*A1*L**2*rho - 1/28*L**2*dA*rho],
+        [-13/420*A1*L**2*rho - 1/70*L**2*dA*rho, -1/140*A1*L**3*rho - 1/280*L**3*dA*rho,
+         -11/210*A1*L**2*rho - 1/28*L**2*dA*rho, (1/105)*A1*L**3*rho + (1/168)*L**3*dA*rho],
+    ]  # fmt: skip
+
+
+def stiffness_entries(L, I1, dI, E) -> list[list]:
+    """``K_ij = int_0^L E I(x) N_i'' N_j'' dx`` (4x4 nested list, N/m, N, N m), closed form."""
+    return [
+        [12*E*I1/L**3 + 6*E*dI/L**3, 6*E*I1/L**2 + 2*E*dI/L**2, -12*E*I1/L**3 - 6*E*dI/L**3, 6*E*I1/L**2 + 4*E*dI/L**2],
+        [6*E*I1/L**2 + 2*E*dI/L**2, 4*E*I1/L + E*dI/L, -6*E*I1/L**2 - 2*E*dI/L**2, 2*E*I1/L + E*dI/L],
+        [-12*E*I1/L**3 - 6*E*dI/L**3, -6*E*I1/L**2 - 2*E*dI/L**2, 12*E*I1/L**3 + 6*E*dI/L**3, -6*E*I1/L**2 - 4*E*dI/L**2],
+        [6*E*I1/L**2 + 4*E*dI/L**2, 2*E*I1/L + E*dI/L, -6*E*I1/L**2 - 4*E*dI/L**2, 4*E*I1/L + 3*E*dI/L],
+    ]  # fmt: skip
+
+
+def gravity_entries(L, A1, dA, rho) -> list:
+    """``f_i = int_0^L rho A(x) N_i dx`` (4 entries, kg, kg m), closed form."""
+    return [
+        (1/2)*A1*L*rho + (3/20)*L*dA*rho,
+        (1/12)*A1*L**2*rho + (1/30)*L**2*dA*rho,
+        (1/2)*A1*L*rho + (7/20)*L*dA*rho,
+        -1/12*A1*L**2*rho - 1/20*L**2*dA*rho,
+    ]  # fmt: skip
 
 
 def _check_length(L: float) -> float:
@@ -92,7 +90,7 @@ def element_mass(L: float, A1: float, dA: float = 0.0, rho: float = STEEL_RHO_KG
         Mass matrix in kg (translational rows/columns), kg m (coupling) and
         kg m^2 (rotational), DOF order ``[w1, theta1, w2, theta2]``.
     """
-    return np.asarray(_numeric()["M"](_check_length(L), A1, dA, rho), dtype=float)
+    return np.array(mass_entries(_check_length(L), A1, dA, rho), dtype=float)
 
 
 def element_stiffness(L: float, I1: float, dI: float = 0.0, E: float = STEEL_E_PA) -> np.ndarray:
@@ -107,7 +105,7 @@ def element_stiffness(L: float, I1: float, dI: float = 0.0, E: float = STEEL_E_P
     Returns:
         Stiffness matrix in N/m, N and N m per rad, DOF order ``[w1, theta1, w2, theta2]``.
     """
-    return np.asarray(_numeric()["K"](_check_length(L), I1, dI, E), dtype=float)
+    return np.array(stiffness_entries(_check_length(L), I1, dI, E), dtype=float)
 
 
 def element_gravity(
@@ -133,5 +131,4 @@ def element_gravity(
     Returns:
         ``[F_w1 (N), M_1 (N m), F_w2 (N), M_2 (N m)]``.
     """
-    f = np.asarray(_numeric()["f"](_check_length(L), A1, dA, rho), dtype=float).reshape(4)
-    return -g * f
+    return -g * np.array(gravity_entries(_check_length(L), A1, dA, rho), dtype=float)

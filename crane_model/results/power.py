@@ -14,9 +14,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import welch
 
 from .statistics import per_row_starts, window_mask
+from .welch import welch_psd
 
 
 @dataclass(frozen=True)
@@ -38,7 +38,7 @@ def force_psd(t: np.ndarray, forces: np.ndarray, *, start_s: float | Sequence[fl
     rows = [row[window_mask(t, t0)] for row, t0 in zip(forces, starts)]
     fs = 1.0 / float(t[1] - t[0])
     nper = int(min(min(r.size for r in rows), max(16, round(segment_s * fs))))
-    spectra = [welch(r - r.mean(), fs=fs, nperseg=nper, detrend=False) for r in rows]
+    spectra = [welch_psd(r - r.mean(), fs, nper) for r in rows]
     return ForcePSD(spectra[0][0], np.array([p for _, p in spectra]))
 
 

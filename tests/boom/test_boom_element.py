@@ -1,24 +1,81 @@
-"""Element matrices: textbook uniform limit, report Appendix A, gravity, rigid-body nullity."""
+"""Element matrices: the closed form against its sympy derivation, textbook uniform limit, report Appendix A,
+gravity, rigid-body nullity."""
 
+import functools
 
 import numpy as np
 import pytest
+import sympy as sp
 
+from crane_model.boom import element
 from crane_model.boom.element import (
     element_gravity,
     element_mass,
     element_stiffness,
-    symbolic_element,
 )
 
 
-def test_derivation_is_cached():
-    """The symbolic derivation runs once per process (its speed is a benchmark matter, not a test's)."""
-    symbolic_element.cache_clear()
-    first = symbolic_element()
-    assert symbolic_element() is first
-    info = symbolic_element.cache_info()
-    assert (info.misses, info.hits) == (1, 1)
+@functools.cache
+def symbolic_element() -> dict[str, sp.Matrix]:
+    """The derivation of crane_model/boom/element.py's closed form: Hermite cubics integrated against the
+    linearly varying A(x) = A1 + dA x/L and I(x) = I1 + dI x/L over 0 <= x <= L (report Eq. 2.5)."""
+    x, L, A1, dA, I1, dI, rho, E = sp.symbols("x L A1 dA I1 dI rho E", real=True)
+    N = sp.Matrix([[
+        1 - 3 * x**2 / L**2 + 2 * x**3 / L**3,
+        x - 2 * x**2 / L + x**3 / L**2,
+        3 * x**2 / L**2 - 2 * x**3 / L**3,
+        -(x**2) / L + x**3 / L**2,
+    ]])
+    area = A1 + dA * x / L
+    inertia = I1 + dI * x / L
+    d2N = N.diff(x, 2)
+
+    def integral(expr: sp.Expr) -> sp.Expr:
+        return sp.expand(sp.integrate(sp.expand(expr), (x, 0, L)))
+
+    M = sp.Matrix(4, 4, lambda i, j: integral(rho * area * N[i] * N[j]))
+    K = sp.Matrix(4, 4, lambda i, j: integral(E * inertia * d2N[i] * d2N[j]))
+    f = sp.Matrix(4, 1, lambda i, _: integral(rho * area * N[i]))
+    return {"M": M, "K": K, "f": f, "symbols": (L, A1, dA, I1, dI, rho, E)}
+
+
+CLOSED_FORM = {"M": (element.mass_entries, (0, 1, 2, 5)), "K": (element.stiffness_entries, (0, 3, 4, 6)),
+               "f": (element.gravity_entries, (0, 1, 2, 5))}  # the symbols each takes, from (L, A1, dA, I1, dI, rho, E)
+
+
+@pytest.mark.parametrize("matrix", ["M", "K", "f"])
+def test_closed_form_is_the_symbolic_derivation(matrix):
+    """Called with symbols, each written-out entry is the derived integral: every coefficient the correctly
+    rounded float of the derived rational, and no term missing or extra."""
+    entries, which = CLOSED_FORM[matrix]
+    symbols = symbolic_element()["symbols"]
+    closed = sp.Matrix(entries(*(symbols[k] for k in which)))
+    derived = symbolic_element()[matrix]
+    assert closed.shape == derived.shape
+    for c, d in zip(closed, derived):
+        c, d = sp.expand(c), sp.expand(d)
+        c_terms, d_terms = c.as_coefficients_dict(), d.as_coefficients_dict()
+        assert set(c_terms) == set(d_terms), (matrix, c, d)
+        for monomial, coefficient in d_terms.items():
+            assert coefficient.is_Rational
+            assert float(c_terms[monomial]) == float(coefficient), (matrix, monomial, c_terms[monomial], coefficient)
+
+
+@pytest.mark.parametrize("matrix", ["M", "K", "f"])
+def test_closed_form_has_the_bits_of_the_lambdified_derivation(matrix):
+    """The numbers are those of the derivation turned into NumPy by sympy.lambdify (what the model used before),
+    bit for bit, so no result of the model moves."""
+    entries, which = CLOSED_FORM[matrix]
+    symbols = symbolic_element()["symbols"]
+    args = tuple(symbols[k] for k in which)
+    lambdified = sp.lambdify(args, symbolic_element()[matrix], "numpy")
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        L, a, da = rng.uniform(0.05, 8.0), rng.uniform(1e-4, 0.05), rng.uniform(-0.02, 0.02)
+        scale = 7850.0 if matrix != "K" else 2.1e11
+        values = (L, a, da, scale)
+        expected = np.asarray(lambdified(*values), dtype=float).reshape(np.shape(entries(*values)))
+        np.testing.assert_array_equal(np.array(entries(*values), dtype=float), expected)
 
 
 @pytest.mark.parametrize("L", [0.7, 2.0, 5.3])
