@@ -49,8 +49,8 @@ from crane_model.roads.spec import make_road
 from crane_model.run import run
 from crane_model.simulate import time_grid
 from crane_model.spectral import spectral_statistics
-from crane_model.spectral.road import scaled_road
 from crane_model.spectral.linear_time import linear_tire_forces_on_roads
+from crane_model.spectral.road import scaled_road
 from crane_model.spectral.validation import window_std
 
 START_S = 1.0
@@ -101,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     lin = linearize(system, p=p)
     delays = np.asarray(system.tire_x, float) / speed
     t = time_grid(START_S + args.duration, DT_S)
-    log = lambda m: print(f"  {args.target} {m}", file=sys.stderr, flush=True)  # noqa: E731
+    log = lambda m: print(f"  {args.target} {m}", file=sys.stderr, flush=True)
 
     if not 0 < args.settle < args.duration - 10:
         print(f"error: --settle={args.settle}: between 0 and duration - 10 s", file=sys.stderr)
@@ -150,12 +150,12 @@ def main(argv: list[str] | None = None) -> int:
     S_N, S_N_se = spec.std_N / N.mean(axis=0), spec.std_N * N.std(axis=0, ddof=1) / math.sqrt(n) / N.mean(axis=0) ** 2
     Ss_Ns = spec_small.std_N / Ns.mean(axis=0)
     lines = [
-        f"{args.target} on {tgt.road} at {speed:g} m/s; nonlinear: {n} seeds x {args.duration:g} s (engine {args.engine}, "
-        f"rtol {args.rtol:g}); linear in time: {args.linear_seeds} seeds; small amplitude: {small_seeds} seeds, road x {args.scale:g} "
-        f"(A = {small_road['roughness']:.3g} m); ratios: seed mean +- s.e.",
+        (f"{args.target} on {tgt.road} at {speed:g} m/s; nonlinear: {n} seeds x {args.duration:g} s (engine {args.engine}, "
+         f"rtol {args.rtol:g}); linear in time: {args.linear_seeds} seeds; small amplitude: {small_seeds} seeds, road x {args.scale:g} "
+         f"(A = {small_road['roughness']:.3g} m); ratios: seed mean +- s.e."),
         "",
-        f"| tire | S kN | S / N (full) | S / L (spectral integral) | S / L_late (from {args.settle:g} s) | L / N (nonlinearity, paired) | "
-        f"{args.scale:g} L / N_s (paired) | S_s / N_s | P(F<0) |",
+        (f"| tire | S kN | S / N (full) | S / L (spectral integral) | S / L_late (from {args.settle:g} s) | L / N (nonlinearity, paired) | "
+         f"{args.scale:g} L / N_s (paired) | S_s / N_s | P(F<0) |"),
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for i, tire in enumerate(spec.names):

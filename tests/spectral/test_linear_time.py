@@ -10,9 +10,16 @@ from crane_model.linear import linearize
 from crane_model.roads.spec import make_road
 from crane_model.run import run
 from crane_model.spectral import spectral_statistics
-from crane_model.spectral.linear_time import linear_tire_forces, linear_tire_forces_on_roads
+from crane_model.spectral.linear_time import (
+    linear_tire_forces,
+    linear_tire_forces_on_roads,
+)
 from crane_model.spectral.road import scaled_road
-from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+from crane_model.studies.quarter_truck import (
+    QuarterTruckCase,
+    build_quarter_truck,
+    case_overrides,
+)
 
 V = 20.0
 
