@@ -20,8 +20,6 @@ import numpy as np
 
 from ..core.errors import CraneSimError, InputError
 
-QUARTER_TRUCK = "quarter-truck:"
-
 
 @dataclass(frozen=True)
 class Target:
@@ -34,28 +32,22 @@ class Target:
 
 
 def resolve_target(target: str, overrides: dict[str, float] | None = None) -> Target:
-    """The System and parameter vector named by ``target`` (the one place targets are resolved).
+    """The System and parameter vector named by ``target``, through :func:`crane_model.studies.target.resolve_target`.
 
-    ``quarter-truck:<suspension>`` builds the quarter truck; anything else is
-    handed to ``crane_model.vehicles.load_config`` / ``build_vehicle``.
+    A quarter truck is exported with its declared default parameters (not a Chapter 6 case's); a vehicle with
+    its configuration's. ``overrides`` (SI) go on top.
     """
-    overrides = overrides or {}
-    if target.startswith(QUARTER_TRUCK):
-        from ..studies.quarter_truck import build_quarter_truck
+    from ..studies.target import resolve_target as resolve
 
-        system = build_quarter_truck(target[len(QUARTER_TRUCK):])
-        return Target(system, system.parameter_vector(overrides), codes=target)
-    try:
-        from ..vehicles import build_vehicle, load_config  # type: ignore[import-not-found]
-    except ImportError:
-        raise InputError("target", target, "quarter-truck:<suspension> (whole-vehicle presets need crane_model.vehicles)") from None
-    vehicle = build_vehicle(load_config(target))
-    system = vehicle.system
-    p = system.parameter_vector(overrides, base=vehicle.parameter_vector())
-    parts = [f"{role}={getattr(vehicle, role)}" for role in ("carrier", "dolly", "boom") if getattr(vehicle, role, None) not in (None, "", "none")]
-    codes = f"{getattr(vehicle, 'name', target)}: {' '.join(parts)}" if parts else str(getattr(vehicle, "name", target))
-    speed = getattr(getattr(vehicle, "config", None), "speed_m_s", None)
-    return Target(system, np.asarray(p, dtype=float), codes, float(speed) if isinstance(speed, (int, float)) else None)
+    resolved = resolve(target)
+    system = resolved.model.system
+    if resolved.vehicle is None:
+        return Target(system, system.parameter_vector(overrides or {}), codes=target)
+    vehicle = resolved.vehicle
+    p = system.parameter_vector(overrides or {}, base=vehicle.parameter_vector())
+    parts = [f"{role}={getattr(vehicle, role)}" for role in ("carrier", "dolly", "boom") if getattr(vehicle, role) not in (None, "", "none")]
+    codes = f"{vehicle.name}: {' '.join(parts)}" if parts else vehicle.name
+    return Target(system, np.asarray(p, dtype=float), codes, float(resolved.config.speed_m_s))
 
 
 def _overrides(items: Sequence[str]) -> dict[str, float]:

@@ -25,7 +25,8 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..api import effective_config, load_vehicle, parse_set
-from .spectral import QUARTER_TRUCK, check_speed
+from ..studies.target import QUARTER_TRUCK
+from .spectral import check_speed
 
 
 def _check_args(args: argparse.Namespace) -> None:

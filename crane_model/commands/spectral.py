@@ -8,10 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..api import load_vehicle, parse_set
+from ..api import parse_set
 from ..core.errors import InputError
-
-QUARTER_TRUCK = "quarter-truck:"
+from ..studies.target import QUARTER_TRUCK
 
 
 @dataclass(frozen=True)
@@ -34,18 +33,20 @@ def load_target(target: str, sets: list[str] | None = None, joints: str | None =
 
     A vehicle's ``--set`` values may carry units (as ``simulate``'s); a quarter truck's are SI numbers (as ``export-c``'s).
     """
-    if target.startswith(QUARTER_TRUCK):
-        from .export import resolve_target
+    from ..studies.target import resolve_target
 
-        tgt = resolve_target(target, parse_set(sets))
-        n = len(tgt.system.tire_outputs)
-        return SpectralTarget(target, tgt.codes, tgt.system, tgt.p, ["quarter truck"] * n,
-                              ["front axle", "rear axle"][:n] if n == 2 else list(tgt.system.tire_names), "average",
-                              tgt.speed or 20.0, list(tgt.system.tire_x))
-    config, vehicle = load_vehicle(target, joints)
-    p = vehicle.system.parameter_vector({**vehicle.parameters, **parse_set(sets, vehicle.system)})
+    # a quarter truck keeps its stiff joints here, as before the targets were resolved in one place
+    resolved = resolve_target(target, None if target.startswith(QUARTER_TRUCK) else joints)
+    vehicle, system = resolved.vehicle, resolved.model.system
+    if vehicle is None:  # a quarter truck, with its declared defaults (as export-c's)
+        n = len(system.tire_outputs)
+        return SpectralTarget(target, target, system, system.parameter_vector(parse_set(sets)), ["quarter truck"] * n,
+                              ["front axle", "rear axle"][:n] if n == 2 else list(system.tire_names), "average",
+                              20.0, list(system.tire_x))
+    config = resolved.config
+    p = system.parameter_vector({**vehicle.parameters, **parse_set(sets, system)})
     heading = f"{vehicle.name}: carrier {vehicle.carrier}, dolly {vehicle.dolly}, boom {vehicle.boom}"
-    return SpectralTarget(vehicle.name, heading, vehicle.system, p, [a.group for a in vehicle.axles],
+    return SpectralTarget(vehicle.name, heading, system, p, [a.group for a in vehicle.axles],
                           [a.suspension for a in vehicle.axles], config.road, config.speed_m_s, [a.x_m for a in vehicle.axles])
 
 

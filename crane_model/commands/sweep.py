@@ -7,6 +7,7 @@ TARGET is a preset name, a configuration TOML file, or ``quarter-truck:SUSPENSIO
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import re
 from pathlib import Path
@@ -16,50 +17,23 @@ from ..engines import DEFAULT_ENGINE
 from ..progress import ProgressBar
 
 
-def _target(target: str, joints: str | None = None):
-    """(name, system, base parameters, groups, suspension groups, run defaults) of a sweep target.
-
-    The run defaults hold ``model``: the :class:`~crane_model.studies.target.ModelTarget` the workers build.
-    """
-    from ..studies.target import ModelTarget, config_target
-
-    if target.startswith("quarter-truck:"):
-        from ..studies.quarter_truck import (
-            QuarterTruckCase,
-            build_quarter_truck,
-            case_overrides,
-        )
-
-        susp = target.split(":", 1)[1]
-        system = build_quarter_truck(susp, joints or "stiff")
-        base = case_overrides(system, QuarterTruckCase(susp))
-        defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0,
-                    "model": ModelTarget("quarter-truck", susp, joints, target)}
-        return f"quarter-truck-{susp}", system, base, ["quarter truck"] * 2, ["front axle", "rear axle"], defaults
-    from ..api import load_vehicle
-
-    config, vehicle = load_vehicle(target, joints)
-    defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
-                "start_time": config.start_time_s, "boom": vehicle.modal, "model": config_target(config, joints, target)}
-    return (vehicle.name, vehicle.system, dict(vehicle.parameters), [a.group for a in vehicle.axles],
-            [a.suspension for a in vehicle.axles], defaults)
-
-
 def command(args: argparse.Namespace) -> int:
     from ..api import parse_set
     from ..studies.executor import Executor
     from ..studies.sweep import check_parameter, parse_values, sweep_distributed
-    from ..studies.target import BuiltModel
+    from ..studies.target import resolve_target
 
-    name, system, base, groups, sgroups, d = _target(args.target, args.joints)
+    resolved = resolve_target(args.target, args.joints)
+    model = resolved.model
+    name, system, base, d = model.name, model.system, model.base, model.defaults
     if args.list_params:
         for full, p in zip(system.parameter_names, system.parameters):
             if not p.derived:
                 print(f"{full:<40} {p.unit:<10} {base.get(full, p.default):.6g}")
-        if d.get("boom") is not None and not d["boom"].rigid:
+        if model.boom is not None and not model.boom.rigid:
             from ..boom.scaling import FREQUENCY_PARAMETER, boom_frequency_hz
 
-            print(f"{FREQUENCY_PARAMETER:<40} {'Hz':<10} {boom_frequency_hz(d['boom'].boom):.6g}  "
+            print(f"{FREQUENCY_PARAMETER:<40} {'Hz':<10} {boom_frequency_hz(model.boom.boom):.6g}  "
                   "(report's boom frequency, free-free; maps onto boom.stiffness_scale)")
         return 0
     if getattr(args, "config_param", None):
@@ -70,11 +44,11 @@ def command(args: argparse.Namespace) -> int:
     values = parse_values(args.values, args.range)
     base = {**base, **parse_set(args.set)}
     out = _out_dir(args, f"{name}_{args.param}")
-    built = BuiltModel(name, system, tuple(groups), tuple(sgroups), base, d, d.get("boom"))
+    built = dataclasses.replace(model, base=base)
     with Executor(args.scheduler, args.workers) as ex:
         bar = None if args.json else ProgressBar(f"sweep {args.param} ({len(values)} points)", delay_s=0.0)
         res = sweep_distributed(
-            ex, d["model"], args.param, values, built=built, road=args.road or d["road"], speed=args.speed or d["speed"],
+            ex, resolved.target, args.param, values, built=built, road=args.road or d["road"], speed=args.speed or d["speed"],
             duration=args.duration or d["duration"], seed=d["seed"] if args.seed is None else args.seed,
             start_time=d["start_time"], dt=args.dt, name=name, progress=bar, engine=args.engine or DEFAULT_ENGINE,
             **_tolerances(args),
@@ -86,8 +60,9 @@ def command(args: argparse.Namespace) -> int:
 def _config_sweep(args: argparse.Namespace) -> int:
     from ..api import load_vehicle
     from ..studies.sweep import parse_values, sweep_config
+    from ..studies.target import QUARTER_TRUCK
 
-    if args.target.startswith("quarter-truck:") or args.param:
+    if args.target.startswith(QUARTER_TRUCK) or args.param:
         raise InputError("--config-param", args.config_param, "a preset or configuration file target, without --param")
     if args.engine is not None or args.rtol is not None or args.atol is not None:
         raise InputError("--engine/--rtol/--atol", args.engine, "not given with --config-param (it runs the default engine at the "

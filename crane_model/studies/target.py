@@ -44,6 +44,16 @@ class BuiltModel:
     boom: object = None  # the vehicle's ModalBoom (None: quarter truck)
 
 
+@dataclass(frozen=True)
+class ResolvedTarget:
+    """A command line's target built here: the model, the target workers rebuild, and the vehicle and its configuration."""
+
+    model: BuiltModel
+    target: ModelTarget
+    vehicle: object = None  # the built Vehicle (None: quarter truck)
+    config: object = None  # the vehicle's VehicleConfig (None: quarter truck)
+
+
 def target_from(spec: str, joints: str | None = None, base_dir: str | Path | None = None) -> ModelTarget:
     """The target of a preset name, a configuration TOML (relative to ``base_dir``) or ``quarter-truck:SUSPENSION``."""
     from ..vehicles import config_to_toml, load_config
@@ -64,19 +74,47 @@ def config_target(config, joints: str | None = None, label: str = "") -> ModelTa
     return ModelTarget("config", config_to_toml(config), joints, label or config.name)
 
 
+def resolve_target(spec: str, joints: str | None = None) -> ResolvedTarget:
+    """The model named on a command line: a preset name, a configuration TOML or ``quarter-truck:SUSPENSION``.
+
+    The one place a ``PRESET_OR_FILE`` / ``quarter-truck:KIND`` target is resolved (``crane-sim sweep``,
+    ``spectral``, ``sensitivity``, ``export-c``, ``export-fmu``). ``joints`` (``"stiff"`` / ``"exact"``, None: the
+    configuration's; a quarter truck's default is stiff) sets the joint mode. A quarter truck's ``base`` holds the
+    Chapter 6 case's values (:func:`~crane_model.studies.quarter_truck.case_overrides`); a vehicle's, its configuration's
+    overrides. ``defaults`` holds the run settings (road, speed m/s, duration s, seed, start_time s).
+    """
+    if spec.startswith(QUARTER_TRUCK):
+        suspension = spec[len(QUARTER_TRUCK):]
+        return ResolvedTarget(_quarter_truck_model(suspension, joints), ModelTarget("quarter-truck", suspension, joints, spec))
+    from ..api import load_vehicle
+
+    config, vehicle = load_vehicle(spec, joints)
+    return ResolvedTarget(_vehicle_model(config, vehicle), config_target(config, joints, spec), vehicle, config)
+
+
+def _quarter_truck_model(suspension: str, joints: str | None) -> BuiltModel:
+    from .quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+
+    system = build_quarter_truck(suspension, joints or "stiff")
+    base = case_overrides(system, QuarterTruckCase(suspension))
+    defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0}
+    return BuiltModel(f"quarter-truck-{suspension}", system, ("quarter truck",) * 2, ("front axle", "rear axle"), base, defaults)
+
+
+def _vehicle_model(config, vehicle) -> BuiltModel:
+    defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
+                "start_time": config.start_time_s}
+    return BuiltModel(vehicle.name, vehicle.system, tuple(a.group for a in vehicle.axles),
+                      tuple(a.suspension for a in vehicle.axles), dict(vehicle.parameters), defaults, vehicle.modal)
+
+
 def build_target(target: ModelTarget) -> BuiltModel:
     """Build ``target``'s system (the same on every machine: the generated C code's digest shows it)."""
     import dataclasses
     import tomllib
 
     if target.kind == "quarter-truck":
-        from .quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
-
-        system = build_quarter_truck(target.text, target.joints or "stiff")
-        base = case_overrides(system, QuarterTruckCase(target.text))
-        defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0}
-        return BuiltModel(f"quarter-truck-{target.text}", system, ("quarter truck",) * 2, ("front axle", "rear axle"),
-                          base, defaults)
+        return _quarter_truck_model(target.text, target.joints)
     if target.kind != "config":
         raise InputError("target", target.kind, "'config' or 'quarter-truck'")
     from ..laws.joint import check_joints
@@ -85,8 +123,4 @@ def build_target(target: ModelTarget) -> BuiltModel:
     config = config_from_dict(tomllib.loads(target.text), source=target.label or "study target")
     if target.joints is not None:
         config = dataclasses.replace(config, joints=check_joints(target.joints, "joints"))
-    vehicle = build_vehicle(config)
-    defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
-                "start_time": config.start_time_s}
-    return BuiltModel(vehicle.name, vehicle.system, tuple(a.group for a in vehicle.axles),
-                      tuple(a.suspension for a in vehicle.axles), dict(vehicle.parameters), defaults, vehicle.modal)
+    return _vehicle_model(config, build_vehicle(config))
