@@ -13,15 +13,8 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from .commands.options import JOINTS_HELP, UNITS, UNITS_HELP
+from .commands.options import JOINTS_HELP, UNITS, UNITS_HELP, OneLineParser
 from .core.errors import CraneSimError
-
-
-class _Parser(argparse.ArgumentParser):
-    """argparse that reports a usage error as one line and exit code 2."""
-
-    def error(self, message: str) -> None:  # type: ignore[override]
-        self.exit(2, f"error: {self.prog}: {message}\n")
 
 
 #: subcommands that parse their own arguments: name -> (module in crane_model.commands, its entry taking the argv
@@ -36,9 +29,9 @@ OWN_PARSER = {
 def build_parser() -> argparse.ArgumentParser:
     from .commands import quarter_truck
 
-    ap = _Parser(prog="crane-sim", description="Heavy-vehicle road-load simulator (cranes with boom dollies, truck + semi-trailer).")
+    ap = OneLineParser(prog="crane-sim", description="Heavy-vehicle road-load simulator (cranes with boom dollies, truck + semi-trailer).")
     ap.add_argument("--version", action="version", version=f"crane-sim {__import__('crane_model').__version__}")
-    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=OneLineParser, metavar="COMMAND")
 
     quarter_truck.add_parser(sub)
 

@@ -31,6 +31,7 @@ from ..boom.presets import load_boom
 from ..boom.scaling import boom_frequency_hz
 from ..boom.statics import support_forces
 from ..core.errors import CraneSimError, InputError
+from .options import OneLineParser, UsageError
 
 MIN_LISTED_FREQUENCIES = 3
 """Frequency lists hold every frequency up to the cut-off, and at least this many."""
@@ -141,17 +142,8 @@ def _modal_note(modal: dict[str, Any]) -> str:
     return f"cut-off {modal['cutoff_hz']:g} Hz, bending damping ratio {modal['zeta'][2]:g}"
 
 
-class _ArgumentError(Exception):
-    """A command-line argument the boom tool rejects (reported as one line, exit 2)."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, no usage dump
-        raise _ArgumentError(message)
-
-
 def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="crane-sim boom", description="Boom frequencies, support forces and finite-element model.")
+    p = OneLineParser(prog="crane-sim boom", description="Boom frequencies, support forces and finite-element model.")
     p.add_argument("boom", metavar="PRESET_OR_FILE", help="boom preset name, boom TOML file or vehicle TOML file")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     p.add_argument("--plot", metavar="FILE", help="write the mode shapes to an image file (png, pdf, svg)")
@@ -192,7 +184,7 @@ def _load(args: argparse.Namespace) -> tuple[BoomFE, ModalBoom]:
                          "its beam data are placeholders)")
     if args.elements is not None:
         if isinstance(args.elements, bool) or args.elements < 1:
-            raise _ArgumentError(f"--elements = {args.elements!r} is invalid: allowed an integer >= 1")
+            raise InputError("--elements", args.elements, "an integer >= 1")
         config = dataclasses.replace(config, boom_params={**config.boom_params, "elements": args.elements})
     modal = boom_model(config)
     if args.cutoff is None and not args.rigid:
@@ -213,7 +205,10 @@ def run(argv: list[str]) -> int:
             data["plot"] = str(plot_modes(boom, modal, args.plot))
     except SystemExit as exc:  # --help
         return int(exc.code or 0)
-    except (_ArgumentError, CraneSimError) as exc:
+    except UsageError as exc:  # the boom tool's usage errors do not name the command
+        print(f"error: {exc.message}", file=sys.stderr)
+        return 2
+    except CraneSimError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:

@@ -1,4 +1,27 @@
-"""Flag values and help texts that several subcommands share (their wording is the CLI's; kept in one place)."""
+"""Flag values and help texts that several subcommands share (their wording is the CLI's; kept in one place), and the parser class."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..core.errors import CraneSimError
+
+
+class UsageError(CraneSimError):
+    """A command line argparse rejects: ``message`` about the command ``prog`` (reported as one line, exit code 2)."""
+
+    def __init__(self, prog: str, message: str):
+        self.prog = prog
+        self.message = message
+        super().__init__(f"{prog}: {message}")
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse that reports a usage error as one line and exit code 2: it raises :class:`UsageError` (no usage dump)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UsageError(self.prog, message)
+
 
 JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1e10 N/m springs, faithful) or exact (rigid joints "
                "as a DAE for IDAS, no kHz modes; at the default tolerances not faster: GMK6250 5 s 3.9 s against 2.6 s stiff, and the "
