@@ -14,7 +14,7 @@ Strings (``--road``):
 ``profile.erd#2``           ERD file (RoadRuf / ProVAL), channel 2 (default 1)
 ==========================  ===============================================
 
-Tables (``[road]`` in a configuration file), chosen by ``type``::
+Tables (``[road]`` in a configuration file), chosen by ``type`` from the registry (:func:`register_road_table`)::
 
     {type = "random",  roughness = "average" | 1.6e-5, f_max = 150, seed = 1}
     {type = "iso8608", class = "C", method = "slope" | "spectral", f_max = 150, seed = 1}
@@ -27,6 +27,7 @@ A ``seed`` argument (``--seed``) overrides a table's ``seed``.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -46,22 +47,6 @@ ROAD_STRINGS = (
     "good | average | poor | a roughness A in m (e.g. 1.6e-5) | iso:A..H[:slope|:spectral] "
     "| sine:F_HZ,AMP_M[,STOP_S] | an existing profile file FILE[@SPACING_M] or FILE.erd[#CHANNEL]"
 )
-
-#: Keys each road table type accepts (besides ``type``).
-TABLE_KEYS: dict[str, tuple[str, ...]] = {
-    "random": ("roughness", "f_max", "seed"),
-    "iso8608": ("class", "method", "f_max", "seed"),
-    "sine": ("frequency_hz", "amplitude_m", "stop_s"),
-    "profile": ("file", "spacing_m", "padding", "channel"),
-}
-
-_REQUIRED: dict[str, tuple[str, ...]] = {
-    "random": ("roughness",),
-    "iso8608": ("class",),
-    "sine": ("frequency_hz", "amplitude_m"),
-    "profile": ("file",),
-}
-
 
 def make_road(
     spec: str | Mapping[str, Any],
@@ -231,36 +216,68 @@ def _profile_from_string(spec: str, s: str, v: float, t0: float, base: Path | No
     return ProfileRoad.from_file(p, spacing, speed=v, start_time=t0, channel=channel)
 
 
+#: A road table's builder: (the table, speed m/s, duration s, seed, start time s, base folder of relative files) -> Road.
+TableBuild = Callable[[Mapping[str, Any], float, float, "int | None", float, "Path | None"], Road]
+
+
+@dataclass(frozen=True)
+class RoadTable:
+    """A ``[road]`` table type: the keys it accepts besides ``type``, those it requires, and its builder."""
+
+    keys: tuple[str, ...]
+    required: tuple[str, ...]
+    build: TableBuild
+
+
+#: ``[road]`` table types (``type = "..."``) -> their :class:`RoadTable`, in the order error messages list them.
+ROAD_TABLES: dict[str, RoadTable] = {}
+
+
+def register_road_table(kind: str, keys: tuple[str, ...], required: tuple[str, ...], build: TableBuild) -> None:
+    """Make ``{type = KIND, ...}`` a road table of configuration files (a new road type's other registration)."""
+    if not kind or kind != kind.lower() or not set(required) <= set(keys):
+        raise InputError("road table type", kind, "a lower-case word whose required keys are among its keys")
+    ROAD_TABLES[kind] = RoadTable(tuple(keys), tuple(required), build)
+
+
 def _from_table(table: Mapping[str, Any], v: float, dur: float, seed: int | None, t0: float, base: Path | None) -> Road:
     kind = table.get("type")
-    if kind not in TABLE_KEYS:
-        raise InputError("road.type", kind, " | ".join(TABLE_KEYS))
-    allowed = TABLE_KEYS[kind]
+    if kind not in ROAD_TABLES:
+        raise InputError("road.type", kind, " | ".join(ROAD_TABLES))
+    entry = ROAD_TABLES[kind]
+    allowed = entry.keys
     problems = []
     unknown = sorted(k for k in table if k != "type" and k not in allowed)
     if unknown:
         problems.append(f"unknown key(s) {unknown}")
-    missing = [k for k in _REQUIRED[kind] if k not in table]
+    missing = [k for k in entry.required if k not in table]
     if missing:
         problems.append(f"missing key(s) {missing}")
     if problems:
         raise InputError(
-            f"road ({kind})", "; ".join(problems), f"keys {list(allowed)} (required {list(_REQUIRED[kind])})"
+            f"road ({kind})", "; ".join(problems), f"keys {list(allowed)} (required {list(entry.required)})"
         )
     if "seed" in table and seed is None:
         seed = check_seed("road.seed", table["seed"])
-    f_max = table.get("f_max", DEFAULT_F_MAX)
-    if kind == "random":
-        return _random(roughness_to_A(table["roughness"]), v, dur, seed, t0, f_max)
-    if kind == "iso8608":
-        return make_iso_road(
-            table["class"], speed=v, seed=seed, end_time=dur, start_time=t0,
-            method=table.get("method", "slope"), f_max=f_max,
-        )
-    if kind == "sine":
-        return SineRoad(
-            table["frequency_hz"], table["amplitude_m"], v, start_time=t0, stop_s=table.get("stop_s")
-        )
+    return entry.build(table, v, dur, seed, t0, base)
+
+
+def _random_table(table: Mapping[str, Any], v: float, dur: float, seed: int | None, t0: float, base: Path | None) -> Road:
+    return _random(roughness_to_A(table["roughness"]), v, dur, seed, t0, table.get("f_max", DEFAULT_F_MAX))
+
+
+def _iso_table(table: Mapping[str, Any], v: float, dur: float, seed: int | None, t0: float, base: Path | None) -> Road:
+    return make_iso_road(
+        table["class"], speed=v, seed=seed, end_time=dur, start_time=t0,
+        method=table.get("method", "slope"), f_max=table.get("f_max", DEFAULT_F_MAX),
+    )
+
+
+def _sine_table(table: Mapping[str, Any], v: float, dur: float, seed: int | None, t0: float, base: Path | None) -> Road:
+    return SineRoad(table["frequency_hz"], table["amplitude_m"], v, start_time=t0, stop_s=table.get("stop_s"))
+
+
+def _profile_table(table: Mapping[str, Any], v: float, dur: float, seed: int | None, t0: float, base: Path | None) -> Road:
     padding = table.get("padding", True)
     if not isinstance(padding, bool):
         raise InputError("road.padding", padding, "true or false")
@@ -277,3 +294,9 @@ def _from_table(table: Mapping[str, Any], v: float, dur: float, seed: int | None
         p, table.get("spacing_m"), speed=v, start_time=t0, padding=padding,
         channel=None if channel is None else str(channel),
     )
+
+
+register_road_table("random", ("roughness", "f_max", "seed"), ("roughness",), _random_table)
+register_road_table("iso8608", ("class", "method", "f_max", "seed"), ("class",), _iso_table)
+register_road_table("sine", ("frequency_hz", "amplitude_m", "stop_s"), ("frequency_hz", "amplitude_m"), _sine_table)
+register_road_table("profile", ("file", "spacing_m", "padding", "channel"), ("file",), _profile_table)

@@ -25,3 +25,25 @@ def test_unregistered_prefix_is_bad_input_and_bad_prefix_refused():
         spec.make_road("triangle:2,0.01", speed=10.0, duration=5.0, seed=None)
     with pytest.raises(InputError, match="road prefix"):
         spec.register_road("Tri:x", lambda *a: None)
+
+
+def test_a_registered_table_type_is_a_road_table(monkeypatch):
+    """A new ``[road]`` table type is one registration: its keys are checked and its builder's road is the one used."""
+    monkeypatch.setattr(spec, "ROAD_TABLES", dict(spec.ROAD_TABLES))
+    spec.register_road_table("double", ("f_hz", "seed"), ("f_hz",),
+                             lambda table, v, dur, seed, t0, base: SineRoad(2 * table["f_hz"], 0.01, v, start_time=t0))
+    road = spec.make_road({"type": "double", "f_hz": 1.5}, speed=10.0, duration=5.0, seed=None)
+    ref = spec.make_road({"type": "sine", "frequency_hz": 3.0, "amplitude_m": 0.01}, speed=10.0, duration=5.0, seed=None)
+    t = np.linspace(0.0, 5.0, 201)
+    assert np.allclose(road.elevation(t), ref.elevation(t), rtol=0, atol=1e-15) and np.ptp(ref.elevation(t)) > 0.01
+    with pytest.raises(InputError, match=r"missing key\(s\) \['f_hz'\]"):
+        spec.make_road({"type": "double"}, speed=10.0, duration=5.0, seed=None)
+    with pytest.raises(InputError, match=r"unknown key\(s\) \['amplitude_m'\]"):
+        spec.make_road({"type": "double", "f_hz": 1.0, "amplitude_m": 0.1}, speed=10.0, duration=5.0, seed=None)
+
+
+def test_unregistered_table_type_names_the_registered_ones():
+    with pytest.raises(InputError, match=r"road.type = 'triangle' is invalid: allowed random \| iso8608 \| sine \| profile"):
+        spec.make_road({"type": "triangle"}, speed=10.0, duration=5.0, seed=None)
+    with pytest.raises(InputError, match="road table type"):
+        spec.register_road_table("tri", ("a",), ("b",), lambda *a: None)
