@@ -16,7 +16,7 @@ from .core.errors import InputError
 from .progress import ProgressBar
 from .results.run_files import write_run_dir
 from .roads.base import tire_elevations
-from .run import RunResult, run
+from .run import RunResult, run, run_summary
 from .vehicles.gas_springs import gas_spring_states
 
 __all__ = [
@@ -132,26 +132,29 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
 
 
 def vehicle_summary(vehicle, res: RunResult) -> dict:
-    """JSON-ready summary of a vehicle run, with every parameter that differs from the preset it names."""
+    """JSON-ready summary of a vehicle run, with every parameter that differs from the preset it names
+    (:func:`crane_model.run.run_summary`, the one summary builder)."""
+    return run_summary(res, vehicle.axles, _vehicle_entries(vehicle, res))
+
+
+def _vehicle_entries(vehicle, res: RunResult) -> dict:
+    """The summary entries of a whole vehicle, in their order in ``summary.json``."""
+    from .results.damage import run_damage
     from .vehicles import load_config, preset_names
     from .vehicles.overrides import parameter_differences
 
-    out = res.summary()
-    out["name"] = vehicle.name
-    out["carrier"], out["dolly"], out["boom"] = vehicle.carrier, vehicle.dolly, vehicle.boom
-    out["total_weight_N"] = float(vehicle.total_weight_N(res.simulation.p))
-    out["sum_static_N"] = float(sum(a["static_N"] for a in out["axles"]))
-    out["gas_springs"] = gas_spring_states(vehicle.system, res.simulation.equilibrium.x, res.simulation.equilibrium.p)
-    for a, axle in zip(out["axles"], vehicle.axles):
-        a["index"], a["x_m"] = axle.index, axle.x_m
+    eq = res.simulation.equilibrium
     preset = load_config(vehicle.name) if vehicle.name in preset_names() else None
-    out["parameters_reference"] = (f"preset {vehicle.name}" if preset is not None
-                                   else f"no preset named {vehicle.name}: the configuration's own values")
-    out["parameters_changed"] = parameter_differences(vehicle, preset, np.asarray(res.simulation.p))
-    from .results.damage import run_damage
-
-    out["road_damage"] = run_damage(res)
-    return out
+    return {
+        "name": vehicle.name, "carrier": vehicle.carrier, "dolly": vehicle.dolly, "boom": vehicle.boom,
+        "total_weight_N": float(vehicle.total_weight_N(res.simulation.p)),
+        "sum_static_N": float(sum(s.static_N for s in res.statistics)),
+        "gas_springs": gas_spring_states(vehicle.system, eq.x, eq.p),
+        "parameters_reference": (f"preset {vehicle.name}" if preset is not None
+                                 else f"no preset named {vehicle.name}: the configuration's own values"),
+        "parameters_changed": parameter_differences(vehicle, preset, np.asarray(res.simulation.p)),
+        "road_damage": run_damage(res),
+    }
 
 
 def recorded_config(config, res: RunResult) -> tuple[object, dict[str, Path]]:

@@ -26,6 +26,7 @@ from .results.statistics import (
     AxleStatistics,
     axle_statistics,
     format_table,
+    summary_axles,
     window_note,
     window_starts,
 )
@@ -79,32 +80,43 @@ class RunResult:
         return format_table(list(self.statistics), list(self.groups), window_note(self.start_time_s, self.speed_m_s, self.settle_s), units)
 
     def summary(self) -> dict:
-        """JSON-ready summary (issue-4 layout)."""
-        return {
-            "axles": [
-                {"index": i + 1, "name": s.name, "group": g, "suspension": sg, "static_N": s.static_N, "mean_N": s.mean_N,
-                 "std_N": s.std_N, "dlc": s.dlc, "window_start_s": s.window_start_s, "liftoff_fraction": s.liftoff_fraction}
-                for i, (s, g, sg) in enumerate(zip(self.statistics, self.groups, self.suspension_groups))
-            ],
-            "total_weight_N": float(sum(s.static_N for s in self.statistics)),
-            "power_share": self.power_share,
-            "road": self.road.name,
-            "speed_m_s": self.speed_m_s,
-            "duration_s": float(self.simulation.t[-1]),
-            "start_time_s": self.start_time_s,
-            "statistics_window": {
-                "rule": "each tire from window_start_s = start_time_s + (its distance behind the front axle) / speed_m_s + settle_s "
-                        "to the end of the run",
-                "settle_s": self.settle_s,
-            },
-            "states": self.system.nx,
-            "backend": self.simulation.backend,
-            "engine": self.engine,
-            "tolerances": {"rtol": self.rtol, "atol": self.atol},
-            "crane_sim_version": __version__,
-            "wall_s": self.wall_s,
-            "wall_parts_s": self.wall_parts_s,
-        }
+        """JSON-ready summary (issue-4 layout): :func:`run_summary` without a vehicle."""
+        return run_summary(self)
+
+
+def run_summary(res: RunResult, axles=None, extra: Mapping[str, Any] | None = None) -> dict:
+    """The ``summary.json`` of a run (the one summary builder: simulate, the API, the Chapter 7 studies, the quarter truck).
+
+    The per-axle statistics (N), power shares, road, speed (m/s), times (s), engine and tolerances. ``axles``:
+    the vehicle's axles (``index``, ``x_m`` in m; default numbered 1, 2, ... without positions). ``extra``:
+    entries to add or replace, in their order (a vehicle's: :func:`crane_model.api.vehicle_summary`).
+    """
+    out = {
+        "axles": summary_axles(res.statistics, res.groups, res.suspension_groups,
+                               indices=None if axles is None else [a.index for a in axles],
+                               x_m=None if axles is None else [a.x_m for a in axles]),
+        "total_weight_N": float(sum(s.static_N for s in res.statistics)),
+        "power_share": res.power_share,
+        "road": res.road.name,
+        "speed_m_s": res.speed_m_s,
+        "duration_s": float(res.simulation.t[-1]),
+        "start_time_s": res.start_time_s,
+        "statistics_window": {
+            "rule": "each tire from window_start_s = start_time_s + (its distance behind the front axle) / speed_m_s + settle_s "
+                    "to the end of the run",
+            "settle_s": res.settle_s,
+        },
+        "states": res.system.nx,
+        "backend": res.simulation.backend,
+        "engine": res.engine,
+        "tolerances": {"rtol": res.rtol, "atol": res.atol},
+        "crane_sim_version": __version__,
+        "wall_s": res.wall_s,
+        "wall_parts_s": res.wall_parts_s,
+    }
+    out.update(extra or {})
+    return out
+
 
 
 def run(

@@ -30,7 +30,7 @@ import numpy as np
 from ..core.errors import InputError
 from .power import ForcePSD, force_psd, power_shares
 from .run_files import RUN_MARKER, write_run_dir
-from .statistics import AxleStatistics, axle_statistics, window_mask
+from .statistics import AxleStatistics, axle_statistics, summary_axles, window_mask
 
 
 @dataclass(frozen=True)
@@ -308,12 +308,8 @@ def save_run(run: RunData, out_dir: str | os.PathLike) -> Path:
     if "axles" in summary and run.window_start_s is not None:
         summary["axles"] = [{"window_start_s": w, **a} for a, w in zip(summary["axles"], run.window_start_s)]
     if "axles" not in summary:
-        summary["axles"] = [
-            {"index": a.index, "name": a.name, "group": a.group, "suspension": a.suspension, "static_N": a.static_N,
-             "mean_N": s.mean_N, "std_N": s.std_N, "dlc": s.dlc, "x_m": a.x_m, "window_start_s": s.window_start_s,
-             "liftoff_fraction": s.liftoff_fraction}
-            for a, s in zip(run.axles, run.statistics)
-        ]
+        summary["axles"] = summary_axles(run.statistics, run.groups, run.suspensions, indices=[a.index for a in run.axles],
+                                         x_m=[a.x_m for a in run.axles])
     road = run.road if run.road is not None else np.zeros_like(run.forces)
     cf = run.connection_forces if run.connection_forces is not None else np.zeros((0, run.t.size))
     return write_run_dir(

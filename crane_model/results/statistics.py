@@ -60,6 +60,26 @@ class ConnectionStatistics:
     std_N: float
 
 
+
+def summary_axles(statistics, groups, suspension_groups, *, indices=None, x_m=None) -> list[dict]:
+    """The ``axles`` entries of ``summary.json``: one per tire, front to rear (the one place their layout is written).
+
+    Args:
+        statistics: one :class:`AxleStatistics` per tire (forces N, window start s).
+        groups: each tire's vehicle part; suspension_groups: each tire's suspension group.
+        indices: 1-based axle numbers (default 1, 2, ...).
+        x_m: each tire's distance behind the front axle, m (default: left out).
+    """
+    out = []
+    for i, (s, g, sg) in enumerate(zip(statistics, groups, suspension_groups)):
+        entry = {"index": i + 1 if indices is None else indices[i], "name": s.name, "group": g, "suspension": sg,
+                 "static_N": s.static_N, "mean_N": s.mean_N, "std_N": s.std_N, "dlc": s.dlc,
+                 "window_start_s": s.window_start_s, "liftoff_fraction": s.liftoff_fraction}
+        if x_m is not None:
+            entry["x_m"] = x_m[i]
+        out.append(entry)
+    return out
+
 def connection_statistics(run) -> list[ConnectionStatistics]:
     """Every boom connection of ``run`` (a :class:`~crane_model.results.rundir.RunData`): static, mean and std (N) after the start."""
     if run.connection_forces is None:

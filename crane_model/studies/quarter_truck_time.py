@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..run import RunResult, run
+from ..run import RunResult, run, run_summary
 from .quarter_truck import QuarterTruckCase, case_overrides, case_system
 
 
@@ -23,7 +23,7 @@ def write_case_run(res: RunResult, case: QuarterTruckCase, out_dir: str, extra: 
     from .quarter_truck import BASIS
 
     name = f"quarter-truck-{case.suspension}"
-    summary = {**res.summary(), "name": name, "basis": BASIS, **(extra or {})}
+    summary = run_summary(res, extra={"name": name, "basis": BASIS, **(extra or {})})
     return save_run(from_result(res, name=name, summary=summary), out_dir)
 
 
