@@ -11,6 +11,27 @@ import argparse
 from pathlib import Path
 
 from ..core.errors import InputError
+from .options import JOINTS_HELP
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``animate`` and its flags on the CLI's subparsers."""
+    an = sub.add_parser("animate", help="the crane movie: pitch-plane vehicle over a time window, axle forces beside it (GIF/MP4)")
+    an.add_argument("target", metavar="PRESET_OR_FILE")
+    an.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    an.add_argument("--start", type=float, required=True, help="window start, s (after the last axle has met the road)")
+    an.add_argument("--length", type=float, default=2.0, help="window length, s (default 2)")
+    an.add_argument("--duration", type=float, default=None, help="simulated time, s (default start + length)")
+    an.add_argument("--road", default=None, help="road spec (default: the configuration's)")
+    an.add_argument("--speed", type=float, default=None, help="forward speed, m/s")
+    an.add_argument("--seed", type=int, default=None, help="random road seed")
+    an.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter (SI), repeatable")
+    an.add_argument("--frame-dt", type=float, default=0.025, help="time between frames, s (default 0.025, as the report)")
+    an.add_argument("--fps", type=float, default=None, help="playback frames per second (default real time)")
+    an.add_argument("--scale", type=float, default=20.0, help="exaggeration of the vertical motion (default 20)")
+    an.add_argument("--out", metavar="FILE", help="movie.gif (default) or .mp4 (needs ffmpeg)")
+    an.set_defaults(func=command)
+    return an
 
 
 def command(args: argparse.Namespace) -> int:

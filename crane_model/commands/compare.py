@@ -4,6 +4,24 @@ from __future__ import annotations
 
 import argparse
 
+from .options import UNITS
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``compare`` and its flags on the CLI's subparsers."""
+    cp = sub.add_parser("compare", help="compare run directories with the same axle layout (Gaussian, load, DLC)")
+    cp.add_argument("run_dirs", metavar="RUN_DIR", nargs="+")
+    cp.add_argument("--labels", help="one label per run, comma-separated (default the run names)")
+    cp.add_argument("--axles", default=None, help="axles to show (default all)")
+    cp.add_argument("--what", default=None, help="some of gaussian,normalised_gaussian,load,dlc (default all)")
+    cp.add_argument("--out", metavar="DIR", help="output folder (default ./comparison)")
+    cp.add_argument("--svg", action="store_true", help="also write SVG")
+    cp.add_argument("--strict", action="store_true", help="also require the same suspension groups (tandems)")
+    cp.add_argument("--units", choices=UNITS, default="si", help="figure units: si (kN; default) or us (lbf); the table stays SI")
+    cp.add_argument("--title", help="text put in every figure title (the data manager's user title)")
+    cp.set_defaults(func=command)
+    return cp
+
 
 def command(args: argparse.Namespace) -> int:
     from ..plots.compare import compare_runs

@@ -24,9 +24,36 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
-from ..api import effective_config, load_vehicle, parse_set
 from ..studies.target import QUARTER_TRUCK
+from .options import JOINTS_HELP
 from .spectral import check_speed
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``optimize`` and its flags on the CLI's subparsers."""
+    op = sub.add_parser("optimize", help="gradient-based optimisation of suspension settings on the spectral metrics, "
+                        "checked in the time domain")
+    op.add_argument("target", metavar="PRESET_OR_FILE")
+    op.add_argument("--vary", action="append", metavar="NAME[=LO:HI]", required=True,
+                    help="a settable runtime parameter and its bounds (SI; default 0.25x-4x its value within its range), repeatable")
+    op.add_argument("--objective", required=True, help="dlc|std|damage[:AXLE_OR_GROUP] (no selector: mean over every axle); "
+                    "a group is a suspension group or a vehicle part (carrier, dolly, truck, trailer): its summed force; "
+                    "GROUP/axles: the mean over its axles")
+    op.add_argument("--constraint", action="append", metavar="SPEC",
+                    help="deflection:COMP=LO:HI (m) | stroke:COMP=LIMIT:PROB | pressure:COMP=LO:HI (Pa, static +- 3 std) | "
+                         "liftoff=PROB, repeatable")
+    op.add_argument("--road", default=None, help="stationary road (default: the configuration's)")
+    op.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
+    op.add_argument("--set", action="append", metavar="NAME=VALUE", help="start from these runtime parameter values")
+    op.add_argument("--exponent", type=int, default=4, help="road-damage exponent n (default 4)")
+    op.add_argument("--seeds", type=int, default=10, help="seeded roads of the time-domain check (default 10; 0: no check)")
+    op.add_argument("--duration", type=float, default=30.0, help="s of road per time-domain run (default 30)")
+    op.add_argument("--max-iter", type=int, default=60, help="optimiser iterations (default 60)")
+    op.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    op.add_argument("--out", metavar="DIR", required=True, help="output folder (replaced if it exists)")
+    op.add_argument("--json", action="store_true", help="print report.json to stdout")
+    op.set_defaults(func=command)
+    return op
 
 
 def _check_args(args: argparse.Namespace) -> None:
@@ -44,6 +71,7 @@ def _check_args(args: argparse.Namespace) -> None:
 
 
 def command(args: argparse.Namespace) -> int:
+    from ..api import effective_config, load_vehicle, parse_set
     from ..results.damage import check_exponent
     from ..spectral.optimize import describe, make_problem, objective_rows, optimise
 

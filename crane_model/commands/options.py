@@ -32,3 +32,16 @@ JOINTS_HELP = ("pins and hydro-pneumatic plungers: stiff (the report's kappa = 1
 UNITS = ("si", "us")
 UNITS_HELP = ("units of the printed table and JSON and of the figures: si (kN, mm, kg, m/s; default) or us (lbf, in, lb, mph; "
               "JSON keys then say their unit, e.g. static_lbf). Run-directory files stay SI")
+
+
+ENGINE_HELP = ("integration engine: auto (the C engine, SUNDIALS in generated C, where libsundials-dev and libsuitesparse-dev "
+               "are installed, else casadi with a warning), c, or casadi (SUNDIALS through CasADi); default "
+               "crane_model.engines.DEFAULT_ENGINE (casadi); "
+               "docs/performance.md")
+
+
+def add_engine_options(parser: argparse.ArgumentParser) -> None:
+    """--engine, --rtol, --atol (simulate, sweep)."""
+    parser.add_argument("--engine", choices=("auto", "c", "casadi"), default=None, help=ENGINE_HELP)
+    parser.add_argument("--rtol", type=float, default=None, help="integrator relative tolerance (default: the configuration's, 1e-8)")
+    parser.add_argument("--atol", type=float, default=None, help="integrator absolute tolerance (default: the configuration's, 1e-10)")

@@ -6,6 +6,24 @@ import argparse
 from pathlib import Path
 
 from ..core.errors import CraneSimError, InputError
+from .options import UNITS
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``plot`` and its flags on the CLI's subparsers."""
+    pl = sub.add_parser("plot", help="per-run figures of a run directory into RUN_DIR/figures")
+    pl.add_argument("run_dir", metavar="RUN_DIR")
+    pl.add_argument("--what", default="all", help="all, or some of road,forces,histogram,gaussian,histogram_gaussian,"
+                    "normalised_gaussian,psd,power,load,dlc,connections (comma-separated)")
+    pl.add_argument("--axles", default=None, help="axles for per-axle figures: 1,3 or 2-4 (default all)")
+    pl.add_argument("--svg", action="store_true", help="also write SVG")
+    pl.add_argument("--units", choices=UNITS, default="si", help="figure units: si (kN, mm; default) or us (lbf, in)")
+    pl.add_argument("--out", metavar="DIR", help="figure folder (default RUN_DIR/figures)")
+    pl.add_argument("--modes", action="store_true", help="mark the sprung modes on the PSD (from RUN_DIR/config.toml); "
+                    "also writes mode_shapes.png and frequency_out.txt")
+    pl.add_argument("--mode-freqs", metavar="F1,F2", help="mark these frequencies (Hz) on the PSD")
+    pl.set_defaults(func=command)
+    return pl
 
 
 def parse_floats(text: str | None, field: str) -> list[float]:

@@ -17,6 +17,17 @@ from ..core.errors import InputError
 from ..results.files import STDOUT
 
 
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``presets`` and its flags on the CLI's subparsers."""
+    pr = sub.add_parser("presets", help="list the shipped configurations, or write one out as a file to edit")
+    pr.add_argument("--json", action="store_true", help="print the list as JSON (name, carrier, dolly, boom, description per preset)")
+    pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"),
+                    help="write PRESET's configuration to FILE (parent folders are created; - writes to stdout)")
+    pr.add_argument("--force", action="store_true", help="overwrite FILE")
+    pr.set_defaults(func=command)
+    return pr
+
+
 def command(args: argparse.Namespace) -> int:
     from ..vehicles import load_config, preset_summary, write_config
 

@@ -5,6 +5,18 @@ from __future__ import annotations
 import argparse
 
 
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``report`` and its flags on the CLI's subparsers."""
+    rp = sub.add_parser("report", help="one self-contained HTML page of a run directory (figures embedded)")
+    rp.add_argument("run_dir", metavar="RUN_DIR")
+    rp.add_argument("--out", metavar="FILE.html", help="output file (default RUN_DIR/report.html)")
+    rp.add_argument("--axles", default=None, help="axles for per-axle figures (default all)")
+    rp.add_argument("--modes", action="store_true", help="mark the sprung modes on the PSD (from RUN_DIR/config.toml)")
+    rp.add_argument("--mode-freqs", metavar="F1,F2", help="mark these frequencies (Hz) on the PSD")
+    rp.set_defaults(func=command)
+    return rp
+
+
 def command(args: argparse.Namespace) -> int:
     from ..plots.report_html import write_report
     from ..results.rundir import load_run

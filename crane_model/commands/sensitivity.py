@@ -8,7 +8,25 @@ import json
 import numpy as np
 
 from ..core.errors import InputError
-from .spectral import check_speed, load_target
+from .spectral import add_spectral_parser, check_speed, load_target
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``sensitivity`` and its flags on the CLI's subparsers."""
+    return add_spectral_parser(sub, "sensitivity", "exact elasticities of the spectral DLC / std / damage to every parameter, ranked",
+                               command, _own_flags)
+
+
+def _own_flags(c: argparse.ArgumentParser) -> None:
+    c.add_argument("--metric", required=True, help="dlc|std|damage[:AXLE_OR_GROUP] (axle number, tire name or group)")
+    c.add_argument("--param", action="append", metavar="NAME", help="only these parameters (default every settable one)")
+    c.add_argument("--plot", metavar="FILE", help="tornado plot of the largest elasticities (PNG or SVG)")
+    c.add_argument("--top", type=int, default=20, help="rows in the table (0: all; --json has all)")
+    c.add_argument("--time-domain", action="store_true", help="instead: common-random-number central differences "
+                   "of the nonlinear model over seeded roads, with their standard error (slow: 2 runs per parameter and seed)")
+    c.add_argument("--seeds", type=int, default=10, help="with --time-domain: seeded roads (default 10)")
+    c.add_argument("--duration", type=float, default=30.0, help="with --time-domain: s of road per run (default 30)")
+    c.add_argument("--step", type=float, default=0.05, help="with --time-domain: relative step of each parameter (default 0.05)")
 
 
 def parse_metric(text: str) -> tuple[str, str | None]:

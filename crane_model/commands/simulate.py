@@ -6,22 +6,47 @@ import argparse
 import json
 from pathlib import Path
 
-from ..api import (
-    check_tolerance,
-    effective_config,
-    load_vehicle,
-    parse_set,
-    simulate_vehicle,
-    vehicle_summary,
-    write_keeping_earlier,
-    write_outputs,
-)
-from ..engines import DEFAULT_ENGINE
-from ..results.run_files import check_run_dir
-from ..results.units_out import json_in_units, output_units
+from .options import JOINTS_HELP, UNITS, UNITS_HELP, add_engine_options
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``simulate`` and its flags on the CLI's subparsers."""
+    sm = sub.add_parser("simulate", help="a configured vehicle on a road: per-axle loads, run directory")
+    sm.add_argument("target", metavar="PRESET_OR_FILE", help="preset name (crane-sim presets) or a configuration TOML file")
+    sm.add_argument("--road", default=None, help="good|average|poor|A|iso:C|sine:F,AMP[,STOP]|FILE[@SPACING] (default: the configuration's)")
+    sm.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
+    sm.add_argument("--duration", type=float, default=None, help="simulated time, s, including the first second at rest")
+    sm.add_argument("--seed", type=int, default=None, help="random road seed")
+    sm.add_argument("--dt", type=float, default=None, help="output sample interval, s (default: the configuration's, 0.001)")
+    sm.add_argument("--settle", type=float, default=None, metavar="S", help="leave out S s more after each tire meets the road "
+                    "from its statistics (default: the configuration's, 0: each tire's statistics start when it meets the road)")
+    sm.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a runtime parameter, repeatable; VALUE in SI "
+                    "or with a unit as in a configuration file: dolly_1.k_s=\"600 kN/m\"")
+    sm.add_argument("--out", metavar="DIR", help="run directory, replaced if it holds an earlier run (default runs/<name>, "
+                    "always the latest run: an earlier one there is kept as runs/<name>-N)")
+    sm.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    sm.add_argument("--units", choices=UNITS, default="si", help=UNITS_HELP)
+    sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    add_engine_options(sm)
+    sm.set_defaults(func=command)
+    return sm
 
 
 def command(args: argparse.Namespace) -> int:
+    from ..api import (
+        check_tolerance,
+        effective_config,
+        load_vehicle,
+        parse_set,
+        simulate_vehicle,
+        vehicle_summary,
+        write_keeping_earlier,
+        write_outputs,
+    )
+    from ..engines import DEFAULT_ENGINE
+    from ..results.run_files import check_run_dir
+    from ..results.units_out import json_in_units, output_units
+
     if args.out:
         check_run_dir(args.out)  # before the run, not after it
     config, vehicle = load_vehicle(args.target, args.joints)

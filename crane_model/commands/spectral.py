@@ -8,9 +8,32 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..api import parse_set
 from ..core.errors import InputError
 from ..studies.target import QUARTER_TRUCK
+from .options import JOINTS_HELP
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``spectral`` and its flags on the CLI's subparsers."""
+    return add_spectral_parser(sub, "spectral", "per-axle loads, lift-off and road damage from the road PSD (linearised, no time "
+                               "stepping)", command)
+
+
+def add_spectral_parser(sub: argparse._SubParsersAction, name: str, text: str, command, own_flags=None) -> argparse.ArgumentParser:
+    """A subcommand on the linearised vehicle (spectral, sensitivity): its target, ``own_flags(parser)``, then the shared flags."""
+    c = sub.add_parser(name, help=text)
+    c.add_argument("target", metavar="PRESET_OR_FILE", help="preset, configuration TOML, or quarter-truck:SUSPENSION")
+    if own_flags is not None:
+        own_flags(c)
+    c.add_argument("--road", default=None, help="good|average|poor|A|iso:C[:slope|:spectral] (default: the configuration's)")
+    c.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
+    c.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="override a runtime parameter, repeatable: SI, or a vehicle's value with a unit ('600 kN/m')")
+    c.add_argument("--exponent", type=int, default=4, help="road-damage exponent n of E[F^n]/P^n (default 4)")
+    c.add_argument("--json", action="store_true", help="print one JSON object")
+    c.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    c.set_defaults(func=command)
+    return c
 
 
 @dataclass(frozen=True)
@@ -33,6 +56,7 @@ def load_target(target: str, sets: list[str] | None = None, joints: str | None =
 
     A vehicle's ``--set`` values may carry units (as ``simulate``'s); a quarter truck's are SI numbers (as ``export-c``'s).
     """
+    from ..api import parse_set
     from ..studies.target import resolve_target
 
     # a quarter truck keeps its stiff joints here, as before the targets were resolved in one place

@@ -16,6 +16,21 @@ from ..core.errors import InputError
 from ..progress import ProgressBar
 
 
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``study`` and its flags on the CLI's subparsers."""
+    st = sub.add_parser("study", help="a study at scale (grid, list, Latin hypercube, Sobol x roads x speeds x seeds) on "
+                        "dask.distributed, into one Parquet dataset; resumable")
+    st.add_argument("file", metavar="STUDY.toml", help="study file (docs/studies.md; examples/studies/)")
+    st.add_argument("--scheduler", metavar="ADDRESS", help="an existing dask scheduler tcp://HOST:PORT (default: a local cluster "
+                    "on 127.0.0.1)")
+    st.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes of the local cluster (default: one per core)")
+    st.add_argument("--out", metavar="DIR", help="study folder (default studies/<name>); a rerun into it continues the study")
+    st.add_argument("--max-points", type=int, default=None, metavar="K", help="run at most K of the points not yet done, then stop")
+    st.add_argument("--json", action="store_true", help="print the run summary as JSON")
+    st.set_defaults(func=command)
+    return st
+
+
 def command(args: argparse.Namespace) -> int:
     from ..results.files import atomic_write_json, check_output_dir
     from ..studies.design import load_study, resolve

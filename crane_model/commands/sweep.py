@@ -15,6 +15,37 @@ from pathlib import Path
 from ..core.errors import InputError
 from ..engines import DEFAULT_ENGINE
 from ..progress import ProgressBar
+from .options import JOINTS_HELP, add_engine_options
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``sweep`` and its flags on the CLI's subparsers."""
+    sw = sub.add_parser("sweep", help="parameter study: one runtime parameter over values, same seeded road, one compilation")
+    sw.add_argument("target", metavar="PRESET_OR_FILE", help="preset, configuration TOML, or quarter-truck:SUSPENSION")
+    sw.add_argument("--param", help="runtime parameter name (see --list-params); boom.frequency_hz sweeps the boom frequency in Hz")
+    grp = sw.add_mutually_exclusive_group()
+    grp.add_argument("--values", help="v1,v2,... in SI units")
+    grp.add_argument("--range", help="start:stop:n (n points, ends included)")
+    sw.add_argument("--config-param", metavar="KEY", help="instead of --param: a configuration key rebuilt per point, e.g. "
+                    "boom_params.load_block (kg), boom_params.dolly_position (m), boom_params.stiffness_target (Hz)")
+    sw.add_argument("--list-params", action="store_true", help="list the runtime parameters and their values, then exit")
+    sw.add_argument("--road", default=None, help="road spec (default: the configuration's)")
+    sw.add_argument("--speed", type=float, default=None, help="forward speed, m/s")
+    sw.add_argument("--duration", type=float, default=None, help="simulated time per point, s (incl. the first second at rest)")
+    sw.add_argument("--seed", type=int, default=None, help="random road seed (the same road for every point)")
+    sw.add_argument("--dt", type=float, default=1e-3, help="output sample interval, s")
+    sw.add_argument("--set", action="append", metavar="NAME=VALUE", help="override another runtime parameter, repeatable")
+    sw.add_argument("--axles", default=None, help="axles in the std plot (default all)")
+    sw.add_argument("--out", metavar="DIR", help="output folder (default sweeps/<name>_<param>)")
+    sw.add_argument("--svg", action="store_true")
+    sw.add_argument("--json", action="store_true", help="print the result as JSON")
+    sw.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    add_engine_options(sw)
+    sw.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes of the local dask cluster "
+                    "running the points (default: one per core)")
+    sw.add_argument("--scheduler", metavar="ADDRESS", help="run the points on an existing dask scheduler tcp://HOST:PORT")
+    sw.set_defaults(func=command)
+    return sw
 
 
 def command(args: argparse.Namespace) -> int:

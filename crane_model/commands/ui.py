@@ -9,6 +9,17 @@ import webbrowser
 from ..core.errors import InputError
 
 
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``ui`` and its flags on the CLI's subparsers."""
+    ui = sub.add_parser("ui", help="the report's screens in the browser: choose, edit, run, summary window, data manager")
+    ui.add_argument("--port", type=int, default=8050, help="TCP port (default 8050; 0: any free port)")
+    ui.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1: this machine only)")
+    ui.add_argument("--runs", default="runs", metavar="DIR", help="runs folder: the data manager's run directories (default ./runs)")
+    ui.add_argument("--no-browser", action="store_true", help="do not open a browser window")
+    ui.set_defaults(func=command)
+    return ui
+
+
 def command(args: argparse.Namespace) -> int:
     from ..ui import create_app
 
