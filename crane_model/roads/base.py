@@ -86,6 +86,34 @@ def check_nonnegative(field: str, value: object, unit: str) -> float:
     return v
 
 
+def past_end(value: float, end_time: float) -> bool:
+    """True if the time ``value`` (s) lies beyond ``end_time`` (s), past a 1e-12 relative and absolute slack."""
+    return value > end_time * (1 + 1e-12) + 1e-12
+
+
+def check_times_within(t: np.ndarray, end_time: float, why: str) -> None:
+    """InputError on ``t`` unless every time in it (s) is at most ``end_time`` (s); ``why`` says what ends there."""
+    if t.size and past_end(float(np.nanmax(t)), end_time):
+        raise InputError("t", float(np.nanmax(t)), f"<= {end_time:g} s: {why}")
+
+
+def check_generated_for(duration: float, max_delay: float, end_time: float, why: str) -> None:
+    """A generated road's ``check_covers``: InputError unless a run of ``duration`` s ends by ``end_time`` (s).
+
+    The front axle travels furthest; tires behind it (``max_delay`` s, checked >= 0) read road it has passed.
+    """
+    check_nonnegative("max_delay", max_delay, "s")
+    d = check_finite("duration", duration, "a finite number of s")
+    if past_end(d, end_time):
+        raise InputError("duration", duration, f"<= {end_time:g} s: {why}")
+
+
+def fields_repr(road: object, fields: tuple[str, ...], head: str = "") -> str:
+    """``ClassName(head, field=value!r, ...)``: a road's repr from the table of its defining fields."""
+    parts = ([head] if head else []) + [f"{name}={getattr(road, name)!r}" for name in fields]
+    return f"{type(road).__name__}({', '.join(parts)})"
+
+
 def check_delays(delays: np.ndarray | list[float] | tuple[float, ...]) -> np.ndarray:
     """Return tire delays (s) as a 1-D float array; each must be finite and >= 0."""
     d = np.atleast_1d(np.asarray(delays, dtype=float))

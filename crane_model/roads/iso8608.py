@@ -42,9 +42,12 @@ from crane_model.core.errors import InputError
 from .base import (
     SplineRoad,
     check_finite,
+    check_generated_for,
     check_nonnegative,
     check_positive,
     check_seed,
+    check_times_within,
+    fields_repr,
 )
 from .random_road import DEFAULT_F_MAX, RandomRoad, random_seed
 
@@ -184,30 +187,16 @@ class SpectralRoad(SplineRoad):
         self.name = name or f"spectral Gd(n0)={self.gd_n0:.3g} m^3 w={self.waviness:g} seed={self.seed}"
 
     def __repr__(self) -> str:
-        return (
-            f"SpectralRoad(gd_n0={self.gd_n0!r}, speed={self.speed!r}, seed={self.seed!r}, "
-            f"waviness={self.waviness!r}, n_min={self.n_min!r}, n_max={self.n_max!r}, "
-            f"start_time={self.start_time!r}, end_time={self.end_time!r})"
-        )
+        return fields_repr(self, ("gd_n0", "speed", "seed", "waviness", "n_min", "n_max", "start_time", "end_time"))
 
     def _x(self, t: np.ndarray) -> np.ndarray:
-        if t.size and np.nanmax(t) > self.end_time * (1 + 1e-12) + 1e-12:
-            raise InputError(
-                "t", float(np.nanmax(t)),
-                f"<= {self.end_time:g} s: the spectral road was generated up to there "
-                "(raise the duration)",
-            )
+        check_times_within(t, self.end_time, "the spectral road was generated up to there (raise the duration)")
         return np.maximum(t - self.start_time, 0.0) * self.speed
 
 
     def check_covers(self, duration: float, max_delay: float) -> None:
         """Raise InputError if the generated road ends before ``duration`` (s)."""
-        check_nonnegative("max_delay", max_delay, "s")
-        d = check_finite("duration", duration, "a finite number of s")
-        if d > self.end_time * (1 + 1e-12) + 1e-12:
-            raise InputError(
-                "duration", duration, f"<= {self.end_time:g} s: the road was generated up to there"
-            )
+        check_generated_for(duration, max_delay, self.end_time, "the road was generated up to there")
 
     def target_gd(self, n: np.ndarray) -> np.ndarray:
         """Target one-sided spatial PSD (m^3) at n (cycles/m), 0 outside [n_min, n_max]."""

@@ -36,7 +36,14 @@ from scipy.interpolate import CubicSpline
 
 from crane_model.core.errors import InputError
 
-from .base import SplineRoad, check_finite, check_nonnegative, check_positive
+from .base import (
+    SplineRoad,
+    check_finite,
+    check_nonnegative,
+    check_positive,
+    check_times_within,
+    fields_repr,
+)
 from .profile_file import MIN_SAMPLES, read_profile_file
 
 #: Caltrans profile sample spacing used in the report, m (6.4 cm = 0.21 ft).
@@ -132,10 +139,7 @@ class ProfileRoad(SplineRoad):
         return road
 
     def __repr__(self) -> str:
-        return (
-            f"ProfileRoad(<{self.samples.size} samples>, spacing={self.spacing!r}, speed={self.speed!r}, "
-            f"start_time={self.start_time!r}, padding={self.padding!r}, source={self.source!r})"
-        )
+        return fields_repr(self, ("spacing", "speed", "start_time", "padding", "source"), head=f"<{self.samples.size} samples>")
 
     @property
     def max_frequency(self) -> float:
@@ -143,11 +147,7 @@ class ProfileRoad(SplineRoad):
         return self.speed / (3.0 * self.spacing)
 
     def _x(self, t: np.ndarray) -> np.ndarray:
-        if t.size and np.nanmax(t) > self.end_time * (1 + 1e-12) + 1e-12:
-            raise InputError(
-                "t", float(np.nanmax(t)),
-                f"<= {self.end_time:g} s: the profile ({self.length:g} m) ends there at {self.speed:g} m/s",
-            )
+        check_times_within(t, self.end_time, f"the profile ({self.length:g} m) ends there at {self.speed:g} m/s")
         return np.maximum(t - self.start_time, 0.0) * self.speed
 
 

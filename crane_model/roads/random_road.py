@@ -35,7 +35,15 @@ import numpy as np
 
 from crane_model.core.errors import InputError
 
-from .base import check_finite, check_nonnegative, check_positive, check_seed
+from .base import (
+    check_finite,
+    check_generated_for,
+    check_nonnegative,
+    check_positive,
+    check_seed,
+    check_times_within,
+    fields_repr,
+)
 
 #: Report Table 4.1 road roughness parameter A (m).
 ROUGHNESS_A: dict[str, float] = {
@@ -138,20 +146,12 @@ class RandomRoad:
         self.name = name or f"random A={self.A:.3g} m seed={self.seed}"
 
     def __repr__(self) -> str:
-        return (
-            f"RandomRoad(A={self.A!r}, speed={self.speed!r}, seed={self.seed!r}, "
-            f"f_max={self.f_max!r}, start_time={self.start_time!r}, end_time={self.end_time!r})"
-        )
+        return fields_repr(self, ("A", "speed", "seed", "f_max", "start_time", "end_time"))
 
     # -- evaluation ---------------------------------------------------------
 
     def _index(self, t: np.ndarray) -> np.ndarray:
-        if t.size and np.nanmax(t) > self.end_time * (1 + 1e-12) + 1e-12:
-            raise InputError(
-                "t", float(np.nanmax(t)),
-                f"<= {self.end_time:g} s: the random road was generated up to there "
-                "(raise the duration)",
-            )
+        check_times_within(t, self.end_time, "the random road was generated up to there (raise the duration)")
         k = np.searchsorted(self.knots, t, side="right") - 1
         return np.clip(k, 0, self.velocities.size)
 
@@ -179,13 +179,7 @@ class RandomRoad:
         The front axle travels furthest; tires behind it (``max_delay`` s,
         checked >= 0) read road the front axle has already passed.
         """
-        check_nonnegative("max_delay", max_delay, "s")
-        d = check_finite("duration", duration, "a finite number of s")
-        if d > self.end_time * (1 + 1e-12) + 1e-12:
-            raise InputError(
-                "duration", duration,
-                f"<= {self.end_time:g} s: the random road was generated up to there",
-            )
+        check_generated_for(duration, max_delay, self.end_time, "the random road was generated up to there")
 
     # -- spectra ------------------------------------------------------------
 

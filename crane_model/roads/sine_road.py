@@ -25,7 +25,7 @@ import numpy as np
 
 from crane_model.core.errors import InputError
 
-from .base import check_finite, check_nonnegative, check_positive
+from .base import check_finite, check_nonnegative, check_positive, fields_repr
 
 
 class SineRoad:
@@ -70,10 +70,7 @@ class SineRoad:
         self.name = name or f"sine {self.frequency:g} Hz {self.amplitude:g} m{stop_txt}"
 
     def __repr__(self) -> str:
-        return (
-            f"SineRoad(frequency={self.frequency!r}, amplitude={self.amplitude!r}, speed={self.speed!r}, "
-            f"start_time={self.start_time!r}, stop_s={self.stop_s!r})"
-        )
+        return fields_repr(self, ("frequency", "amplitude", "speed", "start_time", "stop_s"))
 
     @property
     def wavelength(self) -> float:
