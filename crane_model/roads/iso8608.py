@@ -39,16 +39,7 @@ from scipy.interpolate import CubicSpline
 
 from crane_model.core.errors import InputError
 
-from .base import (
-    SplineRoad,
-    check_finite,
-    check_generated_for,
-    check_nonnegative,
-    check_positive,
-    check_seed,
-    check_times_within,
-    fields_repr,
-)
+from .base import SplineRoad, check_finite, check_generated_for, check_nonnegative, check_positive, check_seed, check_times_within, fields_repr
 from .random_road import DEFAULT_F_MAX, RandomRoad, random_seed
 
 #: ISO 8608 reference spatial frequency, cycles/m.

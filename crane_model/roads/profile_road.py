@@ -36,14 +36,7 @@ from scipy.interpolate import CubicSpline
 
 from crane_model.core.errors import InputError
 
-from .base import (
-    SplineRoad,
-    check_finite,
-    check_nonnegative,
-    check_positive,
-    check_times_within,
-    fields_repr,
-)
+from .base import SplineRoad, check_finite, check_nonnegative, check_positive, check_times_within, fields_repr
 from .profile_file import MIN_SAMPLES, read_profile_file
 
 #: Caltrans profile sample spacing used in the report, m (6.4 cm = 0.21 ft).

@@ -35,15 +35,7 @@ import numpy as np
 
 from crane_model.core.errors import InputError
 
-from .base import (
-    check_finite,
-    check_generated_for,
-    check_nonnegative,
-    check_positive,
-    check_seed,
-    check_times_within,
-    fields_repr,
-)
+from .base import check_finite, check_generated_for, check_nonnegative, check_positive, check_seed, check_times_within, fields_repr
 
 #: Report Table 4.1 road roughness parameter A (m).
 ROUGHNESS_A: dict[str, float] = {
