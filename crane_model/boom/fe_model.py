@@ -247,13 +247,18 @@ class BoomFE:
         return self.nodes_m[e.j] - self.nodes_m[e.i]
 
     # ----------------------------------------------------------------- assembly
+    def _assemble(self, element_matrix) -> np.ndarray:
+        """Global matrix (n_dof x n_dof): the sum of ``element_matrix(length m, element)`` over the elements at their dofs."""
+        G = np.zeros((self.n_dof, self.n_dof))
+        for k, e in enumerate(self.elements):
+            d = self.element_dofs(k)
+            G[np.ix_(d, d)] += element_matrix(self.element_length(k), e)
+        return G
+
     @cached_property
     def M(self) -> np.ndarray:
         """Global consistent mass matrix incl. tip and lumped masses (n_dof x n_dof)."""
-        M = np.zeros((self.n_dof, self.n_dof))
-        for k, e in enumerate(self.elements):
-            d = self.element_dofs(k)
-            M[np.ix_(d, d)] += element_mass(self.element_length(k), e.A1, e.A2, e.rho)
+        M = self._assemble(lambda length, e: element_mass(length, e.A1, e.A2, e.rho))
         M[self._dof_w[self.tip_node], self._dof_w[self.tip_node]] += self.tip_mass_kg
         for lm in self.lumped:
             M[self._dof_w[lm.node], self._dof_w[lm.node]] += lm.mass_kg
@@ -264,10 +269,7 @@ class BoomFE:
     @cached_property
     def K(self) -> np.ndarray:
         """Global bending stiffness matrix (n_dof x n_dof), free-free (singular)."""
-        K = np.zeros((self.n_dof, self.n_dof))
-        for k, e in enumerate(self.elements):
-            d = self.element_dofs(k)
-            K[np.ix_(d, d)] += element_stiffness(self.element_length(k), e.I1, e.I2, e.E)
+        K = self._assemble(lambda length, e: element_stiffness(length, e.I1, e.I2, e.E))
         K.flags.writeable = False
         return K
 

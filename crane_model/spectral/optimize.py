@@ -299,14 +299,8 @@ def absolute_damage(g: SpectralGradient, static0_N: np.ndarray, n: int = DAMAGE_
     lowered by shifting static load between axles, which raises the road's sum P^n: it is the
     damage an optimiser may minimise. At the baseline it equals the relative damage.
     """
-    from ..results.damage import gaussian_moment_ratio, gaussian_moment_ratio_ds
-
     P, dP = g.tire_static_N, g.tire_d_static
-    st = np.sqrt(g.tire_var)
-    dst = g.tire_d_var / (2.0 * st[:, None])
-    s = st / P
-    ds = dst / P[:, None] - (st / P**2)[:, None] * dP
-    m, dm = gaussian_moment_ratio(s, n), gaussian_moment_ratio_ds(s, n)[:, None] * ds
+    m, dm = g.tire_moment_ratio(n)
     E = P**n * m
     dE = n * (P ** (n - 1))[:, None] * dP * m[:, None] + (P**n)[:, None] * dm
     vals, ders = [], []

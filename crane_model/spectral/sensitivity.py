@@ -132,6 +132,15 @@ class SpectralGradient:
     output_var: np.ndarray = field(default_factory=lambda: np.zeros(0))
     output_d_var: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
+    def tire_moment_ratio(self, n: int = DAMAGE_EXPONENT) -> tuple[np.ndarray, np.ndarray]:
+        """Per tire: the Gaussian moment ratio m_n(s) = E[F^n] / P^n of s = std / static (-) and its derivative per parameter."""
+        P, dP = self.tire_static_N, self.tire_d_static
+        st = np.sqrt(self.tire_var)
+        dst = self.tire_d_var / (2.0 * st[:, None])
+        s = st / P
+        ds = dst / P[:, None] - (st / P**2)[:, None] * dP
+        return gaussian_moment_ratio(s, n), gaussian_moment_ratio_ds(s, n)[:, None] * ds
+
     def metric(self, name: str, n: int = DAMAGE_EXPONENT) -> tuple[np.ndarray, np.ndarray]:
         """(value per row, derivative per row and parameter) of metric ``std``, ``dlc`` or ``damage``."""
         if name not in METRICS:
@@ -145,11 +154,7 @@ class SpectralGradient:
             return std / P, dstd / P[:, None] - (std / P**2)[:, None] * dP
         # damage: tire rows m_n(s); group rows sum_i P_i^n m_n(s_i) / sum_i P_i^n
         Pt, dPt = self.tire_static_N, self.tire_d_static
-        st = np.sqrt(self.tire_var)
-        dst = self.tire_d_var / (2.0 * st[:, None])
-        s = st / Pt
-        ds = dst / Pt[:, None] - (st / Pt**2)[:, None] * dPt
-        m, dm = gaussian_moment_ratio(s, n), gaussian_moment_ratio_ds(s, n)[:, None] * ds
+        m, dm = self.tire_moment_ratio(n)
         vals, ders = [], []
         for idx in self.members:
             i = list(idx)

@@ -150,13 +150,18 @@ def create_app(runs_dir: str | Path, *, testing: bool = False) -> Flask:
             return jsonify({"ok": False, "message": str(exc)})
         return jsonify({"ok": True, "si": si})
 
+    def checked_document():
+        """The request's document, its configuration, and None; or the 400 reply naming every field problem last."""
+        doc = doc_of(body())
+        config, _, problems = scr.field_problems(doc, cache)
+        if problems:
+            return doc, config, (jsonify({"error": "error: " + "; ".join(problems.values()), "problems": problems}), 400)
+        return doc, config, None
+
     @app.post("/api/config/toml")
     def config_toml():
-        doc = doc_of(body())
-        _, _, problems = scr.field_problems(doc, cache)
-        if problems:
-            return jsonify({"error": "error: " + "; ".join(problems.values()), "problems": problems}), 400
-        return jsonify({"toml": scr.document_toml(doc)})
+        doc, _, refused = checked_document()
+        return refused or jsonify({"toml": scr.document_toml(doc)})
 
     @app.post("/api/config/parse")
     def config_parse():
@@ -191,10 +196,9 @@ def create_app(runs_dir: str | Path, *, testing: bool = False) -> Flask:
 
     @app.post("/api/run")
     def start_run():
-        doc = doc_of(body())
-        config, _, problems = scr.field_problems(doc, cache)
-        if problems:
-            return jsonify({"error": "error: " + "; ".join(problems.values()), "problems": problems}), 400
+        doc, config, refused = checked_document()
+        if refused:
+            return refused
         job = jobs.start(scr.document_toml(doc), config.name)
         return jsonify(job.as_dict())
 
