@@ -70,8 +70,7 @@ STATIC_VOLUME = 2.08e-2
 #: axle). Bag, arm and damper: Appendix E.5 ("b_s" there is the bag damper).
 PARAMETERS = {
     "m_a": dict(unit="kg", default=317.5, description="unsprung mass on the arm (one side of the axle, arm lumped in)", positive=True),
-    "k_t": dict(unit="N/m", default=1.225e6, description="tire stiffness (one side)", positive=True),
-    "b_t": dict(unit="N*s/m", default=1.05e3, description="tire damping (one side)", nonnegative=True),
+    **tpl.tire_parameters(1.225e6, 1.05e3, "(one side)"),
     "A": dict(unit="m^2", default=0.05, description="equivalent air bag (piston) area", positive=True),
     "V_s": dict(unit="m^3", default=STATIC_VOLUME, description="bag gas volume at static equilibrium (level) or at p_s (fixed)", positive=True),
     "gamma": dict(unit="1", default=1.4, description="adiabatic exponent of the air (1 < gamma <= 5/3)", lower=1.01, upper=5.0 / 3.0),

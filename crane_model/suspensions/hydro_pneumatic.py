@@ -91,8 +91,7 @@ STATIC_VOLUME = 1.23e-3
 #: 0.76 m x 0.0063 "m^2", SPEC erratum 12).
 PARAMETERS = {
     "m_a": dict(unit="kg", default=317.5, description="unsprung mass under each ram (one side of one axle)", positive=True),
-    "k_t": dict(unit="N/m", default=1.225e6, description="tire stiffness under each ram (one side)", positive=True),
-    "b_t": dict(unit="N*s/m", default=1.05e3, description="tire damping under each ram (one side)", nonnegative=True),
+    **tpl.tire_parameters(1.225e6, 1.05e3, "under each ram (one side)"),
     "A_p": dict(unit="m^2", default=6.55e-3, description="ram piston area", positive=True),
     "V_s": dict(unit="m^3", default=STATIC_VOLUME, description="accumulator gas volume at static equilibrium (level) or at p_s (fixed)", positive=True),
     "gamma": dict(unit="1", default=1.4, description="adiabatic exponent of the nitrogen (1 < gamma <= 5/3)", lower=1.01, upper=5.0 / 3.0),

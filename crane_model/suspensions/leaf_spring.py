@@ -34,8 +34,7 @@ PARAMETERS = {
     "m_a": dict(unit="kg", default=635.0, description="unsprung axle mass", positive=True),
     "k_s": dict(unit="N/m", default=5.2e5, description="leaf spring stiffness", positive=True),
     "b_s": dict(unit="N*s/m", default=6.34e3, description="suspension damping", nonnegative=True),
-    "k_t": dict(unit="N/m", default=2.45e6, description="tire stiffness of the axle (both sides)", positive=True),
-    "b_t": dict(unit="N*s/m", default=2.1e3, description="tire damping of the axle (both sides)", nonnegative=True),
+    **tpl.tire_parameters(2.45e6, 2.1e3, "of the axle (both sides)"),
 }
 
 

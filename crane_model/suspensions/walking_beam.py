@@ -38,8 +38,7 @@ BEAM_PARAMETERS = {
     "M_b": dict(unit="kg", default=1380.0, description="beam mass including both axles", positive=True),
     "I_b": dict(unit="kg*m^2", default=742.0, description="beam pitch inertia about its centre", positive=True),
     "L": dict(unit="m", default=1.52, description="axle spacing (beam span)", positive=True),
-    "k_t": dict(unit="N/m", default=2.45e6, description="tire stiffness of one axle (both sides)", positive=True),
-    "b_t": dict(unit="N*s/m", default=2.1e3, description="tire damping of one axle (both sides)", nonnegative=True),
+    **tpl.tire_parameters(2.45e6, 2.1e3, "of one axle (both sides)"),
 }
 
 #: Beam mass and pitch inertia per tandem (both sides), report Appendix E.3: steering and drive axles.
