@@ -35,19 +35,20 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--engine", choices=("auto", "c", "casadi"), default="auto", help="engine of the time-domain runs")
     a = ap.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        rc = cli(arguments(str(Path(tmp) / "out"), a.seeds, a.duration))
+        rc = cli(arguments(str(Path(tmp) / "out"), a.seeds, a.duration, a.engine))
         study = time.perf_counter() - t0
     if rc:
         return rc
     tgt = load_target("lattice-8470")
     t0 = time.perf_counter()
-    run(tgt.system, tgt.p, tgt.road, speed=tgt.speed, duration=1.0 + a.duration, seed=1, rtol=1e-6, atol=1e-8)
+    run(tgt.system, tgt.p, tgt.road, speed=tgt.speed, duration=1.0 + a.duration, seed=1, rtol=1e-6, atol=1e-8, engine=a.engine)
     one = time.perf_counter() - t0
     print(f"study (b) end to end: {study:.1f} s (target < {TARGET_S:.0f} s: {'met' if study < TARGET_S else 'NOT met'})")
-    print(f"one {a.duration:g} s time-domain run (warm): {one:.2f} s; ratio study / run = {study / one:.1f} "
+    print(f"one {a.duration:g} s time-domain run (warm, engine {a.engine}): {one:.2f} s; ratio study / run = {study / one:.1f} "
           f"(the study does {2 * a.seeds} such runs)")
     return 0
 

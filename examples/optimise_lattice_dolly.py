@@ -28,13 +28,13 @@ from crane_model.cli import main as cli
 AXLES = ("dolly_1", "dolly_2", "dolly_3")
 
 
-def arguments(out: str, seeds: int, duration: float) -> list[str]:
-    """The ``crane-sim optimize`` command line of the study."""
+def arguments(out: str, seeds: int, duration: float, engine: str = "auto") -> list[str]:
+    """The ``crane-sim optimize`` command line of the study (``engine``: of the time-domain check)."""
     args = ["optimize", "lattice-8470", "--vary", ",".join(f"{a}.k_s" for a in AXLES), "--vary", ",".join(f"{a}.b_s" for a in AXLES),
             "--objective", "damage:dolly"]
     for a in AXLES:
         args += ["--constraint", f"deflection:{a}=0.02:0.08"]
-    return args + ["--seeds", str(seeds), "--duration", str(duration), "--out", out]
+    return args + ["--seeds", str(seeds), "--duration", str(duration), "--engine", engine, "--out", out]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -42,9 +42,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="out/optimise_lattice_dolly")
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--duration", type=float, default=10.0, help="s of road per time-domain run")
+    ap.add_argument("--engine", choices=("auto", "c", "casadi"), default="auto",
+                    help="engine of the time-domain runs (default auto: the C engine where it can be built)")
     a = ap.parse_args(argv)
     t0 = time.perf_counter()
-    rc = cli(arguments(a.out, a.seeds, a.duration))
+    rc = cli(arguments(a.out, a.seeds, a.duration, a.engine))
     print(f"study (b) wall time: {time.perf_counter() - t0:.1f} s (vehicle build, optimisation and {2 * a.seeds} time-domain runs)")
     return rc
 

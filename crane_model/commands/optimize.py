@@ -25,7 +25,7 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..studies.target import QUARTER_TRUCK
-from .options import JOINTS_HELP
+from .options import ENGINE_HELP, JOINTS_HELP
 from .spectral import check_speed
 
 
@@ -50,6 +50,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     op.add_argument("--duration", type=float, default=30.0, help="s of road per time-domain run (default 30)")
     op.add_argument("--max-iter", type=int, default=60, help="optimiser iterations (default 60)")
     op.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    op.add_argument("--engine", choices=("auto", "c", "casadi"), default=None, help="of the time-domain check: " + ENGINE_HELP)
+    op.add_argument("--rtol", type=float, default=1e-6, help="integrator relative tolerance of the time-domain check (default 1e-6)")
+    op.add_argument("--atol", type=float, default=1e-8, help="integrator absolute tolerance of the time-domain check (default 1e-8)")
     op.add_argument("--out", metavar="DIR", required=True, help="output folder (replaced if it exists)")
     op.add_argument("--json", action="store_true", help="print report.json to stdout")
     op.set_defaults(func=command)
@@ -67,6 +70,9 @@ def _check_args(args: argparse.Namespace) -> None:
         raise InputError("--duration", args.duration, "a time > 0 s")
     if args.max_iter < 1:
         raise InputError("--max-iter", args.max_iter, ">= 1")
+    for name, value in (("--rtol", args.rtol), ("--atol", args.atol)):
+        if not (np.isfinite(value) and 0 < value < 0.1):
+            raise InputError(name, value, "a tolerance in (0, 0.1)")
     check_output_dir(args.out)
 
 
@@ -110,6 +116,7 @@ def command(args: argparse.Namespace) -> int:
                      "constraint_margins_baseline": base_ev.constraints.tolist()},
     }
     if args.seeds:
+        from ..engines import DEFAULT_ENGINE
         from ..spectral.time_domain import paired_difference, seeded_metrics
 
         rows = objective_rows(best_ev.gradient, problem.objective.selector)
@@ -120,10 +127,12 @@ def command(args: argparse.Namespace) -> int:
         for label, q in (("baseline", problem.parameters_at(res.start)), ("optimum", problem.parameters_at(res.best))):
             say(f"time-domain check, {label}: {args.seeds} seeds x {args.duration:g} s ...")
             m = seeded_metrics(system, q, road, speed=speed, seeds=seeds, duration=args.duration,
-                               metric=problem.objective.metric, rows=members, n=n, damage_static_N=problem.baseline_static_N)
+                               metric=problem.objective.metric, rows=members, n=n, damage_static_N=problem.baseline_static_N,
+                               rtol=args.rtol, atol=args.atol, engine=args.engine or DEFAULT_ENGINE)
             runs.append(m.mean(axis=1))
         pair = paired_difference(runs[0], runs[1])
         report["time_domain"] = {**pair.summary(), "duration_s": args.duration, "wall_s": time.perf_counter() - t0,
+                                 "engine": args.engine or DEFAULT_ENGINE, "rtol": args.rtol, "atol": args.atol,
                                  "method": "nonlinear model, same seeded roads for both (common random numbers), "
                                            "95 % CI of the paired mean difference (Student t)"}
     optimum = dict(zip(res.names, (float(v) for v in res.best)))

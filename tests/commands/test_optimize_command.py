@@ -37,6 +37,7 @@ def test_optimum_is_a_runnable_configuration_and_the_report_pairs_seeds(truck, t
     assert value[0] == pytest.approx(rep["spectral"]["optimum"]["objective"], rel=1e-3)
     td = rep["time_domain"]
     assert td["seeds"] == 2 and len(td["baseline_per_seed"]) == 2
+    assert (td["engine"], td["rtol"], td["atol"]) == ("casadi", 1e-6, 1e-8)
     diff = np.array(td["optimum_per_seed"]) - np.array(td["baseline_per_seed"])
     assert td["difference_mean"] == pytest.approx(diff.mean(), rel=1e-12)
     lo, hi = td["difference_ci95"]
@@ -53,6 +54,8 @@ def test_optimum_is_a_runnable_configuration_and_the_report_pairs_seeds(truck, t
     (["--vary", "carrier_1.k_s", "--constraint", "deflection:carrier_9=0.1:0.2"], "carrier_9"),
     (["--vary", "carrier_1.k_s", "--objective", "bounce"], "--objective"),
     (["--vary", "carrier_1.k_s", "--objective", "dlc:9"], "axle"),
+    (["--vary", "carrier_1.k_s", "--rtol", "0"], "--rtol"),
+    (["--vary", "carrier_1.k_s", "--atol", "nan"], "--atol"),
 ])
 def test_bad_input_one_line_exit_2_nothing_written(truck, tmp_path, capsys, extra, field):
     out = tmp_path / "opt"
