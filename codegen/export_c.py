@@ -1,29 +1,33 @@
-"""Export an assembled system as a self-contained C simulator (SUNDIALS CVODE).
+"""Export an assembled system as a self-contained C simulator (the in-process engine's driver).
 
 ``export_c(system, p, out_dir)`` writes a directory that builds with ``make``
 and runs without Python::
 
     DIR/
       README.md         how to build and run, file formats
-      Makefile          cc + SUNDIALS (pkg-config if it knows SUNDIALS, else -l flags)
+      Makefile          cc + SUNDIALS CVODES/IDAS + SuiteSparse KLU
       model.h           every state, input, parameter and output as a named
                         #define with unit and description; model constants
-      model_data.c      equilibrium state, parameter values, names and units
-      model_kernels.c/h CasADi-generated kernels: right-hand side, sparse
-                        Jacobian df/dx, outputs, static-equilibrium residual
-                        and its Jacobian
-      equilibrium.c/h   damped Newton re-solve of the static equilibrium
-                        (used when parameters are overridden at run time)
-      main.c            the driver: road file -> CVODE (BDF, Newton, dense or
-                        KLU) -> tire-force CSV
+      model_data.c      equilibrium state (solved by the Python path for the
+                        exported parameters), parameter values, names, units
+      model_engine.c    the engine: the generated kernels (the in-process
+                        engine's set and names, plus B0/L0 and the static
+                        equilibrium solver) and codegen/templates/crane_engine.c
+                        (entry crane_run), exactly as codegen.engine builds it
+      model_kernels.h   declarations of the generated kernels
+      crane_runtime.c/h kernel calls, parameter lookup, the static equilibrium
+                        for run-time overrides (the generated solver)
+      main.c            road file -> per-tire knot table -> crane_run -> CSV
 
 The road file is the front-axle elevation against time (two columns, s and
 m) or any road file ``simulate`` reads (one column ``FILE@SPACING_M``,
 ``distance, elevation`` CSV with a header, ERD ``FILE.erd#CHANNEL``; distance
 / speed gives the time), linear between samples; tire ``i`` sees it
-``tire_x[i] / speed`` seconds later. The road velocity is then piecewise constant per tire, so the driver
-stops exactly at every time where some tire's velocity jumps and restarts
-CVODE there (only there). See docs/export.md.
+``tire_x[i] / speed`` seconds later. main.c turns it into the road table of
+:class:`crane_model.simulate.RoadTable` (knots: the output times and every
+tire's delayed samples) and calls the same ``crane_run`` as
+:mod:`crane_model.engines.c_engine`: road-shifted states, CVODES (stiff
+joints, or the eliminated ODE) or IDAS (exact joints). See docs/export.md.
 
 Nothing half-written: the project is built in a temporary directory beside
 ``out_dir`` and renamed into place as the last step.
@@ -50,7 +54,9 @@ from crane_model.core.constants import LIFT_OFF
 from crane_model.core.errors import CraneSimError, InputError
 from crane_model.results.files import new_directory
 
-from .generate import c_identifier
+from .engine import engine_source
+from .engine import unavailable as engine_unavailable
+from .generate import c_identifier, kernel_functions
 
 TEMPLATES = Path(__file__).with_name("templates")
 
@@ -106,18 +112,26 @@ def prepare(system: System, p: np.ndarray | None, *, x0: np.ndarray | None = Non
 
 
 def kernel_set(em: ExportModel, *, fmu: bool = False) -> list[ca.Function]:
-    """The CasADi functions generated into ``model_kernels.c``."""
+    """The CasADi functions generated into the export's kernels, one naming with the in-process engine.
+
+    The engine's kernels exactly as :func:`codegen.generate.kernel_functions` makes them
+    (``<m>_ode``, ``<m>_ode_jac``, ``<m>_out``, with exact joints ``<m>_dae``, ``<m>_dae_jac``),
+    then what the exported program needs beside ``crane_run``: ``<m>_road_input_jac``
+    (x, u, p) -> B0 = df/du; with exact joints ``<m>_joint_forces`` (x, u, p) -> joint forces
+    and ``<m>_joint_force_input_jac`` (x, u, p) -> L0; the static equilibrium of
+    :func:`crane_model.equilibrium.static_equations` as ``<m>_static`` (w, p) -> residual and
+    ``<m>_equilibrium`` (w0, p) -> w, CasADi's Newton rootfinder on those equations. With
+    ``fmu`` also ``<m>_fmu_jac``: d[dx/dt; y]/d[x; u] for the FMU's directional derivatives.
+    """
     s, m = em.system, em.model
     x, u, p = s.x, s.u, s.p
-    J = ca.jacobian(s.ode, x)
-    # Keep the diagonal structurally (CVODE forms I - gamma J in place).
-    J = ca.project(J, J.sparsity() + ca.Sparsity.diag(s.nx))
-    funcs = [
-        ca.Function(f"{m}_ode", [x, u, p], [s.ode], ["x", "u", "p"], ["ode"]),
-        ca.Function(f"{m}_jac", [x, u, p], [J], ["x", "u", "p"], ["jac_ode_x"]),
-        ca.Function(f"{m}_out", [x, u, p], [s.y], ["x", "u", "p"], ["y"]),
-    ]
-    funcs += _static_kernels(em)
+    funcs = kernel_functions(s)
+    funcs.append(ca.Function(f"{m}_road_input_jac", [x, u, p], [ca.densify(ca.jacobian(s.ode, u))], ["x", "u", "p"], ["dfdu"]))
+    if s.joints is not None:
+        lam = s.joints.solution
+        funcs.append(ca.Function(f"{m}_joint_forces", [x, u, p], [lam], ["x", "u", "p"], ["joint_forces"]))
+        funcs.append(ca.Function(f"{m}_joint_force_input_jac", [x, u, p], [ca.densify(ca.jacobian(lam, u))], ["x", "u", "p"], ["dlam_du"]))
+    funcs += static_kernels(em)
     if fmu:
         # Jacobian of [ode; y] w.r.t. [x; u], sparse (directional derivatives).
         xu = ca.vertcat(x, u)
@@ -126,19 +140,25 @@ def kernel_set(em: ExportModel, *, fmu: bool = False) -> list[ca.Function]:
     return funcs
 
 
-def _static_kernels(em: ExportModel) -> list[ca.Function]:
-    """Static residual g(w, p) and dense dg/dw, w = [x; derived parameters]."""
-    from crane_model.equilibrium import static_equations, static_jacobian
+#: Newton iterations of the generated equilibrium solver (the Python solver's limit).
+EQUILIBRIUM_MAX_ITER = 60
+
+
+def static_kernels(em: ExportModel) -> list[ca.Function]:
+    """``<m>_static`` (w, p) -> g, the static equations of :func:`crane_model.equilibrium.static_equations`
+    (w = [x; derived parameters]), and ``<m>_equilibrium`` (w0, p) -> w solving g(w, p) = 0 from w0:
+    CasADi's ``fast_newton`` rootfinder on those equations, with their exact Jacobian, generated as C.
+    """
+    from crane_model.equilibrium import static_equations
 
     s, m = em.system, em.model
     G, nd = static_equations(s)
-    Jg = static_jacobian(s)
     w = ca.SX.sym("w", s.nx + nd)
     p = ca.SX.sym("p", s.np)
-    return [
-        ca.Function(f"{m}_static", [w, p], [G(w, p)], ["w", "p"], ["g"]),
-        ca.Function(f"{m}_static_jac", [w, p], [Jg(w, p)], ["w", "p"], ["dg_dw"]),
-    ]
+    g = ca.Function(f"{m}_static", [w, p], [G(w, p)], ["w", "p"], ["g"])
+    solver = ca.rootfinder(f"{m}_equilibrium", "fast_newton", g, {"abstol": 1e-13, "abstolStep": 1e-16,
+                                                                   "max_iter": EQUILIBRIUM_MAX_ITER, "error_on_fail": False})
+    return [g, solver]
 
 
 def generate_kernels(funcs: Sequence[ca.Function]) -> tuple[str, str]:
@@ -242,12 +262,18 @@ def model_header(em: ExportModel, guid: str, *, guard: str = "CRANE_MODEL_H") ->
                      for i, (n, q) in enumerate(zip(s.parameter_names, s.parameters))]),
              "", "/* ---- outputs y[NY] ---- */",
              _table([(ys[i], str(i), v.unit, f"{v.name} ({v.kind}): {v.description}") for i, v in enumerate(s.outputs)]),
-             "", "/* ---- generated kernels (model_kernels.c), CasADi calling convention ---- */",
+             "", "/* ---- generated kernels (the engine's names), CasADi calling convention ---- */",
              f"#define MODEL_ODE        {m}_ode         /* (x, u, p) -> dx/dt */",
-             f"#define MODEL_JAC        {m}_jac         /* (x, u, p) -> df/dx, sparse CCS incl. diagonal */",
+             f"#define MODEL_ODE_JAC    {m}_ode_jac     /* (x, u, p) -> df/dx, sparse CCS incl. diagonal */",
              f"#define MODEL_OUT        {m}_out         /* (x, u, p) -> y */",
+             f"#define MODEL_ROAD_INPUT_JAC {m}_road_input_jac  /* (x, u, p) -> B0 = df/du, dense NX x NU */",
              f"#define MODEL_STATIC     {m}_static      /* (w, p) -> static residual, w = [x; derived p] */",
-             f"#define MODEL_STATIC_JAC {m}_static_jac  /* (w, p) -> d residual / dw, sparse */",
+             f"#define MODEL_EQUILIBRIUM {m}_equilibrium /* (w0, p) -> w: Newton on MODEL_STATIC from w0 */",
+             *([f"#define MODEL_HAS_DAE 1  /* exact joints: the DAE kernels {m}_dae, {m}_dae_jac are generated */",
+                f"#define NZ     {s.joints.forces.numel():>4}  /* exact-joint forces (algebraic unknowns of the DAE) */",
+                f"#define MODEL_JOINT_FORCES {m}_joint_forces  /* (x, u, p) -> joint forces, N */",
+                f"#define MODEL_JOINT_FORCE_INPUT_JAC {m}_joint_force_input_jac  /* (x, u, p) -> L0 = d forces / du, dense NZ x NU */"]
+               if s.joints is not None else ["#define NZ        0  /* no exact joints */"]),
              "#define MODEL_FN(base, suffix) MODEL_FN_(base, suffix)",
              "#define MODEL_FN_(base, suffix) base##_##suffix",
              "", "typedef struct { const char *name, *unit, *description; } crane_var_info;", "",
@@ -390,7 +416,9 @@ def c_project_files(em: ExportModel, *, linsol: str = "auto") -> dict[str, str]:
         raise InputError("linsol", linsol, "auto, dense or klu")
     s = em.system
     files, _ = model_files(em)
-    default_linsol = linsol if linsol != "auto" else ("klu" if s.nx >= 40 else "dense")
+    # One driver: the engine's kernels, prelude and crane_engine.c as one C file, as the in-process engine builds it.
+    files["model_engine.c"] = engine_source(em.model, files.pop("model_kernels.c"), s.joints is not None)
+    default_linsol = linsol
     files["main.c"] = (TEMPLATES / "main.c").read_text()
     files["Makefile"] = render("Makefile.in", MODEL=em.model, LINSOL=default_linsol)
     files["README.md"] = render(
@@ -428,7 +456,8 @@ def export_c(
             ``--speed`` overrides it.
         codes: configuration codes recorded in the files.
         linsol: ``"dense"``, ``"klu"`` (sparse, SuiteSparse) or ``"auto"``
-            (KLU from 40 states up) as the Makefile's default.
+            (the engine's rule: dense LU above 25 % non-zeros of the
+            Jacobian, else KLU) as the Makefile's default.
         overwrite: replace an existing ``out_dir``.
         build: also run ``make`` (in the temporary directory, before the
             rename: a failed build leaves nothing).
@@ -461,18 +490,13 @@ def run_make(project: Path, *args: str) -> None:
 
 
 def sundials_available() -> str | None:
-    """Why the C project cannot be built here (None when it can)."""
-    for h in ("/usr/include/cvode/cvode.h", "/usr/local/include/cvode/cvode.h"):
-        if os.path.exists(h):
-            break
-    else:
-        return "SUNDIALS CVODE headers not found (Debian: apt-get install libsundials-dev)"
+    """Why the C project cannot be built here (None when it can): the engine's needs (SUNDIALS CVODES, IDAS, KLU,
+    a C compiler, see :func:`codegen.engine.unavailable`) and make."""
+    why = engine_unavailable()
+    if why:
+        return why
     if shutil.which("make") is None:
         return "make not found"
-    from .build import find_compiler
-
-    if find_compiler() is None:
-        return "no C compiler (apt-get install gcc)"
     return None
 
 

@@ -1,8 +1,8 @@
 /*
  * crane-sim runtime helpers shared by the C driver and the FMU:
- * calling CasADi-generated kernels, a dense LU solve, the static-equilibrium
- * re-solve (damped Newton, the algorithm of crane_model.equilibrium) and
- * parameter lookup by name. Plain C99, no allocation after setup.
+ * calling CasADi-generated kernels, the static-equilibrium re-solve (the
+ * generated solver MODEL_EQUILIBRIUM: Newton on the static equations of
+ * crane_model.equilibrium, as C) and parameter lookup by name. Plain C99.
  */
 #ifndef CRANE_RUNTIME_H
 #define CRANE_RUNTIME_H
@@ -36,11 +36,11 @@ void crane_scatter(const casadi_int *sp, const double *nz, double *dense);
 /* Index of parameter `name` (exact full name), or -1. */
 int crane_param_index(const char *name);
 
-/* Solve A z = b in place (A n x n column-major, overwritten by its LU); 0 ok, -1 singular. */
-int crane_lu_solve(int n, double *A, double *b, int *piv);
-
 /*
- * Static equilibrium for parameters p_in (derived entries are the initial guess):
+ * Static equilibrium for parameters p_in, solved by the generated MODEL_EQUILIBRIUM
+ * from the exported equilibrium (MODEL_X0, the derived entries of MODEL_P); accepted
+ * as crane_model.equilibrium.solve_equilibrium accepts it (max |residual| <= 1e-9,
+ * every tire pushing):
  * x_out[NX] the state, p_out[NP] the parameters with derived ones solved.
  * Returns 0 on success, else writes a one-line reason into msg.
  */

@@ -1,11 +1,10 @@
 /*
- * crane-sim stand-alone simulator driver (generic: the model is in model.h,
- * model_data.c and model_kernels.c). No Python at run time.
+ * crane-sim stand-alone simulator (generic: the model is in model.h,
+ * model_data.c and model_engine.c). No Python at run time.
  *
- * usage: MODEL_sim ROAD_FILE [-o OUT.csv] [-p PARAMS_FILE] [--speed V]
- *                  [--dt DT] [--t-end T] [--rtol R] [--atol A]
- *                  [--all-outputs] [--inputs exact|interval-mean] [--no-restart]
- *                  [--max-order Q] [--stab-lim]
+ * usage: MODEL_sim ROAD_FILE [-o OUT.csv] [-p PARAMS_FILE] [--set NAME=VALUE ...]
+ *                  [--speed V] [--dt DT] [--t-end T] [--rtol R] [--atol A]
+ *                  [--formulation dae|ode] [--all-outputs] [--inputs exact|interval-mean]
  *                  [--stats] [--info]
  *
  * ROAD_FILE  the road under the front axle, one of ('#' comments skipped):
@@ -26,36 +25,35 @@
  *            "t,<tire force names>" then one row per output time, N.
  * -p FILE    parameter overrides, "full.name = value" lines (SI, '#'
  *            comments); the static equilibrium is then re-solved.
+ * --set NAME=VALUE  one parameter override (SI), repeatable; after -p.
  * --speed V  forward speed for the tire delays, m/s (default DEFAULT_SPEED).
  * --dt DT    output every DT seconds from the first sample time (default:
  *            at every road sample time).
  * --t-end T  stop time, s (default: the last road sample time).
- * --rtol R, --atol A   CVODE tolerances (default 1e-8, 1e-10).
+ * --rtol R, --atol A   integrator tolerances (default 1e-5, 1e-9: within
+ *            1e-3 of the static tire load of a tight reference on the
+ *            benchmark vehicles, see docs/export.md).
+ * --formulation dae|ode   exports with exact joints: dae (default) runs IDAS
+ *            on the DAE (joint forces algebraic), ode CVODES on the
+ *            eliminated ODE. Stiff-joint exports: ode only.
  * --all-outputs        write every output, not only the tire forces.
  * --inputs exact|interval-mean
  *            exact (default): each tire follows the piecewise-linear profile,
- *            delayed; the solver restarts at every delayed sample time where
- *            a velocity changes. interval-mean: on every output interval
- *            each tire gets its mean road velocity over the interval (the
- *            inputs of crane_model.simulate, for like-for-like comparisons;
- *            restarts only at output times). Same result when the delays are
- *            multiples of the sample interval.
- * --no-restart         at a road-velocity jump, stop exactly there and switch
- *            the input but keep CVODE's history (no CVodeReInit). For
- *            experiments: on the quarter trucks it was less accurate and
- *            not faster at equal accuracy.
- * --max-order Q        BDF order limit 1..5 (default 5).
- * --stab-lim           CVODE's BDF stability-limit detection.
- * --stats    print solver statistics to stderr.
- * --info     print the model's states, inputs, parameters, outputs and exit.
+ *            delayed (knots at every delayed sample and every output time).
+ *            interval-mean: knots only at the output times, i.e. each tire
+ *            gets its mean road velocity over every output interval (the
+ *            inputs of crane_model.simulate.integrate without a road table).
+ * --stats    accepted for old scripts: the statistics line is always
+ *            printed to stderr.
+ * --info     print the model's states (the start state, after -p/--set),
+ *            inputs, parameters, outputs and exit.
  *
- * Integration: CVODE, BDF, Newton iteration with the generated analytic
- * Jacobian, dense LU (default) or KLU sparse LU (compiled with
- * -DCRANE_USE_KLU). The road velocity under every tire is piecewise
- * constant; the solver stops exactly at each time where some tire's road
- * velocity jumps and restarts there (CVodeReInit) -- only there. Outputs in
- * between are CVODE's interpolant (no extra steps). An output at a jump time
- * uses the input after the jump; the last output uses the input before it.
+ * Integration: crane_run of codegen/templates/crane_engine.c (in
+ * model_engine.c), the in-process C engine's driver: road-shifted states
+ * x = z + B0 Y(t) (no jump at the road knots, no restarts), CVODES (BDF,
+ * Newton) or IDAS for exact joints, KLU sparse LU or dense LU on the
+ * generated Jacobian, outputs at the output times with the road velocity
+ * just after each.
  */
 #define _POSIX_C_SOURCE 200809L   /* strtok_r, strcasecmp under -std=c99 */
 #include <ctype.h>
@@ -67,26 +65,21 @@
 #include <strings.h>
 #include <sys/stat.h>
 
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_types.h>
-#include <sundials/sundials_version.h>
-#ifdef CRANE_USE_KLU
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_sparse.h>
-#else
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#endif
-
 #include "crane_runtime.h"
 #include "model.h"
 
-#if SUNDIALS_VERSION_MAJOR >= 7
-#define CRANE_COMM_NULL SUN_COMM_NULL
-#else
-#define CRANE_COMM_NULL NULL
+/* Linear solver: 0 KLU, 1 dense LU, -1 the engine's rule (set by the Makefile's LINSOL). */
+#ifndef CRANE_LINSOL
+#define CRANE_LINSOL -1
 #endif
+
+/* The engine (model_engine.c): see codegen/templates/crane_engine.c. */
+typedef int (*crane_progress_fn)(double fraction);
+int crane_run(int nx, int nu, int nz, int ny, const double *p, const double *x0, const double *mu0,
+              int n_knots, const double *T, const double *Y, const double *B0, const double *L0,
+              int formulation, int n_out, const double *t_grid, double rtol, double atol,
+              double max_step, int dense, int progress_every, crane_progress_fn progress,
+              double *x_out, double *y_out, long *stats, char *msg, int msg_len);
 
 static void die(const char *fmt, const char *a) {
     fprintf(stderr, "%s_sim: error: ", MODEL_NAME);
@@ -411,106 +404,81 @@ static road_t read_road(const char *arg, double speed) {
     return r;
 }
 
+/* ---------------------------------------------------------------- parameters */
+
+/* p[name] = value from `where` (a file line or --set); every rule of the old -p files. */
+static void set_param(const char *where, const char *name, double v, double *p) {
+    int i = crane_param_index(name);
+    if (i < 0) {
+        fprintf(stderr, "%s_sim: error: %s: no parameter named '%s' (run with --info for the list)\n", MODEL_NAME, where, name);
+        exit(2);
+    }
+    if (MODEL_P_DERIVED[i]) {
+        fprintf(stderr, "%s_sim: error: %s: %s is not settable: solved at static equilibrium\n", MODEL_NAME, where, name);
+        exit(2);
+    }
+    if (v < MODEL_P_MIN[i] || v > MODEL_P_MAX[i]) {
+        fprintf(stderr, "%s_sim: error: %s: %s = %g is outside [%g, %g] %s\n", MODEL_NAME, where, name, v,
+                MODEL_P_MIN[i], MODEL_P_MAX[i], MODEL_PARAM_INFO[i].unit);
+        exit(2);
+    }
+    p[i] = v;
+}
+
+/* "name = value": 0 ok, -1 no '=', -2 value not a finite number; name and value trimmed in place. */
+static int parse_assignment(char *s, char **name, double *v) {
+    char *eq = strchr(s, '='), *end;
+    while (*s == ' ' || *s == '\t') s++;
+    if (!eq) return -1;
+    *eq = '\0';
+    *name = s;
+    for (end = eq - 1; end >= s && (*end == ' ' || *end == '\t'); end--) *end = '\0';
+    errno = 0;
+    *v = strtod(eq + 1, &end);
+    while (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r') end++;
+    if (end == eq + 1 || *end != '\0' || errno || !isfinite(*v)) return -2;
+    return 0;
+}
+
 static int read_params(const char *path, double *p) {
-    char line[4096];
+    char line[4096], where[4200];
     int lineno = 0, n = 0;
     FILE *f = fopen(path, "r");
     if (!f) die("cannot open parameter file %s", path);
     while (fgets(line, sizeof line, f)) {
-        char *s = line, *eq, *name, *end, *hash;
+        char *s = line, *hash, *name;
         double v;
-        int i;
+        int rc;
         lineno++;
         if ((hash = strchr(s, '#'))) *hash = '\0';
         while (*s == ' ' || *s == '\t') s++;
         if (*s == '\0' || *s == '\n' || *s == '\r') continue;
-        eq = strchr(s, '=');
-        if (!eq) { fprintf(stderr, "%s_sim: error: %s line %d: expected \"name = value\"\n", MODEL_NAME, path, lineno); exit(2); }
-        *eq = '\0';
-        name = s;
-        for (end = eq - 1; end >= name && (*end == ' ' || *end == '\t'); end--) *end = '\0';
-        errno = 0;
-        v = strtod(eq + 1, &end);
-        while (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r') end++;
-        if (end == eq + 1 || *end != '\0' || errno || !isfinite(v)) {
-            fprintf(stderr, "%s_sim: error: %s line %d: %s: value is not a finite number\n", MODEL_NAME, path, lineno, name);
-            exit(2);
-        }
-        i = crane_param_index(name);
-        if (i < 0) {
-            fprintf(stderr, "%s_sim: error: %s line %d: no parameter named '%s' (run with --info for the list)\n", MODEL_NAME, path, lineno, name);
-            exit(2);
-        }
-        if (MODEL_P_DERIVED[i]) {
-            fprintf(stderr, "%s_sim: error: %s line %d: %s is not settable: solved at static equilibrium\n", MODEL_NAME, path, lineno, name);
-            exit(2);
-        }
-        if (v < MODEL_P_MIN[i] || v > MODEL_P_MAX[i]) {
-            fprintf(stderr, "%s_sim: error: %s line %d: %s = %g is outside [%g, %g] %s\n", MODEL_NAME, path, lineno, name, v,
-                    MODEL_P_MIN[i], MODEL_P_MAX[i], MODEL_PARAM_INFO[i].unit);
-            exit(2);
-        }
-        p[i] = v;
+        snprintf(where, sizeof where, "%s line %d", path, lineno);
+        rc = parse_assignment(s, &name, &v);
+        if (rc == -1) { fprintf(stderr, "%s_sim: error: %s: expected \"name = value\"\n", MODEL_NAME, where); exit(2); }
+        if (rc == -2) { fprintf(stderr, "%s_sim: error: %s: %s: value is not a finite number\n", MODEL_NAME, where, name); exit(2); }
+        set_param(where, name, v, p);
         n++;
     }
     fclose(f);
     return n;
 }
 
-/* ------------------------------------------------- road velocity jump schedule */
-
-/* Times (> t0, < t_end) where the road velocity of some tire changes, with the
- * velocity vector after each; u0 gets the velocities just after t0. */
-typedef struct { double *t; double *u; int n; } jumps_t;
-
-static double seg_slope(const road_t *r, int j) {        /* slope of segment j (after sample j) */
-    if (j < 0 || j >= r->n - 1) return 0.0;
-    return (r->z[j + 1] - r->z[j]) / (r->t[j + 1] - r->t[j]);
+static void set_option(const char *arg, double *p) {
+    char buf[4096], *name;
+    double v;
+    int rc;
+    strncpy(buf, arg, sizeof buf - 1);
+    buf[sizeof buf - 1] = '\0';
+    rc = parse_assignment(buf, &name, &v);
+    if (rc == -1) die("--set NAME=VALUE expected, not '%s'", arg);
+    if (rc == -2) { fprintf(stderr, "%s_sim: error: --set %s: value is not a finite number\n", MODEL_NAME, name); exit(2); }
+    set_param("--set", name, v, p);
 }
 
-static jumps_t schedule(const road_t *r, const double *tau, double t0, double t_end, double tol, double *u0) {
-    jumps_t J = {NULL, NULL, 0};
-    int cap = 0, i, *next = (int *)calloc(NU > 0 ? NU : 1, sizeof(int)), *seg = (int *)calloc(NU > 0 ? NU : 1, sizeof(int));
-    double u[NU > 0 ? NU : 1];
-    for (i = 0; i < NU; i++) { seg[i] = -1; next[i] = 0; u[i] = 0.0; }
-    for (;;) {
-        double T = INFINITY;
-        int changed = 0;
-        for (i = 0; i < NU; i++)
-            if (next[i] < r->n && r->t[next[i]] + tau[i] < T) T = r->t[next[i]] + tau[i];
-        if (!(T < t_end - tol)) break;
-        for (i = 0; i < NU; i++) {                           /* every tire event at T (within tol) */
-            while (next[i] < r->n && r->t[next[i]] + tau[i] <= T + tol) seg[i] = next[i]++;
-            {
-                double v = seg_slope(r, seg[i]);
-                if (v != u[i]) { u[i] = v; changed = 1; }
-            }
-        }
-        if (T <= t0 + tol) continue;                         /* events up to t0 set the initial input */
-        if (!changed) continue;
-        if (J.n == cap) {
-            cap = cap ? 2 * cap : 1024;
-            J.t = (double *)realloc(J.t, sizeof(double) * (size_t)cap);
-            J.u = (double *)realloc(J.u, sizeof(double) * (size_t)cap * (NU > 0 ? NU : 1));
-            if (!J.t || !J.u) die("%s", "out of memory (road schedule)");
-        }
-        J.t[J.n] = T;
-        memcpy(J.u + (size_t)J.n * NU, u, sizeof(double) * NU);
-        J.n++;
-    }
-    /* initial input: recompute from scratch at t0 */
-    for (i = 0; i < NU; i++) {
-        int j = -1;
-        while (j + 1 < r->n && r->t[j + 1] + tau[i] <= t0 + tol) j++;
-        u0[i] = seg_slope(r, j);
-    }
-    free(next);
-    free(seg);
-    return J;
-}
+/* ---------------------------------------------------------------- road table */
 
-/* Elevation of the profile at time t (linear between samples, held outside);
- * *hint is a monotone search start. */
+/* Elevation of the profile at time t (linear between samples, held outside). */
 static double road_at(const road_t *r, double t, int *hint) {
     int j = *hint;
     if (t <= r->t[0]) return r->z[0];
@@ -521,107 +489,80 @@ static double road_at(const road_t *r, double t, int *hint) {
     return r->z[j] + (r->z[j + 1] - r->z[j]) * (t - r->t[j]) / (r->t[j + 1] - r->t[j]);
 }
 
-/* --inputs interval-mean: on every output interval [T_k, T_k+1] each tire gets
- * the mean road velocity (y_i(T_k+1) - y_i(T_k)) / (T_k+1 - T_k), as the Python
- * path (crane_model.simulate.road_inputs) does; jumps only at output times. */
-static jumps_t schedule_interval_mean(const road_t *r, const double *tau, const double *tout, int nout, double *u0) {
-    jumps_t J = {NULL, NULL, 0};
-    int i, k, *hint = (int *)calloc(NU > 0 ? NU : 1, sizeof(int));
-    double *y0 = (double *)calloc(NU > 0 ? NU : 1, sizeof(double)), *y1 = (double *)calloc(NU > 0 ? NU : 1, sizeof(double));
-    double u[NU > 0 ? NU : 1], prev[NU > 0 ? NU : 1];
-    J.t = (double *)malloc(sizeof(double) * (size_t)(nout > 1 ? nout : 1));
-    J.u = (double *)malloc(sizeof(double) * (size_t)(nout > 1 ? nout : 1) * (NU > 0 ? NU : 1));
-    if (!J.t || !J.u || !hint || !y0 || !y1) die("%s", "out of memory (road schedule)");
-    for (i = 0; i < NU; i++) y0[i] = road_at(r, tout[0] - tau[i], &hint[i]);
-    for (k = 0; k + 1 < nout; k++) {
-        int changed = 0;
-        double h = tout[k + 1] - tout[k];
-        for (i = 0; i < NU; i++) {
-            y1[i] = road_at(r, tout[k + 1] - tau[i], &hint[i]);
-            u[i] = (y1[i] - y0[i]) / h;
-            y0[i] = y1[i];
-            if (k > 0 && u[i] != prev[i]) changed = 1;
-        }
-        memcpy(prev, u, sizeof(double) * NU);
-        if (k == 0) { memcpy(u0, u, sizeof(double) * NU); continue; }
-        if (!changed) continue;
-        J.t[J.n] = tout[k];
-        memcpy(J.u + (size_t)J.n * NU, u, sizeof(double) * NU);
-        J.n++;
+static int cmp_double(const void *a, const void *b) {
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The road under every tire as crane_model.simulate.road_table builds it: knots T = the output
+ * times joined with every tire's delayed samples r->t[j] + tau[i] inside [tout[0], tout[nout-1]]
+ * (exact knots only when !interval_mean), a knot closer than 1e-9 max(1, |T_last|) s to the one
+ * before dropped; Y[i][k] = z(T_k - tau_i) - z(T_0 - tau_i). Returns the number of knots. */
+static int road_table(const road_t *r, const double *tau, const double *tout, int nout, int interval_mean, double **T_out, double **Y_out) {
+    size_t cap = (size_t)nout + (interval_mean ? 0 : (size_t)NU * (size_t)r->n) + 1, n = 0, k, m;
+    double *c = (double *)malloc(sizeof(double) * cap), *T, *Y, t0 = tout[0], t1 = tout[nout - 1], eps;
+    int i;
+    if (!c) die("%s", "out of memory (road table)");
+    for (k = 0; k < (size_t)nout; k++) c[n++] = tout[k];
+    if (!interval_mean)
+        for (i = 0; i < NU; i++)
+            for (k = 0; k < (size_t)r->n; k++) {
+                double t = r->t[k] + tau[i];
+                if (t >= t0 && t <= t1) c[n++] = t;
+            }
+    qsort(c, n, sizeof(double), cmp_double);
+    for (k = 1, m = 1; k < n; k++) if (c[k] != c[m - 1]) c[m++] = c[k];          /* unique (np.union1d) */
+    n = m;
+    eps = 1e-9 * fmax(1.0, fabs(c[n - 1]));
+    T = (double *)malloc(sizeof(double) * n);
+    if (!T) die("%s", "out of memory (road table)");
+    T[0] = c[0];
+    for (k = 1, m = 1; k < n; k++) if (c[k] - c[k - 1] > eps) T[m++] = c[k];     /* against the knot before, kept or not */
+    n = m;
+    free(c);
+    if (n < 2) die("%s", "fewer than 2 road knots in the run (check --dt and --t-end)");
+    Y = (double *)malloc(sizeof(double) * n * (NU > 0 ? NU : 1));
+    if (!Y) die("%s", "out of memory (road table)");
+    for (i = 0; i < NU; i++) {
+        int hint = 0;
+        double y0 = road_at(r, T[0] - tau[i], &hint);
+        hint = 0;
+        for (k = 0; k < n; k++) Y[(size_t)i * n + k] = road_at(r, T[k] - tau[i], &hint) - y0;
     }
-    free(hint); free(y0); free(y1);
-    return J;
+    *T_out = T;
+    *Y_out = Y;
+    return (int)n;
 }
 
-/* ------------------------------------------------------------- CVODE callbacks */
+/* ------------------------------------------------------------------ kernels */
 
-typedef struct {
-    crane_kernel ode, jac, out;
-    double u[NU > 0 ? NU : 1];
-    double p[NP];
-    const casadi_int *sp;           /* Jacobian sparsity: nrow, ncol, colind[ncol+1], row[nnz] */
-    double *jnz;                    /* Jacobian nonzeros (dense build) */
-} model_t;
-
-static int rhs(sunrealtype t, N_Vector x, N_Vector xdot, void *ud) {
-    model_t *m = (model_t *)ud;
-    (void)t;
-    return crane_kernel_call(&m->ode, N_VGetArrayPointer(x), m->u, m->p, N_VGetArrayPointer(xdot)) ? -1 : 0;
+/* A generated kernel's output of shape rows x cols, row-major (CasADi stores column-major, maybe sparse). */
+static void dense_row_major(crane_eval_fn eval, crane_work_fn work, const casadi_int *sp, const double *x, const double *u,
+                            const double *p, double *out) {
+    crane_kernel k;
+    /* CasADi's compressed sparsity: {rows, cols, 1} when dense (colind[0] = 0 otherwise), else {rows, cols, colind, row} */
+    casadi_int rows = sp[0], cols = sp[1], dense = sp[2] == 1, nnz = dense ? rows * cols : sp[2 + cols], a, b;
+    double *nz = (double *)calloc((size_t)(nnz > 0 ? nnz : 1), sizeof(double)), *cm = (double *)calloc((size_t)(rows * cols > 0 ? rows * cols : 1), sizeof(double));
+    if (!nz || !cm || crane_kernel_init(&k, eval, work)) die("%s", "out of memory (kernels)");
+    if (crane_kernel_call(&k, x, u, p, nz)) die("%s", "a generated kernel failed at the start state");
+    if (dense) memcpy(cm, nz, sizeof(double) * (size_t)nnz);
+    else crane_scatter(sp, nz, cm);
+    for (a = 0; a < rows; a++)
+        for (b = 0; b < cols; b++) out[a * cols + b] = cm[a + b * rows];
+    crane_kernel_free(&k);
+    free(nz);
+    free(cm);
 }
 
-static int jac(sunrealtype t, N_Vector x, N_Vector fx, SUNMatrix J, void *ud, N_Vector t1, N_Vector t2, N_Vector t3) {
-    model_t *m = (model_t *)ud;
-    const casadi_int *colind = m->sp + 2, *row = m->sp + 2 + NX + 1;
-    casadi_int c, k;
-    (void)t; (void)fx; (void)t1; (void)t2; (void)t3;
-#ifdef CRANE_USE_KLU
-    {
-        sunindextype *ip = SM_INDEXPTRS_S(J), *iv = SM_INDEXVALS_S(J);
-        for (c = 0; c <= NX; c++) ip[c] = (sunindextype)colind[c];
-        for (k = 0; k < colind[NX]; k++) iv[k] = (sunindextype)row[k];
-        return crane_kernel_call(&m->jac, N_VGetArrayPointer(x), m->u, m->p, SM_DATA_S(J)) ? -1 : 0;
-    }
-#else
-    {
-        sunrealtype *a = SM_DATA_D(J);
-        if (crane_kernel_call(&m->jac, N_VGetArrayPointer(x), m->u, m->p, m->jnz)) return -1;
-        memset(a, 0, sizeof(sunrealtype) * NX * NX);
-        for (c = 0; c < NX; c++)
-            for (k = colind[c]; k < colind[c + 1]; k++) a[row[k] + c * NX] = m->jnz[k];
-        return 0;
-    }
-#endif
-}
-
-typedef struct { long nst, nfe, nje, nsetups, netf, nni, ncfn; } cv_stats;
-
-static void add_stats(void *cv, cv_stats *s) {   /* CVodeReInit resets the counters */
-    long v;
-    CVodeGetNumSteps(cv, &v); s->nst += v;
-    CVodeGetNumRhsEvals(cv, &v); s->nfe += v;
-    CVodeGetNumJacEvals(cv, &v); s->nje += v;
-    CVodeGetNumLinSolvSetups(cv, &v); s->nsetups += v;
-    CVodeGetNumErrTestFails(cv, &v); s->netf += v;
-    CVodeGetNumNonlinSolvIters(cv, &v); s->nni += v;
-    CVodeGetNumNonlinSolvConvFails(cv, &v); s->ncfn += v;
-}
-
-static void check_flag(int flag, const char *what) {
-    if (flag < 0) {
-        fprintf(stderr, "%s_sim: error: CVODE %s failed: %s\n", MODEL_NAME, what, CVodeGetReturnFlagName(flag));
-        exit(3);
-    }
-}
-
-static void print_info(void) {
+static void print_info(const double *x0, const double *p) {
     int i;
     printf("model %s (crane-sim %s; codes: %s)\n", MODEL_NAME, CRANE_SIM_VERSION, MODEL_CODES[0] ? MODEL_CODES : "(none)");
-    printf("states (%d):\n", NX);
-    for (i = 0; i < NX; i++) printf("  x[%d] %s [%s] = %.10g  %s\n", i, MODEL_STATE_INFO[i].name, MODEL_STATE_INFO[i].unit, MODEL_X0[i], MODEL_STATE_INFO[i].description);
+    printf("states (%d), start state (static equilibrium):\n", NX);
+    for (i = 0; i < NX; i++) printf("  x[%d] %s [%s] = %.17g  %s\n", i, MODEL_STATE_INFO[i].name, MODEL_STATE_INFO[i].unit, x0[i], MODEL_STATE_INFO[i].description);
     printf("inputs (%d):\n", NU);
     for (i = 0; i < NU; i++) printf("  u[%d] %s [%s] tire_x = %g m\n", i, MODEL_INPUT_INFO[i].name, MODEL_INPUT_INFO[i].unit, MODEL_TIRE_X[i]);
     printf("parameters (%d):\n", NP);
-    for (i = 0; i < NP; i++) printf("  p[%d] %s [%s] = %.17g%s  %s\n", i, MODEL_PARAM_INFO[i].name, MODEL_PARAM_INFO[i].unit, MODEL_P[i],
+    for (i = 0; i < NP; i++) printf("  p[%d] %s [%s] = %.17g%s  %s\n", i, MODEL_PARAM_INFO[i].name, MODEL_PARAM_INFO[i].unit, p[i],
                                     MODEL_P_DERIVED[i] ? " (derived)" : "", MODEL_PARAM_INFO[i].description);
     printf("outputs (%d):\n", NY);
     for (i = 0; i < NY; i++) printf("  y[%d] %s [%s]  %s\n", i, MODEL_OUTPUT_INFO[i].name, MODEL_OUTPUT_INFO[i].unit, MODEL_OUTPUT_INFO[i].description);
@@ -639,72 +580,82 @@ static double num_arg(int argc, char **argv, int *i) {
 
 /* ----------------------------------------------------------------------- main */
 
+#define MAX_SETS 1024
+
 int main(int argc, char **argv) {
-    const char *road_path = NULL, *out_path = "tire_forces.csv", *param_path = NULL;
-    double speed = DEFAULT_SPEED, dt_out = 0.0, t_end = NAN, rtol = 1e-8, atol = 1e-10;
-    int all_outputs = 0, stats = 0, restart = 1, interval_mean = 0, max_order = 5, stab_lim = 0, i, k;
-    model_t m;
-    double x0[NX], tau[NU > 0 ? NU : 1], y[NY];
+    const char *road_path = NULL, *out_path = "tire_forces.csv", *param_path = NULL, *sets[MAX_SETS];
+    double speed = DEFAULT_SPEED, dt_out = 0.0, t_end = NAN, rtol = 1e-5, atol = 1e-9;
+    int all_outputs = 0, interval_mean = 0, info = 0, n_sets = 0, dae = NZ > 0, i, k, nout, ncol, *cols, n_knots, status;
+    double p[NP], x0[NX], tau[NU > 0 ? NU : 1], B0[NX * (NU > 0 ? NU : 1)], L0[(NZ > 0 ? NZ : 1) * (NU > 0 ? NU : 1)];
+    double mu0[NZ > 0 ? NZ : 1], zeros[NU > 0 ? NU : 1];
+    double t0, tol, *tout, *T, *Y, *xs, *ys, max_step;
+    long stats[9];
+    char msg[1024], tmp_path[4096];
     road_t road;
-    jumps_t jumps;
-    double t0, tol, t, *tout_all;
-    long n_reinit = 0;
-    int nout, ncol, *cols;
     FILE *out;
-    char tmp_path[4096];
-    SUNContext ctx;
-    N_Vector xv;
-    SUNMatrix A;
-    SUNLinearSolver LS;
-    void *cv;
-    N_Vector yo;
-    cv_stats st = {0, 0, 0, 0, 0, 0, 0};
 
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "-o")) { if (++i >= argc) die("%s", "-o needs a file"); out_path = argv[i]; }
         else if (!strcmp(a, "-p")) { if (++i >= argc) die("%s", "-p needs a file"); param_path = argv[i]; }
+        else if (!strcmp(a, "--set")) {
+            if (++i >= argc) die("%s", "--set needs NAME=VALUE");
+            if (n_sets == MAX_SETS) die("%s", "more than 1024 --set options");
+            sets[n_sets++] = argv[i];
+        }
         else if (!strcmp(a, "--speed")) speed = num_arg(argc, argv, &i);
         else if (!strcmp(a, "--dt")) dt_out = num_arg(argc, argv, &i);
         else if (!strcmp(a, "--t-end")) t_end = num_arg(argc, argv, &i);
         else if (!strcmp(a, "--rtol")) rtol = num_arg(argc, argv, &i);
         else if (!strcmp(a, "--atol")) atol = num_arg(argc, argv, &i);
         else if (!strcmp(a, "--all-outputs")) all_outputs = 1;
-        else if (!strcmp(a, "--stats")) stats = 1;
-        else if (!strcmp(a, "--no-restart")) restart = 0;
+        else if (!strcmp(a, "--stats")) {}
+        else if (!strcmp(a, "--formulation")) {
+            if (++i >= argc) die("%s", "--formulation needs dae or ode");
+            if (!strcmp(argv[i], "ode")) dae = 0;
+            else if (!strcmp(argv[i], "dae")) {
+                if (NZ == 0) die("--formulation must be ode for this export (stiff joints: no DAE kernels), not %s", argv[i]);
+                dae = 1;
+            }
+            else die("--formulation must be dae or ode, not %s", argv[i]);
+        }
         else if (!strcmp(a, "--inputs")) {
             if (++i >= argc) die("%s", "--inputs needs exact or interval-mean");
             if (!strcmp(argv[i], "interval-mean")) interval_mean = 1;
             else if (strcmp(argv[i], "exact")) die("--inputs must be exact or interval-mean, not %s", argv[i]);
         }
-        else if (!strcmp(a, "--max-order")) max_order = (int)num_arg(argc, argv, &i);
-        else if (!strcmp(a, "--stab-lim")) stab_lim = 1;
-        else if (!strcmp(a, "--info")) { print_info(); return 0; }
+        else if (!strcmp(a, "--info")) info = 1;
         else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            printf("usage: %s ROAD_FILE [-o OUT.csv] [-p PARAMS_FILE] [--speed V] [--dt DT] [--t-end T]\n"
-                   "       [--rtol R] [--atol A] [--all-outputs] [--inputs exact|interval-mean] [--no-restart]\n"
-                   "       [--max-order Q] [--stab-lim] [--stats] [--info]\n", argv[0]);
+            printf("usage: %s ROAD_FILE [-o OUT.csv] [-p PARAMS_FILE] [--set NAME=VALUE ...] [--speed V] [--dt DT]\n"
+                   "       [--t-end T] [--rtol R] [--atol A] [--formulation dae|ode] [--all-outputs]\n"
+                   "       [--inputs exact|interval-mean] [--stats] [--info]\n", argv[0]);
             return 0;
         }
         else if (a[0] == '-' && a[1] != '\0') die("unknown option %s (see --help)", a);
         else if (road_path) die("more than one road file given (%s)", a);
         else road_path = a;
     }
-    if (!road_path) die("%s", "no road file given (see --help)");
     if (!(speed > 0)) die("%s", "--speed must be > 0 m/s");
-    if (dt_out < 0 || !(rtol > 0) || !(atol > 0)) die("%s", "--dt must be >= 0, --rtol and --atol > 0");
+    if (dt_out < 0) die("%s", "--dt must be >= 0 s");
+    if (!(rtol > 0 && rtol < 0.1)) die("%s", "--rtol must be in (0, 0.1)");
+    if (!(atol > 0 && atol < 0.1)) die("%s", "--atol must be in (0, 0.1)");
 
-    /* parameters and initial state */
-    memcpy(m.p, MODEL_P, sizeof(m.p));
+    /* parameters and start state: the exported equilibrium, or the generated solver's for overrides */
+    memcpy(p, MODEL_P, sizeof(p));
     memcpy(x0, MODEL_X0, sizeof(x0));
-    if (param_path && read_params(param_path, m.p) > 0) {
-        char msg[512];
-        double pin[NP];
-        memcpy(pin, m.p, sizeof(pin));
-        if (crane_solve_equilibrium(pin, x0, m.p, msg, sizeof msg)) die("%s", msg);
+    {
+        int n_over = param_path ? read_params(param_path, p) : 0;
+        for (k = 0; k < n_sets; k++) set_option(sets[k], p);
+        if (n_over + n_sets > 0) {
+            double pin[NP];
+            memcpy(pin, p, sizeof(pin));
+            if (crane_solve_equilibrium(pin, x0, p, msg, sizeof msg)) die("%s", msg);
+        }
     }
+    if (info) { print_info(x0, p); return 0; }
+    if (!road_path) die("%s", "no road file given (see --help)");
 
-    /* road, delays, jump schedule, output times */
+    /* road, delays, output times, the per-tire knot table */
     road = read_road(road_path, speed);
     t0 = road.t[0];
     if (isnan(t_end)) t_end = road.t[road.n - 1];
@@ -717,44 +668,44 @@ int main(int argc, char **argv) {
     }
     if (dt_out > 0) nout = (int)floor((t_end - t0) / dt_out * (1 + 1e-12)) + 1;
     else { for (nout = 0; nout < road.n && road.t[nout] <= t_end + tol; nout++) {} }
-    if (nout < 1) die("%s", "no output times (check --dt and --t-end)");
-    tout_all = (double *)malloc(sizeof(double) * (size_t)nout);
-    if (!tout_all) die("%s", "out of memory (output times)");
-    for (k = 0; k < nout; k++) tout_all[k] = dt_out > 0 ? t0 + k * dt_out : road.t[k];
-    if (tout_all[nout - 1] > t_end) tout_all[nout - 1] = t_end;
-    if (interval_mean) {
-        if (nout < 2) die("%s", "--inputs interval-mean needs at least 2 output times");
-        jumps = schedule_interval_mean(&road, tau, tout_all, nout, m.u);
-    } else {
-        jumps = schedule(&road, tau, t0, t_end, tol, m.u);
-    }
+    if (nout < 2) die("%s", "fewer than 2 output times (check --dt and --t-end)");
+    tout = (double *)malloc(sizeof(double) * (size_t)nout);
+    if (!tout) die("%s", "out of memory (output times)");
+    for (k = 0; k < nout; k++) tout[k] = dt_out > 0 ? t0 + k * dt_out : road.t[k];
+    if (tout[nout - 1] > t_end) tout[nout - 1] = t_end;
+    /* the engine's default: at most one output interval per step (the first; --dt's when given) */
+    max_step = tout[1] - tout[0];
+    n_knots = road_table(&road, tau, tout, nout, interval_mean, &T, &Y);
 
-    /* kernels, CVODE */
-    if (CRANE_KERNEL_INIT(&m.ode, MODEL_ODE) || CRANE_KERNEL_INIT(&m.jac, MODEL_JAC) || CRANE_KERNEL_INIT(&m.out, MODEL_OUT))
-        die("%s", "out of memory (kernels)");
-    m.sp = MODEL_FN(MODEL_JAC, sparsity_out)(0);
-    m.jnz = (double *)malloc(sizeof(double) * (size_t)(m.sp[2 + NX] > 0 ? m.sp[2 + NX] : 1));
-    if (SUNContext_Create(CRANE_COMM_NULL, &ctx)) die("%s", "SUNContext_Create failed");
-    xv = N_VNew_Serial(NX, ctx);
-    memcpy(N_VGetArrayPointer(xv), x0, sizeof(x0));
-#ifdef CRANE_USE_KLU
-    A = SUNSparseMatrix(NX, NX, (sunindextype)m.sp[2 + NX], CSC_MAT, ctx);
-    LS = SUNLinSol_KLU(xv, A, ctx);
-#else
-    A = SUNDenseMatrix(NX, NX, ctx);
-    LS = SUNLinSol_Dense(xv, A, ctx);
+    /* B0 = df/du at (x0, 0, p); exact joints: L0 = d lam/du there, mu0 = lam(x0, u0, p) - L0 u0 */
+    for (i = 0; i < NU; i++) zeros[i] = 0.0;
+    dense_row_major(MODEL_ROAD_INPUT_JAC, MODEL_FN(MODEL_ROAD_INPUT_JAC, work), MODEL_FN(MODEL_ROAD_INPUT_JAC, sparsity_out)(0), x0, zeros, p, B0);
+#ifdef MODEL_HAS_DAE
+    if (dae) {
+        double u0[NU > 0 ? NU : 1], lam[NZ];
+        int j;
+        for (i = 0; i < NU; i++) u0[i] = (Y[(size_t)i * n_knots + 1] - Y[(size_t)i * n_knots]) / (T[1] - T[0]);
+        dense_row_major(MODEL_JOINT_FORCE_INPUT_JAC, MODEL_FN(MODEL_JOINT_FORCE_INPUT_JAC, work),
+                        MODEL_FN(MODEL_JOINT_FORCE_INPUT_JAC, sparsity_out)(0), x0, zeros, p, L0);
+        dense_row_major(MODEL_JOINT_FORCES, MODEL_FN(MODEL_JOINT_FORCES, work), MODEL_FN(MODEL_JOINT_FORCES, sparsity_out)(0), x0, u0, p, lam);
+        for (j = 0; j < NZ; j++) {
+            mu0[j] = lam[j];
+            for (i = 0; i < NU; i++) mu0[j] -= L0[j * NU + i] * u0[i];
+        }
+    }
 #endif
-    cv = CVodeCreate(CV_BDF, ctx);
-    if (!xv || !A || !LS || !cv) die("%s", "SUNDIALS setup failed");
-    check_flag(CVodeInit(cv, rhs, t0, xv), "CVodeInit");
-    check_flag(CVodeSStolerances(cv, rtol, atol), "CVodeSStolerances");
-    check_flag(CVodeSetUserData(cv, &m), "CVodeSetUserData");
-    check_flag(CVodeSetLinearSolver(cv, LS, A), "CVodeSetLinearSolver");
-    check_flag(CVodeSetJacFn(cv, jac), "CVodeSetJacFn");
-    check_flag(CVodeSetMaxNumSteps(cv, 1000000), "CVodeSetMaxNumSteps");
-    if (max_order < 1 || max_order > 5) die("%s", "--max-order must be 1..5");
-    check_flag(CVodeSetMaxOrd(cv, max_order), "CVodeSetMaxOrd");
-    if (stab_lim) check_flag(CVodeSetStabLimDet(cv, SUNTRUE), "CVodeSetStabLimDet");
+    if (!dae) { mu0[0] = 0.0; L0[0] = 0.0; }
+
+    /* the run: one crane_run over the whole grid */
+    xs = (double *)malloc(sizeof(double) * (size_t)nout * NX);
+    ys = (double *)malloc(sizeof(double) * (size_t)nout * NY);
+    if (!xs || !ys) die("%s", "out of memory (outputs)");
+    status = crane_run(NX, NU, dae ? NZ : 0, NY, p, x0, mu0, n_knots, T, Y, B0, L0, dae, nout, tout, rtol, atol, max_step,
+                       CRANE_LINSOL, 0, NULL, xs, ys, stats, msg, (int)sizeof msg);
+    if (status != 0) {
+        fprintf(stderr, "%s_sim: error: %s\n", MODEL_NAME, msg);
+        return 3;
+    }
 
     /* output file (written beside, renamed at the end) */
     ncol = all_outputs ? NY : NU;
@@ -769,49 +720,11 @@ int main(int argc, char **argv) {
     fprintf(out, "t");
     for (i = 0; i < ncol; i++) fprintf(out, ",%s", MODEL_OUTPUT_INFO[cols[i]].name);
     fprintf(out, "\n");
-
-    /* integrate: stop (and restart) only at road-velocity jumps */
-    t = t0;
-    yo = N_VClone(xv);
-    {
-        int e = 0;
-        k = 0;
-        while (k < nout) {
-            double tout = tout_all[k];
-            double tev = e < jumps.n ? jumps.t[e] : INFINITY;
-            if (tout <= t + tol) {                            /* output at the current point */
-                crane_kernel_call(&m.out, N_VGetArrayPointer(xv), m.u, m.p, y);
-                fprintf(out, "%.17g", tout);
-                for (i = 0; i < ncol; i++) fprintf(out, ",%.17g", y[cols[i]]);
-                fprintf(out, "\n");
-                k++;
-                continue;
-            }
-            check_flag(CVodeSetStopTime(cv, tev < t_end ? tev : t_end), "CVodeSetStopTime");
-            if (tev <= tout + tol) {                           /* to the jump, switch input, restart */
-                check_flag(CVode(cv, tev, xv, &t, CV_NORMAL), "CVode");
-                t = tev;
-                memcpy(m.u, jumps.u + (size_t)e * NU, sizeof(double) * NU);
-                e++;
-                if (restart) {
-                    add_stats(cv, &st);
-                    check_flag(CVodeReInit(cv, t, xv), "CVodeReInit");
-                    n_reinit++;
-                }
-            } else {                                           /* to the output time (interpolated) */
-                double tr;
-                check_flag(CVode(cv, tout, yo, &tr, CV_NORMAL), "CVode");
-                crane_kernel_call(&m.out, N_VGetArrayPointer(yo), m.u, m.p, y);
-                fprintf(out, "%.17g", tout);
-                for (i = 0; i < ncol; i++) fprintf(out, ",%.17g", y[cols[i]]);
-                fprintf(out, "\n");
-                /* continue from the solver's state: copy it back so the next
-                 * stop at the current point outputs the right state */
-                memcpy(N_VGetArrayPointer(xv), N_VGetArrayPointer(yo), sizeof(double) * NX);
-                t = tout;
-                k++;
-            }
-        }
+    for (k = 0; k < nout; k++) {
+        const double *y = ys + (size_t)k * NY;
+        fprintf(out, "%.17g", tout[k]);
+        for (i = 0; i < ncol; i++) fprintf(out, ",%.17g", y[cols[i]]);
+        fprintf(out, "\n");
     }
     if (out != stdout) {
         if (fclose(out) != 0 || rename(tmp_path, out_path) != 0) {
@@ -819,24 +732,9 @@ int main(int argc, char **argv) {
             die("cannot write output file %s", out_path);
         }
     }
-    if (stats) {
-        add_stats(cv, &st);
-        fprintf(stderr, "stats: steps=%ld rhs=%ld jac=%ld lin_setups=%ld err_fails=%ld newton_iters=%ld conv_fails=%ld restarts=%ld "
-                "outputs=%d linsol=%s\n", st.nst, st.nfe, st.nje, st.nsetups, st.netf, st.nni, st.ncfn, n_reinit, nout,
-#ifdef CRANE_USE_KLU
-                "klu"
-#else
-                "dense"
-#endif
-        );
-    }
-    N_VDestroy(yo);
-    CVodeFree(&cv);
-    SUNLinSolFree(LS);
-    SUNMatDestroy(A);
-    N_VDestroy(xv);
-    SUNContext_Free(&ctx);
-    crane_kernel_free(&m.ode); crane_kernel_free(&m.jac); crane_kernel_free(&m.out);
-    free(m.jnz); free(cols); free(road.t); free(road.z); free(jumps.t); free(jumps.u); free(tout_all);
+    fprintf(stderr, "stats: integrator=%s steps=%ld rhs=%ld lin_setups=%ld err_fails=%ld newton_iters=%ld conv_fails=%ld jac=%ld "
+            "knots=%d outputs=%d linsol=%s rtol=%g atol=%g\n", dae ? "idas" : "cvodes", stats[0], stats[1], stats[2], stats[3], stats[4],
+            stats[5], stats[6], n_knots, nout, stats[8] ? "dense" : "klu", rtol, atol);
+    free(cols); free(road.t); free(road.z); free(tout); free(T); free(Y); free(xs); free(ys);
     return 0;
 }
