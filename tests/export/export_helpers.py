@@ -29,11 +29,23 @@ def seeded_road(seed: int = 7, duration: float = DURATION) -> tuple[np.ndarray, 
 
 
 @functools.cache
-def _model(suspension: str):
-    return compile_system(build_quarter_truck(suspension))
+def _model(suspension: str, joints: str = "stiff"):
+    return compile_system(build_quarter_truck(suspension, joints))
 
 
 def python_path(suspension: str, t: np.ndarray, z: np.ndarray, p: np.ndarray | None = None, rtol: float = 1e-10, atol: float = 1e-12,
-                speed: float = SPEED, dt: float = DT):
-    """crane_model.simulate on the same road (piecewise linear through the samples)."""
-    return simulate(_model(suspension), lambda tt: np.interp(tt, t, z), speed=speed, duration=float(t[-1] - t[0]), dt=dt, p=p, rtol=rtol, atol=atol)
+                speed: float = SPEED, dt: float = DT, engine: str = "casadi", joints: str = "stiff"):
+    """crane_model.simulate on the same road (piecewise linear through the samples) with ``engine`` ("casadi" or "c")."""
+    return simulate(_model(suspension, joints), lambda tt: np.interp(tt, t, z), speed=speed, duration=float(t[-1] - t[0]), dt=dt, p=p,
+                    rtol=rtol, atol=atol, engine=engine)
+
+
+def engine_available() -> str | None:
+    """Why the in-process C engine cannot be built here (None when it can)."""
+    from codegen.engine import unavailable
+
+    return unavailable()
+
+
+#: The in-process engine ("c") beside the CasADi engine when it can be built here.
+ENGINES = ["casadi", pytest.param("c", marks=pytest.mark.skipif(engine_available() is not None, reason=f"C engine: {engine_available()}"))]

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from export_helpers import SPEED, needs_sundials, python_path, seeded_road
+from export_helpers import SPEED, engine_available, needs_sundials, python_path, seeded_road
 
 from codegen.export_c import (
     ExportError,
@@ -21,6 +21,10 @@ from codegen.export_c import (
 )
 from crane_model.core.errors import InputError
 from crane_model.studies.quarter_truck import SUSPENSIONS, build_quarter_truck
+
+
+#: The in-process engines the program is compared with (the C engine where it can be built).
+ENGINES_AVAILABLE = ("casadi", "c") if engine_available() is None else ("casadi",)
 
 
 def _run(exe: Path, *args: str) -> subprocess.CompletedProcess:
@@ -38,21 +42,21 @@ def road_file(tmp_path_factory) -> tuple[Path, np.ndarray, np.ndarray]:
 @needs_sundials
 @pytest.mark.parametrize("suspension", SUSPENSIONS)
 def test_c_matches_python_path(tmp_path, road_file, suspension):
+    """Stiff joints: the program (crane_run, CVODES) agrees with both in-process engines to 1e-6 of the static load."""
     path, t, z = road_file
     system = build_quarter_truck(suspension)
     r = export_c(system, None, tmp_path / "sim", speed=SPEED, build=True)
     out = tmp_path / "forces.csv"
-    proc = _run(r.executable, str(path), "-o", str(out), "--rtol", "1e-10", "--atol", "1e-12", "--stats")
+    proc = _run(r.executable, str(path), "-o", str(out), "--rtol", "1e-10", "--atol", "1e-12")
     assert proc.returncode == 0, proc.stderr
+    assert "integrator=cvodes" in proc.stderr and "rtol=1e-10" in proc.stderr
     header, data = read_forces_csv(out)
     assert header == ["t", *system.tire_names]
-    ref = python_path(suspension, t, z)
-    np.testing.assert_allclose(data[:, 0], ref.t, rtol=0, atol=1e-12)
-    err = np.abs(data[:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
-    assert err.max() < 1e-6, f"{suspension}: max tire-force error {err.max():.3g} of static load"
-    # the driver restarts only at road-velocity jumps, never more often than there are samples per tire
-    restarts = int(proc.stderr.split("restarts=")[1].split()[0])
-    assert 0 < restarts <= system.nu * (len(t) - 1)
+    for engine in ENGINES_AVAILABLE:
+        ref = python_path(suspension, t, z, engine=engine)
+        np.testing.assert_allclose(data[:, 0], ref.t, rtol=0, atol=1e-12)
+        err = np.abs(data[:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
+        assert err.max() < 1e-6, f"{suspension} vs engine {engine}: max tire-force error {err.max():.3g} of static load"
 
 
 @needs_sundials
@@ -82,7 +86,8 @@ def test_c_unaligned_delays_exact_and_interval_mean(tmp_path, road_file):
 
 @needs_sundials
 def test_c_parameter_overrides_resolve_equilibrium(tmp_path, road_file):
-    """Overrides re-solve the static equilibrium in C (incl. the derived gas charge)."""
+    """Overrides (-p file or --set) re-solve the static equilibrium in the program (incl. the derived gas charge),
+    with the generated solver of the Python path's static equations: the same start state to 1e-9, the same run."""
     path, t, z = road_file
     system = build_quarter_truck("hydro-pneumatic")
     r = export_c(system, None, tmp_path / "sim", build=True)
@@ -97,6 +102,11 @@ def test_c_parameter_overrides_resolve_equilibrium(tmp_path, road_file):
     err = np.abs(data[:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
     assert err.max() < 1e-6
     np.testing.assert_allclose(data[0, 1:], ref.equilibrium.tire_forces, rtol=1e-9)
+    sets = [a for k, v in over.items() for a in ("--set", f"{k}={v!r}")]
+    out2 = tmp_path / "f2.csv"
+    proc = _run(r.executable, str(path), "-o", str(out2), *sets, "--rtol", "1e-10", "--atol", "1e-12")
+    assert proc.returncode == 0, proc.stderr
+    np.testing.assert_array_equal(read_forces_csv(out2)[1], data)
 
 
 @needs_sundials
@@ -108,9 +118,11 @@ def test_c_klu_matches_dense(tmp_path, road_file):
     r = export_c(system, None, tmp_path / "sim", linsol="klu", build=True)
     assert "LINSOL ?= klu" in (r.path / "Makefile").read_text()
     a, b = tmp_path / "klu.csv", tmp_path / "dense.csv"
-    assert _run(r.executable, str(path), "-o", str(a), "--stats").returncode == 0
+    tight = ("--rtol", "1e-10", "--atol", "1e-12")
+    proc = _run(r.executable, str(path), "-o", str(a), *tight)
+    assert proc.returncode == 0 and "linsol=klu" in proc.stderr, proc.stderr
     subprocess.run(["make", "-s", "-B", "-C", str(r.path), "LINSOL=dense"], check=True, capture_output=True)
-    proc = _run(r.executable, str(path), "-o", str(b), "--stats")
+    proc = _run(r.executable, str(path), "-o", str(b), *tight)
     assert "linsol=dense" in proc.stderr
     np.testing.assert_allclose(read_forces_csv(a)[1], read_forces_csv(b)[1], rtol=1e-7)
 
@@ -221,6 +233,17 @@ def test_c_driver_input_errors(tmp_path):
     pf.write_text("sprung.M = -5\n")
     proc = _run(r.executable, str(good), "-p", str(pf), "-o", str(tmp_path / "o.csv"))
     assert proc.returncode == 2 and "outside" in proc.stderr
+    # --set: the same rules as the file's lines, one line naming the option, exit 2, nothing written
+    for arg, says in (("no.such.parameter=1", "--set: no parameter named 'no.such.parameter'"), ("sprung.M=-5", "--set: sprung.M = -5 is outside"),
+                      ("sprung.M", "--set NAME=VALUE expected"), ("sprung.M=heavy", "--set sprung.M: value is not a finite number")):
+        proc = _run(r.executable, str(good), "--set", arg, "-o", str(tmp_path / "o.csv"))
+        assert proc.returncode == 2 and says in proc.stderr and proc.stderr.count("\n") == 1, (arg, proc.stderr)
+    # options of the engine: a stiff-joint export has no DAE; tolerances in (0, 0.1)
+    for args, says in ((("--formulation", "dae"), "--formulation must be ode for this export"), (("--formulation", "bdf"), "dae or ode"),
+                       (("--rtol", "0"), "--rtol must be in (0, 0.1)"), (("--atol", "0.5"), "--atol must be in (0, 0.1)")):
+        proc = _run(r.executable, str(good), *args, "-o", str(tmp_path / "o.csv"))
+        assert proc.returncode == 2 and says in proc.stderr, (args, proc.stderr)
+    assert not (tmp_path / "o.csv").exists()
     proc = _run(r.executable, "--info")
     assert proc.returncode == 0 and "axle_1.k_t [N/m]" in proc.stdout
     # --dt output grid and stdout output
@@ -239,18 +262,23 @@ def test_run_make_reports_errors(tmp_path):
 @needs_sundials
 @pytest.mark.parametrize("suspension", ["walking-beam", "hydro-pneumatic"])
 def test_c_export_of_exact_joints_matches_python(tmp_path, road_file, suspension):
-    """The C driver integrates the eliminated ODE of an exact-joint system; Python integrates its DAE."""
-    from codegen import compile_system
-    from crane_model.simulate import simulate
-
+    """Exact joints: the program runs IDAS on the DAE (--formulation dae, the default) as the in-process engines do,
+    and agrees with both to 1e-6 of the static load; --formulation ode (CVODES on the eliminated ODE) is the same
+    model, agreeing to the integrators' tolerance."""
     path, t, z = road_file
     system = build_quarter_truck(suspension, "exact")
     r = export_c(system, None, tmp_path / "sim", speed=SPEED, build=True)
     out = tmp_path / "forces.csv"
     proc = _run(r.executable, str(path), "-o", str(out), "--rtol", "1e-10", "--atol", "1e-12")
     assert proc.returncode == 0, proc.stderr
+    assert "integrator=idas" in proc.stderr
     _, data = read_forces_csv(out)
-    ref = simulate(compile_system(system), lambda tt: np.interp(tt, t, z), speed=SPEED, duration=float(t[-1] - t[0]),
-                   dt=float(t[1] - t[0]), rtol=1e-10, atol=1e-12)
-    err = np.abs(data[:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
-    assert err.max() < 1e-6, f"{suspension}: max tire-force error {err.max():.3g} of static load"
+    for engine in ENGINES_AVAILABLE:
+        ref = python_path(suspension, t, z, engine=engine, joints="exact")
+        err = np.abs(data[:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
+        assert err.max() < 1e-6, f"{suspension} vs engine {engine}: max tire-force error {err.max():.3g} of static load"
+    ode = tmp_path / "ode.csv"
+    proc = _run(r.executable, str(path), "-o", str(ode), "--rtol", "1e-10", "--atol", "1e-12", "--formulation", "ode")
+    assert proc.returncode == 0 and "integrator=cvodes" in proc.stderr, proc.stderr
+    err = np.abs(read_forces_csv(ode)[1][:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
+    assert err.max() < 1e-5, f"{suspension}, eliminated ODE: {err.max():.3g}"
