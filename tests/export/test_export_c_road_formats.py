@@ -15,6 +15,9 @@ from crane_model.studies.quarter_truck import build_quarter_truck
 V = 20.0
 DX = 0.05
 N = 400
+#: Tight tolerances: at the loose default (rtol 1e-5) a 1e-16 s shift of the sample times changes the step
+#: sequence, and the forces by up to the tolerance (2.5e-5 of static), which would hide a format's error.
+TIGHT = ("--rtol", "1e-10", "--atol", "1e-12")
 Y = 0.004 * np.sin(np.arange(N) * 0.21) + 0.0015 * np.cos(np.arange(N) * 0.83)
 
 
@@ -25,7 +28,7 @@ def sim(tmp_path_factory) -> Path:
 
 
 def _run(exe: Path, road: str, out: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([str(exe), road, "-o", str(out), "--speed", repr(V)], capture_output=True, text=True, timeout=300)
+    return subprocess.run([str(exe), road, "-o", str(out), "--speed", repr(V), *TIGHT], capture_output=True, text=True, timeout=300)
 
 
 def _forces(exe: Path, road: str, tmp_path: Path) -> np.ndarray:
@@ -45,8 +48,8 @@ def reference(sim, tmp_path_factory) -> np.ndarray:
 
 def _close(a: np.ndarray, ref: np.ndarray, tol: float) -> None:
     """Same forces; ``tol`` of the static load. Unit conversions and a station offset move the sample
-    times by ~1e-16 s relative, so CVODE restarts a hair apart: 1e-7 is its tolerance level (rtol 1e-8),
-    far below the road's effect (~20 % of static)."""
+    times by ~1e-16 s relative, so the road knots move a hair and the steps with them: 1e-7 is far above the
+    integrator's error at TIGHT and far below the road's effect (~20 % of static)."""
     assert a.shape == ref.shape
     np.testing.assert_allclose(a[:, 0], ref[:, 0], rtol=0, atol=1e-12)
     err = np.abs(a[:, 1:] - ref[:, 1:]).max() / np.abs(ref[0, 1:]).min()
