@@ -93,6 +93,13 @@ def targets(results: dict) -> list[dict]:
                 f"against the stiff reference; {ratio:.2f}x the CasADi engine in the same run)")
         elif r and "engine_unavailable" in r:
             add(f"({key}) C engine ({name})", None, floor, False, f"not run: {r['engine_unavailable']}")
+    if b and "exported_vs_engine_wall_ratio" in b:
+        v, pe = b["exported_vs_engine_wall_ratio"], b["paths"]["exported"]
+        add("(b) exported program within 1.2x of the in-process engine's wall time", v, 1.2, v <= 1.2 and pe["max_rel_error"] <= 1e-3,
+            f"{v:.2f}x ({pe['wall_s']:.2f} s, the binary's run only, vs {b['paths']['engine']['wall_s']:.2f} s; error {pe['max_rel_error']:.1e} "
+            f"of static against the stiff reference, at rtol {pe['rtol']:g})")
+    elif b and "exported_unavailable" in b:
+        add("(b) exported program within 1.2x of the in-process engine", None, 1.2, False, f"not run: {b['exported_unavailable']}")
     c = results.get("c")
     if c:
         add("(c) exactly one compilation for the sweep", c["sweep_compiles"], 1, c["sweep_compiles"] == 1,
