@@ -79,7 +79,8 @@ def static_equations(system: System) -> tuple[ca.Function, int]:
 
 def static_jacobian(system: System) -> ca.Function:
     """``(w, p) -> dg/dw``, the Jacobian of :func:`static_equations` (the one Newton's method in
-    :func:`solve_equilibrium` uses; the C export generates it as ``<model>_static_jac``)."""
+    :func:`solve_equilibrium` uses; the C export's generated solver ``<model>_equilibrium`` is CasADi's Newton
+    rootfinder on :func:`static_equations`, with this exact Jacobian)."""
     return _static_functions(system)[1]
 
 
