@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import filecmp
+import re
 import os
 import subprocess
 import tempfile
@@ -282,3 +283,26 @@ def test_c_export_of_exact_joints_matches_python(tmp_path, road_file, suspension
     assert proc.returncode == 0 and "integrator=cvodes" in proc.stderr, proc.stderr
     err = np.abs(read_forces_csv(ode)[1][:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
     assert err.max() < 1e-5, f"{suspension}, eliminated ODE: {err.max():.3g}"
+
+
+@pytest.mark.parametrize("joints", ["stiff", "exact"])
+def test_one_kernel_set_one_naming(joints):
+    """The C export and the FMU generate the in-process engine's kernels under the engine's names, and the C
+    export's engine file is codegen.engine's text (one driver): no second kernel set, no old names."""
+    from codegen.engine import TEMPLATE
+    from codegen.export_c import c_project_files, model_files, prepare
+    from codegen.generate import generate
+
+    system = build_quarter_truck("hydro-pneumatic", joints)
+    engine_names = generate(system).functions
+    em = prepare(system, None)
+    files = c_project_files(em)
+    fmu_files, _ = model_files(em, fmu=True)
+    m = em.model
+    for text in (files["model_engine.c"], fmu_files["model_kernels.c"]):
+        defined = set(re.findall(r"^CASADI_SYMBOL_EXPORT int (\w+)\(const casadi_real\*\* arg", text, re.M))
+        assert set(engine_names) <= defined
+        assert {f"{m}_road_input_jac", f"{m}_static", f"{m}_equilibrium"} <= defined
+        assert f"{m}_jac" not in defined and f"{m}_static_jac" not in defined
+    assert files["model_engine.c"].endswith(TEMPLATE.read_text())
+    assert "crane_lu_solve" not in files["crane_runtime.c"] and "CVodeReInit" not in files["main.c"]
