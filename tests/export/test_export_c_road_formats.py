@@ -15,8 +15,8 @@ from crane_model.studies.quarter_truck import build_quarter_truck
 V = 20.0
 DX = 0.05
 N = 400
-#: Tight tolerances: at the loose default (rtol 1e-5) a 1e-16 s shift of the sample times changes the step
-#: sequence, and the forces by up to the tolerance (2.5e-5 of static), which would hide a format's error.
+#: Tight tolerances: at the looser default (rtol 1e-6) a 1e-16 s shift of the sample times changes the step
+#: sequence, and the forces by up to the tolerance (2.5e-5 of static at rtol 1e-5), which would hide a format's error.
 TIGHT = ("--rtol", "1e-10", "--atol", "1e-12")
 Y = 0.004 * np.sin(np.arange(N) * 0.21) + 0.0015 * np.cos(np.arange(N) * 0.83)
 
