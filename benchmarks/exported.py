@@ -147,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
 
     v = _vehicle("telescoping-gmk6250")
     system, p, duration = v.system, v.parameter_vector(), s.b_duration
-    tol = TOLERANCES["b"]["compiled"]
+    tol = TOLERANCES["b"]["engine"]
     eq, t, u = _problem(system, p, duration)
     compiled = compile_system(system)
     ref = run_cvodes(compiled, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")

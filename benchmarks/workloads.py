@@ -175,10 +175,10 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
             f"{res['engine_speedup_vs_casadi']:.2f}x the CasADi engine")
     else:
         res["engine_unavailable"] = engine_missing
-    if key == "b":  # the exported program (issue 13): export-c, make, the binary on the same road, grid and tolerances
+    if key == "b":  # the exported program (issue 13): export-c, make, the binary on the engine path's road, grid and tolerances
         from .exported import add_exported
 
-        add_exported(res, paths, system, p, _road(duration), t, SPEED, tol["compiled"], F_ref, static, s.repeats, log)
+        add_exported(res, paths, system, p, _road(duration), t, SPEED, tol["engine"], F_ref, static, s.repeats, log)
     if exact is not None:
         xs, xp = exact
         res_exact = compile_times(xs)
