@@ -20,7 +20,7 @@ from .core.errors import CraneSimError
 #: after the name, the one-line help of the listing)
 OWN_PARSER = {
     "boom": ("boom", "run", "boom finite-element model: mass, frequencies, support forces"),
-    "export-c": ("export", "run_export_c", "write a stand-alone C simulator project (SUNDIALS CVODE)"),
+    "export-c": ("export", "run_export_c", "write a stand-alone C simulator project (the C engine: SUNDIALS CVODES/IDAS, KLU)"),
     "export-fmu": ("export", "run_export_fmu", "write an FMI 2.0 Model Exchange FMU"),
 }
 

@@ -78,7 +78,7 @@ def _run(argv: Sequence[str] | None, parser: argparse.ArgumentParser, action) ->
 
 def run_export_c(argv: Sequence[str] | None = None) -> int:
     """``crane-sim export-c``: write a stand-alone C simulator project."""
-    parser = argparse.ArgumentParser(prog="crane-sim export-c", description="Export a model as a stand-alone C simulator (SUNDIALS CVODE).")
+    parser = argparse.ArgumentParser(prog="crane-sim export-c", description="Export a model as a stand-alone C simulator (the C engine: SUNDIALS CVODES/IDAS, KLU).")
     _common(parser)
     parser.add_argument("--out", required=True, metavar="DIR", help="directory to create")
     parser.add_argument("--linsol", choices=("auto", "dense", "klu"), default="auto", help="default linear solver of the Makefile")
