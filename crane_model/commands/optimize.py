@@ -24,8 +24,39 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
-from ..api import effective_config, load_vehicle, parse_set
-from .spectral import QUARTER_TRUCK, check_speed
+from ..studies.target import QUARTER_TRUCK
+from .options import ENGINE_HELP, JOINTS_HELP
+from .spectral import check_speed
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``optimize`` and its flags on the CLI's subparsers."""
+    op = sub.add_parser("optimize", help="gradient-based optimisation of suspension settings on the spectral metrics, "
+                        "checked in the time domain")
+    op.add_argument("target", metavar="PRESET_OR_FILE")
+    op.add_argument("--vary", action="append", metavar="NAME[=LO:HI]", required=True,
+                    help="a settable runtime parameter and its bounds (SI; default 0.25x-4x its value within its range), repeatable")
+    op.add_argument("--objective", required=True, help="dlc|std|damage[:AXLE_OR_GROUP] (no selector: mean over every axle); "
+                    "a group is a suspension group or a vehicle part (carrier, dolly, truck, trailer): its summed force; "
+                    "GROUP/axles: the mean over its axles")
+    op.add_argument("--constraint", action="append", metavar="SPEC",
+                    help="deflection:COMP=LO:HI (m) | stroke:COMP=LIMIT:PROB | pressure:COMP=LO:HI (Pa, static +- 3 std) | "
+                         "liftoff=PROB, repeatable")
+    op.add_argument("--road", default=None, help="stationary road (default: the configuration's)")
+    op.add_argument("--speed", type=float, default=None, help="forward speed, m/s (default: the configuration's)")
+    op.add_argument("--set", action="append", metavar="NAME=VALUE", help="start from these runtime parameter values")
+    op.add_argument("--exponent", type=int, default=4, help="road-damage exponent n (default 4)")
+    op.add_argument("--seeds", type=int, default=10, help="seeded roads of the time-domain check (default 10; 0: no check)")
+    op.add_argument("--duration", type=float, default=30.0, help="s of road per time-domain run (default 30)")
+    op.add_argument("--max-iter", type=int, default=60, help="optimiser iterations (default 60)")
+    op.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
+    op.add_argument("--engine", choices=("auto", "c", "casadi"), default=None, help="of the time-domain check: " + ENGINE_HELP)
+    op.add_argument("--rtol", type=float, default=1e-6, help="integrator relative tolerance of the time-domain check (default 1e-6)")
+    op.add_argument("--atol", type=float, default=1e-8, help="integrator absolute tolerance of the time-domain check (default 1e-8)")
+    op.add_argument("--out", metavar="DIR", required=True, help="output folder (replaced if it exists)")
+    op.add_argument("--json", action="store_true", help="print report.json to stdout")
+    op.set_defaults(func=command)
+    return op
 
 
 def _check_args(args: argparse.Namespace) -> None:
@@ -39,10 +70,14 @@ def _check_args(args: argparse.Namespace) -> None:
         raise InputError("--duration", args.duration, "a time > 0 s")
     if args.max_iter < 1:
         raise InputError("--max-iter", args.max_iter, ">= 1")
+    for name, value in (("--rtol", args.rtol), ("--atol", args.atol)):
+        if not (np.isfinite(value) and 0 < value < 0.1):
+            raise InputError(name, value, "a tolerance in (0, 0.1)")
     check_output_dir(args.out)
 
 
 def command(args: argparse.Namespace) -> int:
+    from ..api import effective_config, load_vehicle, parse_set
     from ..results.damage import check_exponent
     from ..spectral.optimize import describe, make_problem, objective_rows, optimise
 
@@ -81,6 +116,7 @@ def command(args: argparse.Namespace) -> int:
                      "constraint_margins_baseline": base_ev.constraints.tolist()},
     }
     if args.seeds:
+        from ..engines import DEFAULT_ENGINE
         from ..spectral.time_domain import paired_difference, seeded_metrics
 
         rows = objective_rows(best_ev.gradient, problem.objective.selector)
@@ -91,10 +127,12 @@ def command(args: argparse.Namespace) -> int:
         for label, q in (("baseline", problem.parameters_at(res.start)), ("optimum", problem.parameters_at(res.best))):
             say(f"time-domain check, {label}: {args.seeds} seeds x {args.duration:g} s ...")
             m = seeded_metrics(system, q, road, speed=speed, seeds=seeds, duration=args.duration,
-                               metric=problem.objective.metric, rows=members, n=n, damage_static_N=problem.baseline_static_N)
+                               metric=problem.objective.metric, rows=members, n=n, damage_static_N=problem.baseline_static_N,
+                               rtol=args.rtol, atol=args.atol, engine=args.engine or DEFAULT_ENGINE)
             runs.append(m.mean(axis=1))
         pair = paired_difference(runs[0], runs[1])
         report["time_domain"] = {**pair.summary(), "duration_s": args.duration, "wall_s": time.perf_counter() - t0,
+                                 "engine": args.engine or DEFAULT_ENGINE, "rtol": args.rtol, "atol": args.atol,
                                  "method": "nonlinear model, same seeded roads for both (common random numbers), "
                                            "95 % CI of the paired mean difference (Student t)"}
     optimum = dict(zip(res.names, (float(v) for v in res.best)))
