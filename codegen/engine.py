@@ -77,4 +77,5 @@ def build_engine(model: str, kernel_file: Path, has_dae: bool) -> Library:
         raise CompilerUnavailable(why)
     text = engine_source(model, kernel_file.read_text(), has_dae)
     src = GeneratedSource(model=f"{model}_engine", source=text, digest=hashlib.sha256(text.encode()).hexdigest(), functions=("crane_run",))
-    return build(src, flags=(f"-I{klu_include()}",), libs=LIBS)
+    # -z defs: a symbol the driver needs but nothing defines fails the build, not the first run.
+    return build(src, flags=(f"-I{klu_include()}", "-Wl,-z,defs"), libs=LIBS)
