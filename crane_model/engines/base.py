@@ -16,6 +16,8 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
+from ..core.errors import InputError
+
 if TYPE_CHECKING:
     from codegen.model import CompiledModel
 
@@ -73,3 +75,54 @@ class Engine(Protocol):
     def describe(self, model: CompiledModel, stats: dict) -> dict:
         """What ran, for a run summary's "engine" entry (kernels, integrator, solver, joints, ...); ``stats`` from an Integration."""
         ...
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One engine call's inputs, checked, with the road-shift matrices of :mod:`.casadi_sundials`.
+
+    Attributes:
+        t: the evenly spaced grid (s); dt its step; max_step the step bound (s, default dt).
+        x0, p: start state and parameters as flat float arrays.
+        B0: df/du at x0 (nx x nu); L0: d lam/du (joint forces, nz x nu) when ``exact``, else None.
+    """
+
+    t: np.ndarray
+    dt: float
+    max_step: float
+    x0: np.ndarray
+    p: np.ndarray
+    B0: np.ndarray
+    L0: np.ndarray | None
+    exact: bool
+
+
+def check_problem(model: CompiledModel, t, x0, p, *, rtol: float, atol: float, max_step: float | None, formulation: str,
+                  exact: bool) -> Problem:
+    """The checks every engine makes on its inputs (InputError naming the field), and B0 / L0 at (x0, p).
+
+    ``exact``: the engine runs the joint forces as algebraic unknowns (the system has exact
+    joints and ``formulation`` is "dae").
+    """
+    system = model.system
+    t = np.ascontiguousarray(t, dtype=float)
+    if len(t) < 2:
+        raise InputError("t", len(t), "a time grid of >= 2 samples")
+    dt = float(t[1] - t[0])
+    if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
+        raise InputError("t", "grid", "an evenly spaced time grid")
+    if formulation not in ("dae", "ode"):
+        raise InputError("formulation", formulation, "'dae' or 'ode'")
+    for name, v in (("rtol", rtol), ("atol", atol)):
+        if not (np.isfinite(v) and v > 0):
+            raise InputError(name, v, "a finite tolerance > 0")
+    x0 = np.asarray(x0, dtype=float).ravel()
+    p = np.asarray(p, dtype=float).ravel()
+    if x0.shape != (system.nx,) or not np.all(np.isfinite(x0)):
+        raise InputError("x0", "shape" if x0.shape != (system.nx,) else "values", f"{system.nx} finite state values")
+    if p.shape != (system.np,):
+        raise InputError("p", p.shape, f"{system.np} parameter values")
+    u0 = np.zeros(system.nu)
+    B0 = np.ascontiguousarray(system.road_input_jacobian(x0, u0, p), dtype=float)
+    L0 = np.ascontiguousarray(system.joint_force_input_jacobian(x0, u0, p), dtype=float) if exact else None
+    return Problem(t, dt, dt if max_step is None else float(max_step), x0, p, B0, L0, exact)

@@ -25,7 +25,7 @@ from codegen.model import CompiledModel
 
 from ..core.errors import InputError, SolverError
 from ..progress import Interrupted
-from .base import Integration
+from .base import Integration, check_problem
 
 _DOUBLE_P = ctypes.POINTER(ctypes.c_double)
 _PROGRESS = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_double)
@@ -100,33 +100,15 @@ class CEngine:
         defaults to the output interval; outputs at t_k use the road velocity just after t_k.
         """
         system = model.system
-        t = np.ascontiguousarray(t, dtype=float)
-        if len(t) < 2:
-            raise InputError("t", len(t), "a time grid of >= 2 samples")
-        dt = float(t[1] - t[0])
-        if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
-            raise InputError("t", "grid", "an evenly spaced time grid")
-        if formulation not in ("dae", "ode"):
-            raise InputError("formulation", formulation, "'dae' or 'ode'")
-        for name, v in (("rtol", rtol), ("atol", atol)):
-            if not (np.isfinite(v) and v > 0):
-                raise InputError(name, v, "a finite tolerance > 0")
-        max_step = dt if max_step is None else float(max_step)
-        x0 = np.asarray(x0, dtype=float).ravel()
-        p = np.asarray(p, dtype=float).ravel()
-        if x0.shape != (system.nx,) or not np.all(np.isfinite(x0)):
-            raise InputError("x0", "shape" if x0.shape != (system.nx,) else "values", f"{system.nx} finite state values")
-        if p.shape != (system.np,):
-            raise InputError("p", p.shape, f"{system.np} parameter values")
+        exact = system.joints is not None and formulation == "dae"
+        pb = check_problem(model, t, x0, p, rtol=rtol, atol=atol, max_step=max_step, formulation=formulation, exact=exact)
+        t, x0, p, max_step, B0, L0 = pb.t, pb.x0, pb.p, pb.max_step, pb.B0, pb.L0
         T = np.ascontiguousarray(road.T, dtype=float)
         Y = np.ascontiguousarray(road.Y, dtype=float)
         if Y.shape != (system.nu, len(T)) or len(T) < 2 or np.any(np.diff(T) <= 0):
             raise InputError("road", "table", f"strictly increasing knots and elevations of shape ({system.nu}, knots)")
         lib = self.library(model)
-        B0 = np.ascontiguousarray(system.road_input_jacobian(x0, np.zeros(system.nu), p), dtype=float)
-        exact = system.joints is not None and formulation == "dae"
         if exact:
-            L0 = np.ascontiguousarray(system.joint_force_input_jacobian(x0, np.zeros(system.nu), p), dtype=float)
             u0 = road.slope_after(np.array([t[0]]))[:, 0]
             mu0 = np.asarray(system.joint_force_function(x0, u0, p), dtype=float).ravel() - L0 @ u0
             nz = len(mu0)

@@ -21,9 +21,9 @@ import numpy as np
 
 from codegen.model import CompiledModel
 
-from ..core.errors import InputError, SolverError
+from ..core.errors import SolverError
 from ..progress import Interrupted, activity
-from .base import Integration
+from .base import Integration, check_problem
 
 #: Intervals integrated per call into CasADi (one progress update each).
 CHUNK = 5000
@@ -150,22 +150,12 @@ class CasadiEngine:
         On a rough road the steps are far below dt anyway (no cost).
         """
         system = model.system
-        n = len(t) - 1
-        dt = float(t[1] - t[0])
-        max_step = dt if max_step is None else max_step
-        if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
-            raise InputError("t", "grid", "an evenly spaced time grid")
-        if formulation not in ("dae", "ode"):
-            raise InputError("formulation", formulation, "'dae' or 'ode'")
-        x0 = np.asarray(x0, dtype=float).ravel()
-        p = np.asarray(p, dtype=float).ravel()
-        B0 = np.asarray(system.road_input_jacobian(x0, np.zeros(system.nu), p))
         joints = system.joints if model.dae is not None and formulation == "dae" else None
+        pb = check_problem(model, t, x0, p, rtol=rtol, atol=atol, max_step=max_step, formulation=formulation, exact=joints is not None)
+        t, dt, max_step, x0, p, B0, L0 = pb.t, pb.dt, pb.max_step, pb.x0, pb.p, pb.B0, pb.L0
+        n = len(t) - 1
         if joints is not None:
             lam_of = system.joint_force_function
-            L0 = np.asarray(system.joint_force_input_jacobian(x0, np.zeros(system.nu), p))
-        else:
-            L0 = None
         table = road
         Y = table.at(t)
         xs = np.empty((system.nx, n + 1))
