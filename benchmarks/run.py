@@ -1,6 +1,6 @@
 """Benchmarks of issue 6: every workload through every path, in one process.
 
-    python benchmarks/run.py [--quick] [--json] [--only a,b,c,d]
+    python benchmarks/run.py [--quick] [--json] [--only a,b,c,d,e]
 
 Prints a table per workload, then the targets (met / not met with the
 figure); ``--json`` prints one JSON object instead (progress goes to stderr).
@@ -39,6 +39,15 @@ TARGETS = {
     "d_wall_s": 1.0,
     "compile_warm_s": 0.5,
 }
+
+
+def workload_e(s: Settings, log) -> dict:
+    """Issue 17: the spectral answer and every exact sensitivity of the GMK6250, warm, against a 10 s time-domain run."""
+    from benchmarks.spectral import measure
+
+    r = measure("telescoping-gmk6250", 3)
+    log(f"(e) spectral {r['spectral_s']:.3f} s, sensitivities {r['sensitivities_s']:.3f} s, 10 s run {r['time_domain_10s_s']:.2f} s")
+    return r
 
 
 def machine() -> dict:
@@ -111,6 +120,12 @@ def targets(results: dict) -> list[dict]:
     d = results.get("d")
     if d:
         add("(d) linear analysis under 1 s", d["wall_s"], 1.0, d["wall_s"] < 1.0, f"{d['wall_s']:.3f} s")
+    e = results.get("e")
+    if e:
+        for name, key, limit in (("spectral statistics", "spectral_s", 0.5), ("every sensitivity", "sensitivities_s", 5.0)):
+            add(f"(e) {name} of the {e['preset']} under {limit:g} s warm", e[key], limit, e[key] < limit,
+                f"{e[key]:.3f} s (best of {e['repeat']}); a 10 s time-domain run {e['time_domain_10s_s']:.2f} s, "
+                f"{e['time_domain_10s_s'] / e[key]:.0f}x longer")
     warm = {k: r["compile_warm_s"] for k, r in results.items() if r.get("compile_warm_s") is not None}
     if warm:
         worst = max(warm.values())
@@ -126,6 +141,10 @@ def table(results: dict, settings: Settings) -> str:
     lines = []
     for key, r in results.items():
         lines.append(f"\n== ({key}) {r['label']}  [{r['system']}]")
+        if key == "e":
+            lines.append(f"   spectral {r['spectral_s']:.3f} s, {r['n_parameters']} sensitivities {r['sensitivities_s']:.3f} s, "
+                         f"10 s time-domain run {r['time_domain_10s_s']:.2f} s (warm, best of {r['repeat']})")
+            continue
         if key == "d":
             lines.append(f"   analysis {r['wall_s']:.3f} s (median of {len(r['wall_times_s'])}), baseline {r['baseline']}: {r['baseline_wall_s']:.3f} s, "
                          f"speed-up {r['speedup_vs_scipy']:.1f}x, agreement {r['max_rel_error']:.1e}, peak RSS {_fmt(r['peak_rss_mb'], '.0f')} MB")
@@ -163,7 +182,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="shortened durations, < 5 minutes on 2 cores")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
-    ap.add_argument("--only", default="a,b,c,d", help="comma-separated workloads to run (default a,b,c,d)")
+    ap.add_argument("--only", default="a,b,c,d,e", help="comma-separated workloads to run (default a,b,c,d,e)")
     args = ap.parse_args(argv)
     settings = Settings.make(args.quick)
     t_start = time.perf_counter()
@@ -171,7 +190,7 @@ def main(argv: list[str] | None = None) -> int:
     def log(msg: str) -> None:
         print(f"[{time.perf_counter() - t_start:7.1f} s] {msg}", file=sys.stderr, flush=True)
 
-    funcs = {"a": workload_a, "b": workload_b, "c": workload_c, "d": workload_d}
+    funcs = {"a": workload_a, "b": workload_b, "c": workload_c, "d": workload_d, "e": workload_e}
     results = {}
     for key in [k.strip() for k in args.only.split(",") if k.strip()]:
         results[key] = funcs[key](settings, log)
