@@ -186,7 +186,7 @@ def test_export_c_and_make(installed):
     out = installed.work / "qt_c"
     proc = installed.run("export-c", "quarter-truck:leaf-spring", "--out", str(out))
     assert proc.stdout.startswith(f"wrote {out} (")
-    for name in ("crane_runtime.c", "crane_runtime.h", "main.c", "Makefile", "README.md", "model_kernels.c"):
+    for name in ("crane_runtime.c", "crane_runtime.h", "main.c", "Makefile", "README.md", "model_engine.c", "model_kernels.h"):
         assert (out / name).is_file(), name
     # the templates were rendered (no @KEY@ left) and the runtime is the template's text
     assert "@" not in (out / "Makefile").read_text().replace("$@", "")
