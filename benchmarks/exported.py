@@ -131,7 +131,7 @@ def main(argv: list[str] | None = None) -> int:
     from codegen.engine import unavailable as engine_unavailable
     from codegen.model import compile_system
 
-    from benchmarks.measure import timed
+    from benchmarks.measure import progress_log, timed
     from benchmarks.paths import REFERENCE_TOL, run_cvodes
     from benchmarks.workloads import SPEED, TOLERANCES, Settings, _path_entry, _problem, _road, _vehicle
 
@@ -140,10 +140,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args(argv)
     s = Settings.make(args.quick)
-    t_start = time.perf_counter()
 
-    def log(msg: str) -> None:
-        print(f"[{time.perf_counter() - t_start:7.1f} s] {msg}", file=sys.stderr, flush=True)
+    log = progress_log()
 
     v = _vehicle("telescoping-gmk6250")
     system, p, duration = v.system, v.parameter_vector(), s.b_duration

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import os
 import statistics
+import sys
 import tempfile
 import time
 from collections.abc import Callable
@@ -143,3 +144,13 @@ def compile_times(system) -> dict:
         "compile_warm_s": statistics.median(warm_times),
         "warm_from_cache": bool(warm.from_cache),
     }
+
+
+def progress_log() -> Callable[[str], None]:
+    """A logger printing "[elapsed s] message" to stderr, elapsed from this call (the benchmark scripts' progress)."""
+    t_start = time.perf_counter()
+
+    def log(msg: str) -> None:
+        print(f"[{time.perf_counter() - t_start:7.1f} s] {msg}", file=sys.stderr, flush=True)
+
+    return log

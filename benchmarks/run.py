@@ -22,6 +22,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
+from benchmarks.measure import progress_log
 from benchmarks.workloads import (
     ACCURACY,
     TOLERANCES,
@@ -187,8 +188,7 @@ def main(argv: list[str] | None = None) -> int:
     settings = Settings.make(args.quick)
     t_start = time.perf_counter()
 
-    def log(msg: str) -> None:
-        print(f"[{time.perf_counter() - t_start:7.1f} s] {msg}", file=sys.stderr, flush=True)
+    log = progress_log()
 
     funcs = {"a": workload_a, "b": workload_b, "c": workload_c, "d": workload_d, "e": workload_e}
     results = {}

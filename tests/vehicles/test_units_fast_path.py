@@ -38,7 +38,7 @@ def test_every_preset_quantity_reads_as_pint_reads_it():
     assert len(strings) > 100
     taken = 0
     for text in strings:
-        number, unit = text.split(" ", 1)
+        unit = text.split(" ", 1)[1]
         own = in_own_unit(text, unit)
         if own is not None:
             taken += 1
