@@ -25,7 +25,7 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..studies.target import QUARTER_TRUCK
-from .options import ENGINE_HELP, JOINTS_HELP
+from .options import JOINTS_HELP, add_engine_options
 from .spectral import check_speed
 
 
@@ -50,9 +50,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     op.add_argument("--duration", type=float, default=30.0, help="s of road per time-domain run (default 30)")
     op.add_argument("--max-iter", type=int, default=60, help="optimiser iterations (default 60)")
     op.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
-    op.add_argument("--engine", choices=("auto", "c", "casadi"), default=None, help="of the time-domain check: " + ENGINE_HELP)
-    op.add_argument("--rtol", type=float, default=1e-6, help="integrator relative tolerance of the time-domain check (default 1e-6)")
-    op.add_argument("--atol", type=float, default=1e-8, help="integrator absolute tolerance of the time-domain check (default 1e-8)")
+    add_engine_options(op, rtol=1e-6, atol=1e-8, of="the time-domain check")
     op.add_argument("--out", metavar="DIR", required=True, help="output folder (replaced if it exists)")
     op.add_argument("--json", action="store_true", help="print report.json to stdout")
     op.set_defaults(func=command)

@@ -40,8 +40,16 @@ ENGINE_HELP = ("integration engine: auto (the C engine, SUNDIALS in generated C,
                "docs/performance.md")
 
 
-def add_engine_options(parser: argparse.ArgumentParser) -> None:
-    """--engine, --rtol, --atol (simulate, sweep)."""
-    parser.add_argument("--engine", choices=("auto", "c", "casadi"), default=None, help=ENGINE_HELP)
-    parser.add_argument("--rtol", type=float, default=None, help="integrator relative tolerance (default: the configuration's, 1e-8)")
-    parser.add_argument("--atol", type=float, default=None, help="integrator absolute tolerance (default: the configuration's, 1e-10)")
+def add_engine_options(parser: argparse.ArgumentParser, *, rtol: float | None = None, atol: float | None = None,
+                       of: str = "") -> None:
+    """--engine, --rtol, --atol (simulate, sweep, optimize's time-domain check).
+
+    ``rtol``/``atol``: the defaults (None: the configuration's); ``of``: what the options apply to, for the help.
+    """
+    what = f" of {of}" if of else ""
+    default = "the configuration's, {}" if rtol is None else "{}"
+    parser.add_argument("--engine", choices=("auto", "c", "casadi"), default=None, help=(f"{of}: " if of else "") + ENGINE_HELP)
+    parser.add_argument("--rtol", type=float, default=rtol,
+                        help=f"integrator relative tolerance{what} (default: {default.format(rtol if rtol is not None else '1e-8')})")
+    parser.add_argument("--atol", type=float, default=atol,
+                        help=f"integrator absolute tolerance{what} (default: {default.format(atol if atol is not None else '1e-10')})")
