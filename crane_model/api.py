@@ -106,14 +106,17 @@ def check_tolerance(name: str, value: float | None) -> float | None:
 
 
 def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=None, settle=None,
-                     progress=True, engine: str = "casadi", rtol: float | None = None, atol: float | None = None) -> RunResult:
+                     progress=True, engine: str | None = None, rtol: float | None = None, atol: float | None = None) -> RunResult:
     """Run a vehicle with the config's road/speed/duration/seed/dt/settling time/tolerances unless given.
 
     ``overrides``: runtime parameters {full name: SI value} on top of the vehicle's.
     ``progress``: True draws a bar on stderr, False none; a callable is called with the fraction of the run done (0..1).
-    ``engine``: the integration engine (:mod:`crane_model.engines`: "auto", "c", "casadi"); ``rtol``/``atol``
+    ``engine``: the integration engine (:mod:`crane_model.engines`: "auto", "c", "casadi"; None:
+    ``engines.DEFAULT_ENGINE``); ``rtol``/``atol``
     replace the configuration's integrator tolerances.
     """
+    from .engines import DEFAULT_ENGINE
+
     road = config.road if road is None else road
     speed = config.speed_m_s if speed is None else speed
     duration = config.duration_s if duration is None else duration
@@ -127,7 +130,8 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
     return run(
         vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, settle=settle, dt=dt,
         groups=[a.group for a in vehicle.axles], suspension_groups=[a.suspension for a in vehicle.axles], progress=bar,
-        rtol=config.rtol if rtol is None else rtol, atol=config.atol if atol is None else atol, engine=engine,
+        rtol=config.rtol if rtol is None else rtol, atol=config.atol if atol is None else atol,
+        engine=DEFAULT_ENGINE if engine is None else engine,
     )
 
 

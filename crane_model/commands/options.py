@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from ..core.errors import CraneSimError
+from ..engines import DEFAULT_ATOL, DEFAULT_RTOL
 
 
 class UsageError(CraneSimError):
@@ -35,9 +36,8 @@ UNITS_HELP = ("units of the printed table and JSON and of the figures: si (kN, m
 
 
 ENGINE_HELP = ("integration engine: auto (the C engine, SUNDIALS in generated C, where libsundials-dev and libsuitesparse-dev "
-               "are installed, else casadi with a warning), c, or casadi (SUNDIALS through CasADi); default "
-               "crane_model.engines.DEFAULT_ENGINE (casadi); "
-               "docs/performance.md")
+               "are installed, else casadi with a warning; the default), c, or casadi (SUNDIALS through CasADi, the "
+               "cross-check); docs/performance.md")
 
 
 def add_engine_options(parser: argparse.ArgumentParser, *, rtol: float | None = None, atol: float | None = None,
@@ -47,9 +47,8 @@ def add_engine_options(parser: argparse.ArgumentParser, *, rtol: float | None = 
     ``rtol``/``atol``: the defaults (None: the configuration's); ``of``: what the options apply to, for the help.
     """
     what = f" of {of}" if of else ""
-    default = "the configuration's, {}" if rtol is None else "{}"
+    shown = {k: ("the configuration's, {:g}" if v is None else "{:g}").format(d if v is None else v)
+             for k, v, d in (("rtol", rtol, DEFAULT_RTOL), ("atol", atol, DEFAULT_ATOL))}
     parser.add_argument("--engine", choices=("auto", "c", "casadi"), default=None, help=(f"{of}: " if of else "") + ENGINE_HELP)
-    parser.add_argument("--rtol", type=float, default=rtol,
-                        help=f"integrator relative tolerance{what} (default: {default.format(rtol if rtol is not None else '1e-8')})")
-    parser.add_argument("--atol", type=float, default=atol,
-                        help=f"integrator absolute tolerance{what} (default: {default.format(atol if atol is not None else '1e-10')})")
+    parser.add_argument("--rtol", type=float, default=rtol, help=f"integrator relative tolerance{what} (default: {shown['rtol']})")
+    parser.add_argument("--atol", type=float, default=atol, help=f"integrator absolute tolerance{what} (default: {shown['atol']})")

@@ -82,7 +82,7 @@ def command(args: argparse.Namespace) -> int:
             ex, resolved.target, args.param, values, built=built, road=args.road or d["road"], speed=args.speed or d["speed"],
             duration=args.duration or d["duration"], seed=d["seed"] if args.seed is None else args.seed,
             start_time=d["start_time"], dt=args.dt, name=name, progress=bar, engine=args.engine or DEFAULT_ENGINE,
-            **_tolerances(args),
+            **_run_tolerances(args, d),
         )
     head = f"{name}: {args.param} over {len(values)} values, road {res.road}, {res.speed_m_s:g} m/s, {res.duration_s:g} s, {res.wall_s:.1f} s wall"
     return _report(res, out, args, head)
@@ -116,6 +116,11 @@ def _tolerances(args: argparse.Namespace) -> dict[str, float]:
     from ..api import check_tolerance
 
     return {k: check_tolerance(f"--{k}", getattr(args, k)) for k in ("rtol", "atol") if getattr(args, k) is not None}
+
+
+def _run_tolerances(args: argparse.Namespace, defaults: dict) -> dict[str, float]:
+    """The run's rtol/atol: --rtol/--atol where given, else the target's (its configuration's)."""
+    return {"rtol": defaults["rtol"], "atol": defaults["atol"], **_tolerances(args)}
 
 
 def _out_dir(args: argparse.Namespace, default_name: str) -> Path:

@@ -14,8 +14,16 @@ from collections.abc import Callable
 from ..core.errors import InputError
 from .base import Engine, Integration
 
-#: The engine simulate and sweep run unless told otherwise (``--engine``).
-DEFAULT_ENGINE = "casadi"
+#: The engine simulate, sweep and the API run unless told otherwise (``--engine``): the C engine where it can be
+#: built, else the CasADi path with one warning.
+DEFAULT_ENGINE = "auto"
+
+#: The integrator tolerances a configuration runs at unless it (or ``--rtol``/``--atol``) sets its own: the loosest
+#: pair measured to keep every preset and quarter truck within 1e-3 of the static load of a tight reference run
+#: (benchmarks/accuracy.py; docs/performance.md). The library's own functions (``run.run``, ``simulate.simulate``)
+#: keep their tighter 1e-8 / 1e-10 defaults: they are the reference.
+DEFAULT_RTOL = 1e-5
+DEFAULT_ATOL = 1e-9
 
 #: name -> factory of the engine (imported on first use).
 _FACTORIES: dict[str, Callable[[], Engine]] = {}
@@ -65,4 +73,4 @@ register("casadi", _casadi)
 register("c", _c)
 register("auto", _auto)
 
-__all__ = ["DEFAULT_ENGINE", "Engine", "Integration", "engine_names", "get_engine", "register"]
+__all__ = ["DEFAULT_ATOL", "DEFAULT_ENGINE", "DEFAULT_RTOL", "Engine", "Integration", "engine_names", "get_engine", "register"]

@@ -97,13 +97,16 @@ def _quarter_truck_model(suspension: str, joints: str | None) -> BuiltModel:
 
     system = build_quarter_truck(suspension, joints or "stiff")
     base = case_overrides(system, QuarterTruckCase(suspension))
-    defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0}
+    from ..engines import DEFAULT_ATOL, DEFAULT_RTOL
+
+    defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0,
+                "rtol": DEFAULT_RTOL, "atol": DEFAULT_ATOL}
     return BuiltModel(f"quarter-truck-{suspension}", system, ("quarter truck",) * 2, ("front axle", "rear axle"), base, defaults)
 
 
 def _vehicle_model(config, vehicle) -> BuiltModel:
     defaults = {"road": config.road, "speed": config.speed_m_s, "duration": config.duration_s, "seed": config.seed,
-                "start_time": config.start_time_s}
+                "start_time": config.start_time_s, "rtol": config.rtol, "atol": config.atol}
     return BuiltModel(vehicle.name, vehicle.system, tuple(a.group for a in vehicle.axles),
                       tuple(a.suspension for a in vehicle.axles), dict(vehicle.parameters), defaults, vehicle.modal)
 

@@ -48,6 +48,7 @@ from pathlib import Path
 from typing import Any
 
 from ..core.errors import InputError
+from ..engines import DEFAULT_ATOL, DEFAULT_RTOL
 from ..laws.joint import JOINT_MODES
 from ..suspensions.registry import canonical, template
 from .booms import BOOM_KEYS
@@ -60,7 +61,8 @@ SCHEMA_VERSION = 1
 BODY_UNITS = {"mass": "kg", "inertia": "kg*m^2", "cg": "m", "pin": "m"}
 RUN_UNITS = {"speed": "m/s", "duration": "s", "start_time": "s", "dt": "s", "settle": "s"}
 RUN_DEFAULTS = {"speed": 20.0, "duration": 60.0, "start_time": 1.0, "dt": 1e-3, "settle": 0.0}
-TOLERANCES = {"rtol": 1e-8, "atol": 1e-10}
+#: A configuration's integrator tolerances unless it sets its own (crane_model.engines.DEFAULT_RTOL/DEFAULT_ATOL).
+TOLERANCES = {"rtol": DEFAULT_RTOL, "atol": DEFAULT_ATOL}
 TOP_KEYS = {
     "kind", "schema_version", "name", "description", "carrier", "dolly", "boom", "joints", "road", "seed", *RUN_UNITS,
     *TOLERANCES, "carrier_params", "dolly_params", "boom_params", "parameters",
@@ -121,8 +123,8 @@ class VehicleConfig:
     description: str = ""
     dt_s: float = 1e-3
     settle_s: float = 0.0
-    rtol: float = 1e-8
-    atol: float = 1e-10
+    rtol: float = TOLERANCES["rtol"]
+    atol: float = TOLERANCES["atol"]
     parameters: dict = field(default_factory=dict)
 
 

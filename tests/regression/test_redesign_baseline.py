@@ -1,4 +1,5 @@
-"""The redesign (issue 12) must not change a number: every preset's `simulate --duration 20 --seed 1 --json` and
+"""The redesign (issue 12) must not change a number: every preset's `simulate --duration 20 --seed 1 --json` (on the
+CasADi engine at rtol 1e-8 / atol 1e-10, as stored) and
 `modes --json` against the values stored from main at d84549d, before the redesign, to 1e-12 relative.
 
 The stored file is data/baseline_d84549d.json (made by the same two commands on that commit). Fields that describe
@@ -22,6 +23,9 @@ from tests.commands.cli_helpers import cli
 BASELINE = json.loads((Path(__file__).parent / "data" / "baseline_d84549d.json").read_text())
 MACHINE_FIELDS = {"engine", "wall_s", "wall_parts_s", "backend"}
 REL = 1e-12
+#: The engine and tolerances the baseline was stored with (the defaults then; since issue 13 the default is the C
+#: engine at the configuration's 1e-5 / 1e-9, which benchmarks/accuracy.py holds to 1e-3 of the static load).
+STORED_RUN = ("--engine", "casadi", "--rtol", "1e-8", "--atol", "1e-10")
 
 
 def _leaves(obj, path=""):
@@ -64,7 +68,7 @@ def assert_same(expected: dict, actual: dict, what: str) -> None:
 
 @pytest.mark.parametrize("preset", sorted(BASELINE))
 def test_simulate_numbers_unchanged(preset: str) -> None:
-    proc = cli("simulate", preset, "--duration", "20", "--seed", "1", "--json")
+    proc = cli("simulate", preset, "--duration", "20", "--seed", "1", "--json", *STORED_RUN)
     assert proc.returncode == 0, proc.stderr[-2000:]
     actual = {k: v for k, v in json.loads(proc.stdout).items() if k not in MACHINE_FIELDS}
     assert_same(BASELINE[preset]["simulate"], actual, f"simulate {preset}")

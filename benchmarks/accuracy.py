@@ -1,0 +1,98 @@
+"""Does the default run meet 1e-3 of the static load? Every preset and every quarter truck, against a tight reference.
+
+The default run is what ``crane-sim simulate TARGET`` integrates: the default engine
+(``crane_model.engines.DEFAULT_ENGINE``, "auto": the C engine where it can be built) at the
+default tolerances (``DEFAULT_RTOL`` / ``DEFAULT_ATOL``). The reference is the CasADi path at
+rtol 1e-10 / atol 1e-12, the same model, road, seed and output grid. The figure is
+max over tires and samples of |F - F_ref| / static load of that tire (issue 13's rule).
+
+Targets: every preset at its configuration's joints and with exact joints, and every quarter
+truck with stiff and exact joints; ``--duration`` s of the configuration's road from the
+configuration's start time (default 6 s: 5 s of road).
+
+Run::
+
+    python benchmarks/accuracy.py [--duration 6] [--only PRESET,...] [--json]
+
+Exit status 1 when a target misses 1e-3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+#: Issue 13: the default accuracy keeps every tire within this share of its static load.
+ACCURACY = 1e-3
+REFERENCE_TOL = (1e-10, 1e-12)
+
+
+def targets(only: list[str] | None) -> list[tuple[str, str | None]]:
+    """(target, joints) pairs: None joints = the configuration's own."""
+    from crane_model.studies.quarter_truck import suspensions
+    from crane_model.studies.target import QUARTER_TRUCK
+    from crane_model.vehicles.presets import preset_names
+
+    out: list[tuple[str, str | None]] = []
+    for name in preset_names():
+        out += [(name, None), (name, "exact")]
+    for kind in suspensions():
+        out += [(f"{QUARTER_TRUCK}{kind}", "stiff"), (f"{QUARTER_TRUCK}{kind}", "exact")]
+    if only:
+        out = [t for t in out if t[0] in only or t[0].removeprefix(QUARTER_TRUCK) in only]
+    return out
+
+
+def measure(target: str, joints: str | None, duration: float) -> dict:
+    """The default run's error against the reference on ``target``."""
+    from crane_model.engines import DEFAULT_ATOL, DEFAULT_ENGINE, DEFAULT_RTOL
+    from crane_model.run import run
+    from crane_model.studies.target import resolve_target
+
+    m = resolve_target(target, joints).model
+    d = m.defaults
+    p = m.system.parameter_vector(m.base)
+    common = dict(speed=d["speed"], duration=duration, seed=d["seed"], start_time=d["start_time"])
+    t0 = time.perf_counter()
+    default = run(m.system, p, d["road"], engine=DEFAULT_ENGINE, rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL, **common)
+    wall = time.perf_counter() - t0
+    ref = run(m.system, p, d["road"], engine="casadi", rtol=REFERENCE_TOL[0], atol=REFERENCE_TOL[1], **common)
+    static = np.asarray(ref.simulation.equilibrium.tire_forces)
+    err = float(np.max(np.abs(default.simulation.tire_forces - ref.simulation.tire_forces) / static[:, None]))
+    return {"target": target, "joints": "exact" if m.system.joints is not None else "stiff",
+            "engine": default.engine.get("name"), "rtol": DEFAULT_RTOL, "atol": DEFAULT_ATOL,
+            "max_err_of_static": err, "met": err <= ACCURACY, "wall_s": wall}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--duration", type=float, default=6.0, help="run length, s (default 6)")
+    ap.add_argument("--only", default="", help="comma-separated presets / quarter-truck suspensions (default: all)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    args = ap.parse_args(argv)
+    rows = []
+    for target, joints in targets([s for s in args.only.split(",") if s]):
+        row = measure(target, joints, args.duration)
+        rows.append(row)
+        if not args.json:
+            print(f"{row['target']:<40} {row['joints']:<6} {row['engine']:<7} max err {row['max_err_of_static']:.2e} "
+                  f"of static  {'met' if row['met'] else 'NOT MET'}  ({row['wall_s']:.1f} s wall)", flush=True)
+    worst = max(r["max_err_of_static"] for r in rows)
+    if args.json:
+        print(json.dumps({"accuracy_target": ACCURACY, "worst": worst, "rows": rows}, indent=1))
+    else:
+        print(f"worst {worst:.2e} of static (target {ACCURACY:g}) over {len(rows)} targets")
+    return 0 if worst <= ACCURACY else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
