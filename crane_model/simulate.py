@@ -29,7 +29,7 @@ from codegen.model import CompiledModel
 
 from .assembly import System
 from .core.errors import InputError
-from .engines import Engine, Integration, get_engine
+from .engines import Engine, Integration, Request, get_engine
 from .equilibrium import Equilibrium, solve_equilibrium
 from .roads.base import (
     Road,
@@ -213,8 +213,8 @@ def integrate(
     interval. Returns an :class:`~crane_model.engines.Integration` (x, y, stats, wall_s).
     """
     table = grid_road_table(t, u) if road is None else road
-    return get_engine(engine).integrate(model, t, x0, p, table, rtol=rtol, atol=atol, max_step=max_step,
-                                        formulation=formulation, progress=progress)
+    return get_engine(engine).integrate(Request(model, t, x0, p, table, rtol=rtol, atol=atol, max_step=max_step,
+                                                formulation=formulation, progress=progress))
 
 
 def simulate(

@@ -177,7 +177,7 @@ static SUNLinearSolver_ID dense_lu_id(SUNLinearSolver S) { (void)S; return SUNLI
 static int dense_lu_initialize(SUNLinearSolver S) { ((DenseLU *)S->content)->last_flag = 0; return SUNLS_SUCCESS; }
 static sunindextype dense_lu_lastflag(SUNLinearSolver S) { return ((DenseLU *)S->content)->last_flag; }
 
-static int dense_lu_setup(SUNLinearSolver S, SUNMatrix A) {
+CN_SIMD static int dense_lu_setup(SUNLinearSolver S, SUNMatrix A) {
     DenseLU *lu = (DenseLU *)S->content;
     sunindextype n = lu->n, i, j, k, p;
     realtype *a = SUNDenseMatrix_Data(A);
@@ -201,7 +201,7 @@ static int dense_lu_setup(SUNLinearSolver S, SUNMatrix A) {
     return SUNLS_SUCCESS;
 }
 
-static int dense_lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
+CN_SIMD static int dense_lu_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
     DenseLU *lu = (DenseLU *)S->content;
     sunindextype n = lu->n, i, k;
     const realtype *a = SUNDenseMatrix_Data(A);

@@ -13,51 +13,61 @@
 #include <math.h>
 #include <nvector/nvector_serial.h>
 
+/* The element loops are also compiled for AVX2 and picked at load time (GCC's function multi-versioning
+   on x86-64 Linux); no FMA, so every element's arithmetic is the same IEEE operations on either path. */
+#ifndef CN_SIMD
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define CN_SIMD __attribute__((target_clones("avx2", "default")))
+#else
+#define CN_SIMD
+#endif
+#endif
+
 #define CN_D(v) NV_DATA_S(v)
 #define CN_N(v) NV_LENGTH_S(v)
 
-static void cn_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
+CN_SIMD static void cn_linearsum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
     const realtype *xd = CN_D(x), *yd = CN_D(y);
     realtype *zd = CN_D(z);
     sunindextype i, n = CN_N(x);
     for (i = 0; i < n; i++) zd[i] = a * xd[i] + b * yd[i];
 }
 
-static void cn_const(realtype c, N_Vector z) {
+CN_SIMD static void cn_const(realtype c, N_Vector z) {
     realtype *zd = CN_D(z);
     sunindextype i, n = CN_N(z);
     for (i = 0; i < n; i++) zd[i] = c;
 }
 
-static void cn_prod(N_Vector x, N_Vector y, N_Vector z) {
+CN_SIMD static void cn_prod(N_Vector x, N_Vector y, N_Vector z) {
     const realtype *xd = CN_D(x), *yd = CN_D(y);
     realtype *zd = CN_D(z);
     sunindextype i, n = CN_N(x);
     for (i = 0; i < n; i++) zd[i] = xd[i] * yd[i];
 }
 
-static void cn_div(N_Vector x, N_Vector y, N_Vector z) {
+CN_SIMD static void cn_div(N_Vector x, N_Vector y, N_Vector z) {
     const realtype *xd = CN_D(x), *yd = CN_D(y);
     realtype *zd = CN_D(z);
     sunindextype i, n = CN_N(x);
     for (i = 0; i < n; i++) zd[i] = xd[i] / yd[i];
 }
 
-static void cn_scale(realtype c, N_Vector x, N_Vector z) {
+CN_SIMD static void cn_scale(realtype c, N_Vector x, N_Vector z) {
     const realtype *xd = CN_D(x);
     realtype *zd = CN_D(z);
     sunindextype i, n = CN_N(x);
     for (i = 0; i < n; i++) zd[i] = c * xd[i];
 }
 
-static void cn_abs(N_Vector x, N_Vector z) {
+CN_SIMD static void cn_abs(N_Vector x, N_Vector z) {
     const realtype *xd = CN_D(x);
     realtype *zd = CN_D(z);
     sunindextype i, n = CN_N(x);
     for (i = 0; i < n; i++) zd[i] = fabs(xd[i]);
 }
 
-static void cn_inv(N_Vector x, N_Vector z) {
+CN_SIMD static void cn_inv(N_Vector x, N_Vector z) {
     const realtype *xd = CN_D(x);
     realtype *zd = CN_D(z);
     sunindextype i, n = CN_N(x);
@@ -87,7 +97,7 @@ static realtype cn_maxnorm(N_Vector x) {
     return m;
 }
 
-static realtype cn_wsqrsum(N_Vector x, N_Vector w) {
+CN_SIMD static realtype cn_wsqrsum(N_Vector x, N_Vector w) {
     const realtype *xd = CN_D(x), *wd = CN_D(w);
     realtype s = 0.0;
     sunindextype i, n = CN_N(x);
@@ -95,7 +105,7 @@ static realtype cn_wsqrsum(N_Vector x, N_Vector w) {
     return s;
 }
 
-static realtype cn_wsqrsummask(N_Vector x, N_Vector w, N_Vector id) {
+CN_SIMD static realtype cn_wsqrsummask(N_Vector x, N_Vector w, N_Vector id) {
     const realtype *xd = CN_D(x), *wd = CN_D(w), *idd = CN_D(id);
     realtype s = 0.0;
     sunindextype i, n = CN_N(x);
@@ -115,7 +125,7 @@ static realtype cn_min(N_Vector x) {
     return m;
 }
 
-static int cn_linearcombination(int nv, realtype *c, N_Vector *X, N_Vector z) {
+CN_SIMD static int cn_linearcombination(int nv, realtype *c, N_Vector *X, N_Vector z) {
     realtype *zd = CN_D(z);
     sunindextype i, n = CN_N(z);
     int k;
@@ -134,7 +144,7 @@ static int cn_linearcombination(int nv, realtype *c, N_Vector *X, N_Vector z) {
     return 0;
 }
 
-static int cn_scaleaddmulti(int nv, realtype *a, N_Vector x, N_Vector *Y, N_Vector *Z) {
+CN_SIMD static int cn_scaleaddmulti(int nv, realtype *a, N_Vector x, N_Vector *Y, N_Vector *Z) {
     const realtype *xd = CN_D(x);
     sunindextype i, n = CN_N(x);
     int k;
@@ -189,7 +199,7 @@ static int cn_scaleaddmultivectorarray(int nvec, int nsum, realtype *a, N_Vector
     return 0;
 }
 
-static int cn_linearcombinationvectorarray(int nvec, int nsum, realtype *c, N_Vector **X, N_Vector *Z) {
+CN_SIMD static int cn_linearcombinationvectorarray(int nvec, int nsum, realtype *c, N_Vector **X, N_Vector *Z) {
     int j, k;
     for (j = 0; j < nvec; j++) {
         realtype *zd = CN_D(Z[j]);

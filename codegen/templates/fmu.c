@@ -202,6 +202,14 @@ void fmi2FreeInstance(fmi2Component comp) {
     c->cb.freeMemory(c);
 }
 
+/* The mode changes that only record the new state (the FMI 2.0 state machine). */
+static fmi2Status enter_state(fmi2Component comp, int state) {
+    inst_t *c = (inst_t *)comp;
+    if (!c) return fmi2Error;
+    c->state = state;
+    return fmi2OK;
+}
+
 fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean tolDef, fmi2Real tol, fmi2Real start, fmi2Boolean stopDef, fmi2Real stop) {
     inst_t *c = (inst_t *)comp;
     (void)tolDef; (void)tol; (void)stopDef; (void)stop;
@@ -210,12 +218,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean tolDef, fmi2Real 
     return fmi2OK;
 }
 
-fmi2Status fmi2EnterInitializationMode(fmi2Component comp) {
-    inst_t *c = (inst_t *)comp;
-    if (!c) return fmi2Error;
-    c->state = S_INIT;
-    return fmi2OK;
-}
+fmi2Status fmi2EnterInitializationMode(fmi2Component comp) { return enter_state(comp, S_INIT); }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
     inst_t *c = (inst_t *)comp;
@@ -248,19 +251,11 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp) {
     return fmi2OK;
 }
 
-fmi2Status fmi2Terminate(fmi2Component comp) {
-    inst_t *c = (inst_t *)comp;
-    if (!c) return fmi2Error;
-    c->state = S_TERMINATED;
-    return fmi2OK;
-}
+fmi2Status fmi2Terminate(fmi2Component comp) { return enter_state(comp, S_TERMINATED); }
 
 fmi2Status fmi2Reset(fmi2Component comp) {
-    inst_t *c = (inst_t *)comp;
-    if (!c) return fmi2Error;
-    reset_values(c);
-    c->state = S_INSTANTIATED;
-    return fmi2OK;
+    if (comp) reset_values((inst_t *)comp);
+    return enter_state(comp, S_INSTANTIATED);
 }
 
 /* --------------------------------------------------------- get / set values */
@@ -353,12 +348,7 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueRefer
 }
 
 /* ---------------------------------------------------------- model exchange */
-fmi2Status fmi2EnterEventMode(fmi2Component comp) {
-    inst_t *c = (inst_t *)comp;
-    if (!c) return fmi2Error;
-    c->state = S_EVENT;
-    return fmi2OK;
-}
+fmi2Status fmi2EnterEventMode(fmi2Component comp) { return enter_state(comp, S_EVENT); }
 
 fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *ev) {
     inst_t *c = (inst_t *)comp;
@@ -380,12 +370,7 @@ fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *ev) {
     return fmi2OK;
 }
 
-fmi2Status fmi2EnterContinuousTimeMode(fmi2Component comp) {
-    inst_t *c = (inst_t *)comp;
-    if (!c) return fmi2Error;
-    c->state = S_CONT;
-    return fmi2OK;
-}
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component comp) { return enter_state(comp, S_CONT); }
 
 fmi2Status fmi2CompletedIntegratorStep(fmi2Component comp, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation) {

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from ..core.errors import InputError
-from .base import Engine, Integration
+from .base import Engine, Integration, Request
 
 #: The engine simulate, sweep and the API run unless told otherwise (``--engine``): the C engine where it can be
 #: built, else the CasADi path with one warning.
@@ -73,4 +73,4 @@ register("casadi", _casadi)
 register("c", _c)
 register("auto", _auto)
 
-__all__ = ["DEFAULT_ATOL", "DEFAULT_ENGINE", "DEFAULT_RTOL", "Engine", "Integration", "engine_names", "get_engine", "register"]
+__all__ = ["DEFAULT_ATOL", "DEFAULT_ENGINE", "DEFAULT_RTOL", "Engine", "Integration", "Request", "engine_names", "get_engine", "register"]

@@ -44,32 +44,35 @@ class Integration:
     engine: str = ""
 
 
+@dataclass(frozen=True)
+class Request:
+    """What an engine is asked to integrate: from ``x0`` at ``t[0]`` over grid ``t`` (s) with parameters ``p`` on ``road``.
+
+    ``formulation`` is "dae" (exact joints as algebraic unknowns, when the system has them)
+    or "ode"; ``max_step`` (s) bounds the step (None: the output interval);
+    ``progress(fraction)`` is called as the run advances.
+    """
+
+    model: CompiledModel
+    t: np.ndarray
+    x0: np.ndarray
+    p: np.ndarray
+    road: RoadTable
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    max_step: float | None = None
+    formulation: str = "dae"
+    progress: Callable[[float], None] | None = None
+
+
 class Engine(Protocol):
     """An integration engine (see the module docstring)."""
 
     #: Registered name ("casadi", ...), as given to ``simulate(..., engine=NAME)``.
     name: str
 
-    def integrate(
-        self,
-        model: CompiledModel,
-        t: np.ndarray,
-        x0: np.ndarray,
-        p: np.ndarray,
-        road: RoadTable,
-        *,
-        rtol: float,
-        atol: float,
-        max_step: float | None,
-        formulation: str,
-        progress: Callable[[float], None] | None,
-    ) -> Integration:
-        """Integrate from ``x0`` at ``t[0]`` over grid ``t`` (s) with parameters ``p`` on ``road``.
-
-        ``formulation`` is "dae" (exact joints as algebraic unknowns, when the system has them)
-        or "ode"; ``max_step`` (s) bounds the step (None: the engine's choice);
-        ``progress(fraction)`` is called as the run advances.
-        """
+    def integrate(self, request: Request) -> Integration:
+        """Integrate ``request`` (see :class:`Request`) and return the states and outputs on its grid."""
         ...
 
     def describe(self, model: CompiledModel, stats: dict) -> dict:
@@ -97,15 +100,15 @@ class Problem:
     exact: bool
 
 
-def check_problem(model: CompiledModel, t, x0, p, *, rtol: float, atol: float, max_step: float | None, formulation: str,
-                  exact: bool) -> Problem:
+def check_problem(request: Request, exact: bool) -> Problem:
     """The checks every engine makes on its inputs (InputError naming the field), and B0 / L0 at (x0, p).
 
     ``exact``: the engine runs the joint forces as algebraic unknowns (the system has exact
     joints and ``formulation`` is "dae").
     """
-    system = model.system
-    t = np.ascontiguousarray(t, dtype=float)
+    system = request.model.system
+    rtol, atol, max_step, formulation = request.rtol, request.atol, request.max_step, request.formulation
+    t = np.ascontiguousarray(request.t, dtype=float)
     if len(t) < 2:
         raise InputError("t", len(t), "a time grid of >= 2 samples")
     dt = float(t[1] - t[0])
@@ -116,8 +119,8 @@ def check_problem(model: CompiledModel, t, x0, p, *, rtol: float, atol: float, m
     for name, v in (("rtol", rtol), ("atol", atol)):
         if not (np.isfinite(v) and v > 0):
             raise InputError(name, v, "a finite tolerance > 0")
-    x0 = np.asarray(x0, dtype=float).ravel()
-    p = np.asarray(p, dtype=float).ravel()
+    x0 = np.asarray(request.x0, dtype=float).ravel()
+    p = np.asarray(request.p, dtype=float).ravel()
     if x0.shape != (system.nx,) or not np.all(np.isfinite(x0)):
         raise InputError("x0", "shape" if x0.shape != (system.nx,) else "values", f"{system.nx} finite state values")
     if p.shape != (system.np,):

@@ -13,7 +13,6 @@ from __future__ import annotations
 import ctypes
 import time
 import warnings
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +24,7 @@ from codegen.model import CompiledModel
 
 from ..core.errors import InputError, SolverError
 from ..progress import Interrupted
-from .base import Integration, check_problem
+from .base import Integration, Request, check_problem
 
 _DOUBLE_P = ctypes.POINTER(ctypes.c_double)
 _PROGRESS = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_double)
@@ -79,29 +78,17 @@ class CEngine:
         cache["build_s"] = lib.compile_s
         return dll
 
-    def integrate(
-        self,
-        model: CompiledModel,
-        t: np.ndarray,
-        x0: np.ndarray,
-        p: np.ndarray,
-        road,
-        *,
-        rtol: float = 1e-8,
-        atol: float = 1e-10,
-        max_step: float | None = None,
-        formulation: str = "dae",
-        progress: Callable[[float], None] | None = None,
-    ) -> Integration:
+    def integrate(self, request: Request) -> Integration:
         """Integrate from ``x0`` at t[0] over the evenly spaced grid ``t`` (s) on ``road`` (a RoadTable).
 
         The same road shift and joint-force shift as :meth:`.casadi_sundials.CasadiEngine.integrate`,
         in one SUNDIALS run over the whole grid (no chunks, no restarts); ``max_step`` (s)
         defaults to the output interval; outputs at t_k use the road velocity just after t_k.
         """
+        model, road, rtol, atol, progress = request.model, request.road, request.rtol, request.atol, request.progress
         system = model.system
-        exact = system.joints is not None and formulation == "dae"
-        pb = check_problem(model, t, x0, p, rtol=rtol, atol=atol, max_step=max_step, formulation=formulation, exact=exact)
+        exact = system.joints is not None and request.formulation == "dae"
+        pb = check_problem(request, exact)
         t, x0, p, max_step, B0, L0 = pb.t, pb.x0, pb.p, pb.max_step, pb.B0, pb.L0
         T = np.ascontiguousarray(road.T, dtype=float)
         Y = np.ascontiguousarray(road.Y, dtype=float)
@@ -197,9 +184,9 @@ class AutoEngine:
                 warnings.warn(f"C engine unavailable ({reason}): running the CasADi engine (slower)", RuntimeWarning, stacklevel=4)
             return self._casadi
 
-    def integrate(self, model: CompiledModel, t, x0, p, road, **options) -> Integration:
+    def integrate(self, request: Request) -> Integration:
         """Integrate with :meth:`choose`'s engine; the Integration names the engine that ran."""
-        return self.choose(model).integrate(model, t, x0, p, road, **options)
+        return self.choose(request.model).integrate(request)
 
     def describe(self, model: CompiledModel, stats: dict) -> dict:
         return self.choose(model).describe(model, stats)

@@ -14,7 +14,6 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Callable
 
 import casadi as ca
 import numpy as np
@@ -23,7 +22,7 @@ from codegen.model import CompiledModel
 
 from ..core.errors import SolverError
 from ..progress import Interrupted, activity
-from .base import Integration, check_problem
+from .base import Integration, Request, check_problem
 
 #: Intervals integrated per call into CasADi (one progress update each).
 CHUNK = 5000
@@ -104,20 +103,7 @@ class CasadiEngine:
 
     name = "casadi"
 
-    def integrate(
-        self,
-        model: CompiledModel,
-        t: np.ndarray,
-        x0: np.ndarray,
-        p: np.ndarray,
-        road,
-        *,
-        rtol: float = 1e-8,
-        atol: float = 1e-10,
-        max_step: float | None = None,
-        formulation: str = "dae",
-        progress: Callable[[float], None] | None = None,
-    ) -> Integration:
+    def integrate(self, request: Request) -> Integration:
         """Integrate from x0 at t[0] over grid ``t`` on the road table ``road``.
 
         ``road`` (a :class:`~crane_model.simulate.RoadTable`) gives the road with
@@ -149,14 +135,15 @@ class CasadiEngine:
         over unseen, the implicit corrector evaluating only the step's far end.
         On a rough road the steps are far below dt anyway (no cost).
         """
+        model, rtol, atol, progress = request.model, request.rtol, request.atol, request.progress
         system = model.system
-        joints = system.joints if model.dae is not None and formulation == "dae" else None
-        pb = check_problem(model, t, x0, p, rtol=rtol, atol=atol, max_step=max_step, formulation=formulation, exact=joints is not None)
+        joints = system.joints if model.dae is not None and request.formulation == "dae" else None
+        pb = check_problem(request, joints is not None)
         t, dt, max_step, x0, p, B0, L0 = pb.t, pb.dt, pb.max_step, pb.x0, pb.p, pb.B0, pb.L0
         n = len(t) - 1
         if joints is not None:
             lam_of = system.joint_force_function
-        table = road
+        table = request.road
         Y = table.at(t)
         xs = np.empty((system.nx, n + 1))
         xs[:, 0] = x0

@@ -15,7 +15,7 @@ import pytest
 from codegen.engine import unavailable
 from crane_model.api import load_vehicle
 from crane_model.core.errors import InputError
-from crane_model.engines import c_engine, get_engine
+from crane_model.engines import Request, c_engine, get_engine
 from crane_model.roads.spec import make_road
 from crane_model.run import compiled
 from crane_model.simulate import grid_road_table, simulate
@@ -81,9 +81,9 @@ def test_bad_input_is_named(option: str, value) -> None:
     table = grid_road_table(t, np.zeros((system.nu, 10)))
     x0, p = np.zeros(system.nx), system.default_parameters()
     with pytest.raises(InputError, match=option):
-        get_engine("c").integrate(model, t, x0, p, table, **{option: value})
+        get_engine("c").integrate(Request(model, t, x0, p, table, **{option: value}))
     with pytest.raises(InputError, match="x0"):
-        get_engine("c").integrate(model, t, x0[:-1], p, table)
+        get_engine("c").integrate(Request(model, t, x0[:-1], p, table))
 
 
 def test_auto_falls_back_with_one_warning(monkeypatch) -> None:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from crane_model.core.errors import InputError
-from crane_model.engines import Integration, engine_names, get_engine, register
+from crane_model.engines import Integration, Request, engine_names, get_engine, register
 from crane_model.run import run
 from crane_model.studies.quarter_truck import build_quarter_truck
 
@@ -20,9 +20,9 @@ class RecordingEngine:
         self.calls = 0
         self._inner = get_engine("casadi")
 
-    def integrate(self, model, t, x0, p, road, **options) -> Integration:
+    def integrate(self, request: Request) -> Integration:
         self.calls += 1
-        r = self._inner.integrate(model, t, x0, p, road, **options)
+        r = self._inner.integrate(request)
         return Integration(r.x, r.y, {**r.stats, "solver": "recording: " + r.stats["solver"]}, r.wall_s, self.name)
 
     def describe(self, model, stats: dict) -> dict:
