@@ -52,9 +52,14 @@ def targets(only: list[str] | None) -> list[tuple[str, str | None]]:
     return out
 
 
-def measure(target: str, joints: str | None, duration: float) -> dict:
-    """The default run's error against the reference on ``target``."""
+def measure(target: str, joints: str | None, duration: float, rtol: float | None = None, atol: float | None = None,
+            engine: str | None = None) -> dict:
+    """The default run's error against the reference on ``target`` (or the run at ``rtol``/``atol`` on ``engine``)."""
     from crane_model.engines import DEFAULT_ATOL, DEFAULT_ENGINE, DEFAULT_RTOL
+
+    rtol = DEFAULT_RTOL if rtol is None else rtol
+    atol = DEFAULT_ATOL if atol is None else atol
+    engine = DEFAULT_ENGINE if engine is None else engine
     from crane_model.run import run
     from crane_model.studies.target import resolve_target
 
@@ -63,13 +68,14 @@ def measure(target: str, joints: str | None, duration: float) -> dict:
     p = m.system.parameter_vector(m.base)
     common = dict(speed=d["speed"], duration=duration, seed=d["seed"], start_time=d["start_time"])
     t0 = time.perf_counter()
-    default = run(m.system, p, d["road"], engine=DEFAULT_ENGINE, rtol=DEFAULT_RTOL, atol=DEFAULT_ATOL, **common)
+    default = run(m.system, p, d["road"], engine=engine, rtol=rtol, atol=atol, **common)
     wall = time.perf_counter() - t0
     ref = run(m.system, p, d["road"], engine="casadi", rtol=REFERENCE_TOL[0], atol=REFERENCE_TOL[1], **common)
     static = np.asarray(ref.simulation.equilibrium.tire_forces)
     err = float(np.max(np.abs(default.simulation.tire_forces - ref.simulation.tire_forces) / static[:, None]))
-    return {"target": target, "joints": "exact" if m.system.joints is not None else "stiff",
-            "engine": default.engine.get("name"), "rtol": DEFAULT_RTOL, "atol": DEFAULT_ATOL,
+    at = int(np.argmax(np.max(np.abs(default.simulation.tire_forces - ref.simulation.tire_forces) / static[:, None], axis=0)))
+    return {"target": target, "joints": "exact" if m.system.joints is not None else "stiff", "at_s": float(default.simulation.t[at]),
+            "engine": default.engine.get("name"), "rtol": rtol, "atol": atol,
             "max_err_of_static": err, "met": err <= ACCURACY, "wall_s": wall}
 
 
@@ -77,15 +83,18 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--duration", type=float, default=6.0, help="run length, s (default 6)")
     ap.add_argument("--only", default="", help="comma-separated presets / quarter-truck suspensions (default: all)")
+    ap.add_argument("--rtol", type=float, help="instead of the default rtol")
+    ap.add_argument("--atol", type=float, help="instead of the default atol")
+    ap.add_argument("--engine", help="instead of the default engine")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args(argv)
     rows = []
     for target, joints in targets([s for s in args.only.split(",") if s]):
-        row = measure(target, joints, args.duration)
+        row = measure(target, joints, args.duration, args.rtol, args.atol, args.engine)
         rows.append(row)
         if not args.json:
             print(f"{row['target']:<40} {row['joints']:<6} {row['engine']:<7} max err {row['max_err_of_static']:.2e} "
-                  f"of static  {'met' if row['met'] else 'NOT MET'}  ({row['wall_s']:.1f} s wall)", flush=True)
+                  f"of static at {row['at_s']:.3f} s  {'met' if row['met'] else 'NOT MET'}  ({row['wall_s']:.1f} s wall)", flush=True)
     worst = max(r["max_err_of_static"] for r in rows)
     if args.json:
         print(json.dumps({"accuracy_target": ACCURACY, "worst": worst, "rows": rows}, indent=1))

@@ -47,6 +47,29 @@ def activity(what: str) -> Iterator[None]:
         raise Interrupted(f"interrupted while {what}") from None
 
 
+@contextlib.contextmanager
+def ctrl_c_flag() -> Iterator[list]:
+    """Inside the block Ctrl-C only appends True to the yielded list (no KeyboardInterrupt is raised).
+
+    For C code that calls back into Python: a KeyboardInterrupt raised inside a ctypes callback
+    is printed and dropped by ctypes, so the callback reads the flag and tells the C code to stop
+    instead. Outside the main thread (where no signal handler can be set) the block runs with
+    Ctrl-C as it is.
+    """
+    import signal
+    import threading
+
+    hit: list = []
+    if threading.current_thread() is not threading.main_thread():
+        yield hit
+        return
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: hit.append(True))
+    try:
+        yield hit
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def _is_terminal(stream) -> bool:
     try:
         return bool(stream.isatty())

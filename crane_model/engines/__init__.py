@@ -20,10 +20,11 @@ DEFAULT_ENGINE = "auto"
 
 #: The integrator tolerances a configuration runs at unless it (or ``--rtol``/``--atol``) sets its own: the loosest
 #: pair measured to keep every preset and quarter truck within 1e-3 of the static load of a tight reference run
-#: (benchmarks/accuracy.py; docs/performance.md). The library's own functions (``run.run``, ``simulate.simulate``)
-#: keep their tighter 1e-8 / 1e-10 defaults: they are the reference.
-DEFAULT_RTOL = 1e-5
-DEFAULT_ATOL = 1e-9
+#: (benchmarks/accuracy.py; docs/performance.md). At 1e-5 / 1e-9 and 1e-6 / 1e-10 the walking-beam quarter truck,
+#: whose tires lift off a fifth of the time, missed it (4.1e-3 and 3.3e-3 with exact joints, at a lift-off).
+#: The library's own functions (``run.run``, ``simulate.simulate``) keep their 1e-8 / 1e-10 defaults.
+DEFAULT_RTOL = 1e-7
+DEFAULT_ATOL = 1e-11
 
 #: name -> factory of the engine (imported on first use).
 _FACTORIES: dict[str, Callable[[], Engine]] = {}

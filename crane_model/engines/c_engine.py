@@ -23,7 +23,7 @@ from codegen.generate import c_identifier
 from codegen.model import CompiledModel
 
 from ..core.errors import InputError, SolverError
-from ..progress import Interrupted
+from ..progress import Interrupted, ctrl_c_flag
 from .base import Integration, Request, check_problem
 
 _DOUBLE_P = ctypes.POINTER(ctypes.c_double)
@@ -107,24 +107,23 @@ class CEngine:
         ys = np.empty((n, ny))
         stats = (ctypes.c_long * 9)()
         msg = ctypes.create_string_buffer(1024)
-        stop = []
-
-        def report(fraction: float) -> int:
-            try:
-                if progress:
-                    progress(fraction)
-            except KeyboardInterrupt:
-                stop.append(True)
-                return 1
-            return 0
-
-        callback = _PROGRESS(report)
         dense = -1  # the driver's rule: dense LU above DENSE_JACOBIAN non-zeros
-        t0 = time.perf_counter()
-        status = lib.crane_run(system.nx, system.nu, nz, ny, _array(p), _array(x0), _array(mu0), len(T), _array(T), _array(Y),
-                               _array(B0), _array(L0), 1 if exact else 0, n, _array(t), float(rtol), float(atol), max_step, dense,
-                               max(1, (n - 1) // PROGRESS_STEPS), callback, xs.ctypes.data_as(_DOUBLE_P), ys.ctypes.data_as(_DOUBLE_P),
-                               stats, msg, len(msg))
+        with ctrl_c_flag() as stop:  # Ctrl-C is seen at the next progress call, and the driver stops there
+
+            def report(fraction: float) -> int:
+                try:
+                    if progress and not stop:
+                        progress(fraction)
+                except KeyboardInterrupt:
+                    stop.append(True)
+                return 1 if stop else 0
+
+            callback = _PROGRESS(report)
+            t0 = time.perf_counter()
+            status = lib.crane_run(system.nx, system.nu, nz, ny, _array(p), _array(x0), _array(mu0), len(T), _array(T), _array(Y),
+                                   _array(B0), _array(L0), 1 if exact else 0, n, _array(t), float(rtol), float(atol), max_step,
+                                   dense, max(1, (n - 1) // PROGRESS_STEPS), callback, xs.ctypes.data_as(_DOUBLE_P),
+                                   ys.ctypes.data_as(_DOUBLE_P), stats, msg, len(msg))
         wall = time.perf_counter() - t0
         text = msg.value.decode(errors="replace")
         if status == 1:

@@ -7,6 +7,7 @@ import pytest
 
 from crane_model.cli import main
 from crane_model.api import load_vehicle
+from crane_model.engines import DEFAULT_ENGINE
 from crane_model.spectral.sensitivity import spectral_gradient
 
 TARGET = "truck-semi"  # the smallest preset (23 states)
@@ -37,7 +38,7 @@ def test_optimum_is_a_runnable_configuration_and_the_report_pairs_seeds(truck, t
     assert value[0] == pytest.approx(rep["spectral"]["optimum"]["objective"], rel=1e-3)
     td = rep["time_domain"]
     assert td["seeds"] == 2 and len(td["baseline_per_seed"]) == 2
-    assert (td["engine"], td["rtol"], td["atol"]) == ("casadi", 1e-6, 1e-8)
+    assert (td["engine"], td["rtol"], td["atol"]) == (DEFAULT_ENGINE, 1e-6, 1e-8)
     diff = np.array(td["optimum_per_seed"]) - np.array(td["baseline_per_seed"])
     assert td["difference_mean"] == pytest.approx(diff.mean(), rel=1e-12)
     lo, hi = td["difference_ci95"]

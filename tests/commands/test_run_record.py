@@ -14,6 +14,8 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
+from crane_model.engines import DEFAULT_ATOL, DEFAULT_RTOL
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -40,7 +42,7 @@ def test_config_toml_repeats_a_random_road_run_with_set_overrides(tmp_path):
     s = json.loads(proc.stdout)
     doc = tomllib.loads((r / "config.toml").read_text())
     assert (doc["road"], doc["speed"], doc["duration"], doc["seed"], doc["dt"], doc["joints"]) == ("good", 15.0, 3.0, 9, 0.002, "stiff")
-    assert (doc["rtol"], doc["atol"], doc["settle"]) == (1e-8, 1e-10, 0.0)
+    assert (doc["rtol"], doc["atol"], doc["settle"]) == (DEFAULT_RTOL, DEFAULT_ATOL, 0.0)
     assert doc["parameters"] == {"carrier_1.k_s": 600e3, "carrier.M": 5500.0}  # the unit converted to SI
     # summary.json: what differs from the preset, the engine, tolerances, version
     assert s["parameters_reference"] == "preset truck-semi"
@@ -49,7 +51,7 @@ def test_config_toml_repeats_a_random_road_run_with_set_overrides(tmp_path):
     assert (changed["carrier_1.k_s"]["preset"], changed["carrier_1.k_s"]["run"], changed["carrier_1.k_s"]["unit"]) == (520e3, 600e3, "N/m")
     assert (changed["carrier.M"]["preset"], changed["carrier.M"]["run"]) == (5070.0, 5500.0)
     assert s["engine"]["kernels"] == "compiled C" and s["engine"]["integrator"] == "CVODES"
-    assert s["tolerances"] == {"rtol": 1e-8, "atol": 1e-10}
+    assert s["tolerances"] == {"rtol": DEFAULT_RTOL, "atol": DEFAULT_ATOL}
     parts = s["wall_parts_s"]
     assert parts["total"] == s["wall_s"] and sum(v for k, v in parts.items() if k != "total") == pytest.approx(s["wall_s"], abs=1e-6)
     import crane_model

@@ -1,0 +1,36 @@
+"""The default run (the default engine at the default tolerances) keeps the tire forces within 1e-3 of the static load.
+
+benchmarks/accuracy.py measures it on every preset and quarter truck; here the cases where the
+default was set: the walking-beam quarter truck, whose tires lift off about a fifth of the time
+(at the earlier 1e-5 / 1e-9 and 1e-6 / 1e-10 it missed, at a lift-off), with stiff and exact
+joints, and the hydro-pneumatic quarter truck with exact joints. The same measurement at rtol 1e-5
+must miss on the walking beam: the check can fail.
+"""
+
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from benchmarks.accuracy import ACCURACY, measure  # noqa: E402
+from codegen.engine import unavailable  # noqa: E402
+from crane_model.engines import DEFAULT_ENGINE  # noqa: E402
+
+C_ENGINE = unavailable() is None
+
+
+@pytest.mark.parametrize(("suspension", "joints"), [("walking-beam", "stiff"), ("walking-beam", "exact"),
+                                                    ("hydro-pneumatic", "exact")])
+def test_default_run_meets_the_accuracy(suspension: str, joints: str) -> None:
+    row = measure(f"quarter-truck:{suspension}", joints, 6.0)
+    assert row["engine"] == ("c" if C_ENGINE else "casadi") and DEFAULT_ENGINE == "auto"
+    assert row["max_err_of_static"] <= ACCURACY, row
+
+
+def test_a_looser_tolerance_misses_on_the_walking_beam() -> None:
+    row = measure("quarter-truck:walking-beam", "exact", 6.0, rtol=1e-5, atol=1e-9)
+    assert row["max_err_of_static"] > ACCURACY, row
