@@ -1,8 +1,9 @@
 """Does the default run meet 1e-3 of the static load? Every preset and every quarter truck, against a tight reference.
 
-The default run is what ``crane-sim simulate TARGET`` integrates: the default engine
+The default run is what ``crane-sim simulate TARGET`` (or ``sweep``) integrates: the default engine
 (``crane_model.engines.DEFAULT_ENGINE``, "auto": the C engine where it can be built) at the
-default tolerances (``DEFAULT_RTOL`` / ``DEFAULT_ATOL``). The reference is the CasADi path at
+target's default tolerances (a configuration's: ``DEFAULT_RTOL`` / ``DEFAULT_ATOL``; a quarter
+truck's: ``QUARTER_TRUCK_RTOL`` / ``QUARTER_TRUCK_ATOL``). The reference is the CasADi path at
 rtol 1e-10 / atol 1e-12, the same model, road, seed and output grid. The figure is
 max over tires and samples of |F - F_ref| / static load of that tire (issue 13's rule).
 
@@ -55,16 +56,15 @@ def targets(only: list[str] | None) -> list[tuple[str, str | None]]:
 def measure(target: str, joints: str | None, duration: float, rtol: float | None = None, atol: float | None = None,
             engine: str | None = None) -> dict:
     """The default run's error against the reference on ``target`` (or the run at ``rtol``/``atol`` on ``engine``)."""
-    from crane_model.engines import DEFAULT_ATOL, DEFAULT_ENGINE, DEFAULT_RTOL
-
-    rtol = DEFAULT_RTOL if rtol is None else rtol
-    atol = DEFAULT_ATOL if atol is None else atol
-    engine = DEFAULT_ENGINE if engine is None else engine
+    from crane_model.engines import DEFAULT_ENGINE
     from crane_model.run import run
     from crane_model.studies.target import resolve_target
 
     m = resolve_target(target, joints).model
     d = m.defaults
+    rtol = d["rtol"] if rtol is None else rtol
+    atol = d["atol"] if atol is None else atol
+    engine = DEFAULT_ENGINE if engine is None else engine
     p = m.system.parameter_vector(m.base)
     common = dict(speed=d["speed"], duration=duration, seed=d["seed"], start_time=d["start_time"])
     t0 = time.perf_counter()
@@ -91,6 +91,8 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for target, joints in targets([s for s in args.only.split(",") if s]):
         row = measure(target, joints, args.duration, args.rtol, args.atol, args.engine)
+        if rows and (rows[-1]["target"], rows[-1]["joints"]) == (row["target"], row["joints"]):
+            continue  # a quarter truck without joints: "exact" is the same model
         rows.append(row)
         if not args.json:
             print(f"{row['target']:<40} {row['joints']:<6} {row['engine']:<7} max err {row['max_err_of_static']:.2e} "

@@ -97,10 +97,10 @@ def _quarter_truck_model(suspension: str, joints: str | None) -> BuiltModel:
 
     system = build_quarter_truck(suspension, joints or "stiff")
     base = case_overrides(system, QuarterTruckCase(suspension))
-    from ..engines import DEFAULT_ATOL, DEFAULT_RTOL
+    from ..engines import QUARTER_TRUCK_ATOL, QUARTER_TRUCK_RTOL
 
     defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0,
-                "rtol": DEFAULT_RTOL, "atol": DEFAULT_ATOL}
+                "rtol": QUARTER_TRUCK_RTOL, "atol": QUARTER_TRUCK_ATOL}
     return BuiltModel(f"quarter-truck-{suspension}", system, ("quarter truck",) * 2, ("front axle", "rear axle"), base, defaults)
 
 

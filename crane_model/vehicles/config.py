@@ -16,8 +16,8 @@ File schema (``kind = "vehicle"``, ``schema_version = 1``; see docs/vehicles.md)
     start_time = "1 s"
     dt = "1 ms"                    # output sample interval
     settle = "0 s"                 # left out after each tire meets the road, from its statistics
-    rtol = 1e-7                    # integrator tolerances (the defaults)
-    atol = 1e-11
+    rtol = 1e-6                    # integrator tolerances (the defaults)
+    atol = 1e-10
 
     [parameters]                   # runtime parameter overrides, as `crane-sim simulate --set`
     "boom.stiffness_scale" = 2.0

@@ -1,10 +1,11 @@
-"""The default run (the default engine at the default tolerances) keeps the tire forces within 1e-3 of the static load.
+"""The default run (the default engine at the target's default tolerances) keeps the tire forces within 1e-3 of the
+static load of a tight reference run.
 
-benchmarks/accuracy.py measures it on every preset and quarter truck; here the cases where the
-default was set: the walking-beam quarter truck, whose tires lift off about a fifth of the time
-(at the earlier 1e-5 / 1e-9 and 1e-6 / 1e-10 it missed, at a lift-off), with stiff and exact
-joints, and the hydro-pneumatic quarter truck with exact joints. The same measurement at rtol 1e-5
-must miss on the walking beam: the check can fail.
+benchmarks/accuracy.py measures it on every preset and quarter truck; here the cases that set the defaults: the
+truck-semi with exact joints (it missed at 1e-5 / 1e-9: the configurations' default), the walking-beam quarter truck,
+whose tire lifts off about a fifth of the time (it missed at 1e-6 / 1e-10 with exact joints: the quarter trucks'
+default), and the hydro-pneumatic quarter truck with exact joints. The same measurement at rtol 1e-5 must miss on
+the walking beam: the check can fail.
 """
 
 import sys
@@ -23,10 +24,10 @@ from crane_model.engines import DEFAULT_ENGINE  # noqa: E402
 C_ENGINE = unavailable() is None
 
 
-@pytest.mark.parametrize(("suspension", "joints"), [("walking-beam", "stiff"), ("walking-beam", "exact"),
-                                                    ("hydro-pneumatic", "exact")])
-def test_default_run_meets_the_accuracy(suspension: str, joints: str) -> None:
-    row = measure(f"quarter-truck:{suspension}", joints, 6.0)
+@pytest.mark.parametrize(("target", "joints"), [("truck-semi", "exact"), ("quarter-truck:walking-beam", "stiff"),
+                                               ("quarter-truck:walking-beam", "exact"), ("quarter-truck:hydro-pneumatic", "exact")])
+def test_default_run_meets_the_accuracy(target: str, joints: str) -> None:
+    row = measure(target, joints, 6.0)
     assert row["engine"] == ("c" if C_ENGINE else "casadi") and DEFAULT_ENGINE == "auto"
     assert row["max_err_of_static"] <= ACCURACY, row
 

@@ -24,7 +24,7 @@ BASELINE = json.loads((Path(__file__).parent / "data" / "baseline_d84549d.json")
 MACHINE_FIELDS = {"engine", "wall_s", "wall_parts_s", "backend"}
 REL = 1e-12
 #: The engine and tolerances the baseline was stored with (the defaults then; since issue 13 the default is the C
-#: engine at the configuration's 1e-7 / 1e-11, which benchmarks/accuracy.py holds to 1e-3 of the static load).
+#: engine at the configuration's 1e-6 / 1e-10, which benchmarks/accuracy.py holds to 1e-3 of the static load).
 STORED_RUN = ("--engine", "casadi", "--rtol", "1e-8", "--atol", "1e-10")
 
 
