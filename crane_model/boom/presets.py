@@ -14,11 +14,11 @@ field path (``geometry.dolly_m``, ``sleeves[2].area_m2``), in one
 from __future__ import annotations
 
 import math
-import tomllib
 from pathlib import Path
 from typing import Any
 
 from crane_model.core.errors import InputError
+from crane_model.core.toml_file import read_toml
 
 from .defaults import LOAD_BLOCK_KG, STEEL_E_PA, STEEL_RHO_KG_M3
 from .fe_model import BoomFE
@@ -121,13 +121,7 @@ class _Checker:
 
 def read_boom_file(path: Path) -> dict[str, Any]:
     """The TOML document of a boom file; a file that is not valid TOML or not readable is bad input."""
-    try:
-        with path.open("rb") as fh:
-            return tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise BoomDataError(str(path), [("(file)", path.name, f"valid TOML ({exc})")]) from None
-    except OSError as exc:
-        raise InputError("boom", str(path), f"a readable file ({exc.strerror})") from None
+    return read_toml(path, "boom", lambda why: BoomDataError(str(path), [("(file)", path.name, f"valid TOML ({why})")]))
 
 
 def _section(chk: _Checker, table: dict, path: str) -> Section | None:

@@ -34,7 +34,6 @@ import hashlib
 import itertools
 import json
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -42,6 +41,7 @@ import numpy as np
 
 from .. import __version__
 from ..core.errors import InputError
+from ..core.toml_file import read_toml
 from .target import BuiltModel, ModelTarget, build_target, target_from
 
 KIND = "study"
@@ -127,13 +127,7 @@ def _number(doc: dict, key: str, field: str, *, positive: bool = False) -> float
 def load_study(path: str | Path) -> Study:
     """Read and validate a study file (everything that does not need the model)."""
     path = Path(path)
-    try:
-        with path.open("rb") as fh:
-            doc = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as e:
-        raise _err("study", str(path), f"a valid TOML file ({e})") from None
-    except OSError as e:
-        raise _err("study", str(path), f"a readable file ({e.strerror})") from None
+    doc = read_toml(path, "study", lambda why: _err("study", str(path), f"a valid TOML file ({why})"))
     return study_from_dict(doc, base_dir=path.parent, source=str(path))
 
 

@@ -42,12 +42,12 @@ field path and raises one :class:`ConfigError`.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from ..core.errors import InputError
+from ..core.toml_file import read_toml
 from ..laws.joint import JOINT_MODES
 from ..suspensions.registry import canonical, template
 from .booms import BOOM_KEYS
@@ -360,13 +360,7 @@ def resolve_config_path(name_or_path: str | Path) -> Path:
 def load_config(preset_name_or_toml_path: str | Path) -> VehicleConfig:
     """Read a preset (by name) or a vehicle TOML file into a :class:`VehicleConfig` (SI)."""
     path = resolve_config_path(preset_name_or_toml_path)
-    try:
-        with path.open("rb") as fh:
-            doc = tomllib.load(fh)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(str(path), [("(file)", path.name, f"valid TOML ({exc})")]) from None
-    except OSError as exc:
-        raise InputError("config", str(path), f"a readable file ({exc.strerror})") from None
+    doc = read_toml(path, "config", lambda why: ConfigError(str(path), [("(file)", path.name, f"valid TOML ({why})")]))
     return config_from_dict(doc, source=str(path), base_dir=path.parent)
 
 
