@@ -86,6 +86,15 @@ def check_nonnegative(field: str, value: object, unit: str) -> float:
     return v
 
 
+def check_motion(speed: object, start_time: object) -> tuple[float, float]:
+    """The forward ``speed`` (m/s, > 0) and ``start_time`` (s, >= 0) every road takes, as floats.
+
+    Raises:
+        InputError: naming ``speed`` or ``start_time``.
+    """
+    return check_positive("speed", speed, "m/s"), check_nonnegative("start_time", start_time, "s")
+
+
 def past_end(value: float, end_time: float) -> bool:
     """True if the time ``value`` (s) lies beyond ``end_time`` (s), past a 1e-12 relative and absolute slack."""
     return value > end_time * (1 + 1e-12) + 1e-12

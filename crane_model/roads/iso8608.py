@@ -37,7 +37,7 @@ import numpy as np
 
 from crane_model.core.errors import InputError
 
-from .base import SplineRoad, check_finite, check_generated_for, check_nonnegative, check_positive, check_seed, check_times_within, fields_repr
+from .base import SplineRoad, check_finite, check_generated_for, check_motion, check_positive, check_seed, check_times_within, fields_repr
 from .random_road import DEFAULT_F_MAX, RandomRoad, random_seed
 
 #: ISO 8608 reference spatial frequency, cycles/m.
@@ -136,9 +136,8 @@ class SpectralRoad(SplineRoad):
         name: str | None = None,
     ) -> None:
         self.gd_n0 = check_positive("road.gd_n0", gd_n0, "m^3")
-        self.speed = check_positive("speed", speed, "m/s")
+        self.speed, self.start_time = check_motion(speed, start_time)
         self.waviness = check_finite("road.waviness", waviness, "a finite number (ISO 8608: 2)")
-        self.start_time = check_nonnegative("start_time", start_time, "s")
         end = check_finite("duration", end_time, "a finite number of s")
         self.n_min = check_positive("road.n_min", n_min, "cycles/m")
         if n_max is None:

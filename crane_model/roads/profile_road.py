@@ -35,7 +35,7 @@ import numpy as np
 
 from crane_model.core.errors import InputError
 
-from .base import SplineRoad, check_finite, check_nonnegative, check_positive, check_times_within, fields_repr
+from .base import SplineRoad, check_finite, check_motion, check_nonnegative, check_positive, check_times_within, fields_repr
 from .profile_file import MIN_SAMPLES, read_profile_file
 
 #: Caltrans profile sample spacing used in the report, m (6.4 cm = 0.21 ft).
@@ -82,8 +82,7 @@ class ProfileRoad(SplineRoad):
         if not np.all(np.isfinite(y)):
             raise InputError(where, "NaN or inf", "finite elevations in m")
         self.spacing = check_positive("road.spacing_m", spacing, "m")
-        self.speed = check_positive("speed", speed, "m/s")
-        self.start_time = check_nonnegative("start_time", start_time, "s")
+        self.speed, self.start_time = check_motion(speed, start_time)
         self.padding = bool(padding)
         self.source = None if source is None else str(source)
         #: how the file's samples were changed on reading (resampling), else None

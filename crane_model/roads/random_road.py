@@ -35,7 +35,7 @@ import numpy as np
 
 from crane_model.core.errors import InputError
 
-from .base import check_finite, check_generated_for, check_nonnegative, check_positive, check_seed, check_times_within, fields_repr
+from .base import check_finite, check_generated_for, check_motion, check_positive, check_seed, check_times_within, fields_repr
 
 #: Report Table 4.1 road roughness parameter A (m).
 ROUGHNESS_A: dict[str, float] = {
@@ -117,9 +117,8 @@ class RandomRoad:
         self.A = check_finite("road.roughness", A, allowed_a)
         if not 0.0 < self.A <= A_MAX:
             raise InputError("road.roughness", A, allowed_a)
-        self.speed = check_positive("speed", speed, "m/s")
+        self.speed, self.start_time = check_motion(speed, start_time)
         self.f_max = check_positive("road.f_max", f_max, "Hz")
-        self.start_time = check_nonnegative("start_time", start_time, "s")
         end = check_finite("duration", end_time, "a finite number of s")
         seed = check_seed("seed", seed)
         self.seed = random_seed() if seed is None else seed

@@ -25,7 +25,7 @@ import numpy as np
 
 from crane_model.core.errors import InputError
 
-from .base import check_finite, check_nonnegative, check_positive, fields_repr
+from .base import check_finite, check_motion, check_nonnegative, check_positive, fields_repr
 
 
 class SineRoad:
@@ -53,8 +53,7 @@ class SineRoad:
     ) -> None:
         self.frequency = check_positive("road.frequency_hz", frequency, "Hz")
         self.amplitude = check_positive("road.amplitude_m", amplitude, "m")
-        self.speed = check_positive("speed", speed, "m/s")
-        self.start_time = check_nonnegative("start_time", start_time, "s")
+        self.speed, self.start_time = check_motion(speed, start_time)
         if stop_s is None:
             self.stop_s = None
             self.end_time = math.inf
