@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import casadi as ca
+
+from ..core.errors import InputError
+from ..core.variables import Parameter
+
+#: The gas charges a gas spring may have (``gas_charge``, :func:`charge_parameters`), the default first.
+GAS_CHARGES = ("level", "fixed")
 
 
 def gas_pressure(volume: ca.SX, charge: ca.SX, gamma: ca.SX) -> ca.SX:
@@ -44,3 +52,22 @@ def charge_parameters(static_pressure: float, static_volume: float, what: str) -
             "p_s": dict(unit="Pa", default=static_pressure, description=f"{what} gauge pressure at gas volume V_s", positive=True),
         },
     }
+
+
+def check_gas_charge(mode: object, field: str) -> str:
+    """``mode`` if it is one of :data:`GAS_CHARGES`; InputError naming ``field`` otherwise."""
+    if mode not in GAS_CHARGES:
+        raise InputError(field, mode, f"one of {sorted(GAS_CHARGES)}")
+    return str(mode)
+
+
+def charge_constant(mode: str, parameters: Mapping[str, Parameter], static_volume: ca.SX, gamma: ca.SX, p_atm: ca.SX) -> ca.SX:
+    """The charge C = p V^gamma (Pa m^(3 gamma)) of a gas spring built with ``mode`` (:func:`charge_parameters`).
+
+    ``level``: the derived parameter ``C``; ``fixed``: from the gauge pressure
+    ``p_s`` (Pa) at ``static_volume`` (m^3), (p_s + p_atm) V_s^gamma, with
+    ``p_atm`` the atmospheric pressure (Pa).
+    """
+    if mode == "level":
+        return parameters["C"].sym
+    return (parameters["p_s"].sym + p_atm) * static_volume**gamma

@@ -55,7 +55,7 @@ from ..core.constants import GRAVITY, LIFT_OFF, P_ATM
 from ..core.errors import InputError
 from ..core.params import make_parameters
 from ..core.variables import state
-from ..laws.gas import charge_parameters, gas_energy, gas_pressure
+from ..laws.gas import charge_constant, charge_parameters, check_gas_charge, gas_energy, gas_pressure
 from ..laws.tire import tire_contact
 from . import template as tpl
 
@@ -98,14 +98,13 @@ def build_air_ride(
     ``sides = 2`` carries both sides of the pitch-plane model (report 3.9);
     ``sides = 1`` for a one-side model such as the quarter truck.
     """
-    if gas_charge not in CHARGE_PARAMETERS:
-        raise InputError(f"{name}.gas_charge", gas_charge, f"one of {sorted(CHARGE_PARAMETERS)}")
+    check_gas_charge(gas_charge, f"{name}.gas_charge")
     if sides not in (1, 2):
         raise InputError(f"{name}.sides", sides, "1 or 2")
     P = make_parameters(name, {**PARAMETERS, **CHARGE_PARAMETERS[gas_charge]}, params)
     m_a, k_t, b_t, A, V_s, gam, ls, la, b_ab = (P[n].sym for n in ("m_a", "k_t", "b_t", "A", "V_s", "gamma", "ls", "la", "b_ab"))
     g, p_atm = GRAVITY.sym, P_ATM.sym
-    C = P["C"].sym if gas_charge == "level" else (P["p_s"].sym + p_atm) * V_s**gam
+    C = charge_constant(gas_charge, P, V_s, gam, p_atm)
 
     z = state("z", "m", 0.01, "axle vertical position", kind="position")
     v = state("v", "m/s", 0.1, "axle vertical velocity", kind="velocity")
@@ -177,8 +176,7 @@ TEMPLATE = tpl.Template(
     name=KIND,
     aliases=("air_ride",),
     description="air-ride trailing arm, air bag and damper, per side (report 3.8)",
-    parameters={**PARAMETERS, **CHARGE_PARAMETERS["fixed"]},
-    options={"gas_charge": ("level", "fixed")},
+    **tpl.gas_charged(PARAMETERS, CHARGE_PARAMETERS),
     group=_group,
     quarter_truck=_quarter_truck,
     quarter_truck_values=_quarter_truck_values,

@@ -70,7 +70,7 @@ from ..core.errors import InputError
 from ..core.params import make_parameters
 from ..core.variables import state
 from ..laws.fluid_line import line_inertance, line_resistance
-from ..laws.gas import charge_parameters, gas_energy, gas_pressure
+from ..laws.gas import charge_constant, charge_parameters, check_gas_charge, gas_energy, gas_pressure
 from ..laws.joint import check_joints, joint_force
 from ..laws.tire import tire_contact
 from . import template as tpl
@@ -155,8 +155,7 @@ def build_hydro_pneumatic(
     """
     if isinstance(n_rams, bool) or not isinstance(n_rams, int) or n_rams < 1:
         raise InputError(f"{name}.n_rams", n_rams, "an integer >= 1")
-    if gas_charge not in CHARGE_PARAMETERS:
-        raise InputError(f"{name}.gas_charge", gas_charge, f"one of {sorted(CHARGE_PARAMETERS)}")
+    check_gas_charge(gas_charge, f"{name}.gas_charge")
     if sides not in (1, 2):
         raise InputError(f"{name}.sides", sides, "1 or 2")
     check_joints(joints, f"{name}.joints")
@@ -171,7 +170,7 @@ def build_hydro_pneumatic(
     )
     kappa = P["kappa"].sym if joints == "stiff" else None
     g, p_atm = GRAVITY.sym, P_ATM.sym
-    C = P["C"].sym if gas_charge == "level" else (P["p_s"].sym + p_atm) * V_s**gam
+    C = charge_constant(gas_charge, P, V_s, gam, p_atm)
 
     I_f = ca.fmax(line_inertance(L, D, rho), P["I_f_min"].sym)
     R_f = ca.if_else(R_ov > 0, R_ov, line_resistance(L, D, mu))
@@ -270,8 +269,7 @@ TEMPLATE = tpl.Template(
     name=KIND,
     aliases=("hydro_pneumatic",),
     description="hydro-pneumatic group: N rams on one accumulator, per side (report 3.6-3.7)",
-    parameters={**PARAMETERS, **CHARGE_PARAMETERS["fixed"]},
-    options={"gas_charge": ("level", "fixed")},
+    **tpl.gas_charged(PARAMETERS, CHARGE_PARAMETERS),
     extras={"pressure": dict(unit="Pa", default=STATIC_PRESSURE, description="static gauge pressure the rams are sized for",
                              positive=True)},
     group=_group,

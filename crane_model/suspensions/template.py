@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 from ..core.component import Component
 from ..core.errors import InputError
 from ..core.variables import param
+from ..laws.gas import GAS_CHARGES
 
 #: A parameter declaration: keyword arguments of :func:`crane_model.core.variables.param`.
 Spec = Mapping[str, object]
@@ -190,6 +191,17 @@ def tire_parameters(k_t: float, b_t: float, where: str) -> dict[str, dict]:
         "k_t": dict(unit="N/m", default=k_t, description=f"tire stiffness {where}", positive=True),
         "b_t": dict(unit="N*s/m", default=b_t, description=f"tire damping {where}", nonnegative=True),
     }
+
+
+def gas_charged(parameters: Mapping[str, Spec], charge: Mapping[str, Mapping[str, Spec]]) -> dict[str, object]:
+    """The ``parameters`` and ``options`` of a gas-spring sub-model's :class:`Template`.
+
+    ``parameters`` is the sub-model's own table, ``charge`` its
+    :func:`crane_model.laws.gas.charge_parameters`: a configuration may set
+    the fixed charge's gauge pressure ``p_s`` (Pa) and choose the
+    ``gas_charge`` (:data:`crane_model.laws.gas.GAS_CHARGES`, ``level`` the default).
+    """
+    return {"parameters": {**parameters, **charge["fixed"]}, "options": {"gas_charge": GAS_CHARGES}}
 
 
 def split_values(template: Template, values: Mapping[str, object]) -> tuple[dict[str, float], dict[str, object]]:
