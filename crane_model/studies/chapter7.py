@@ -188,8 +188,38 @@ def _dolly_span(fraction: float) -> Callable:
     return values
 
 
-def _load_block_sweep(figure: str, claim: str) -> SweepSpec:
-    return SweepSpec("load_block", "boom_params.load_block", "config", _span(0.0, 5200.0), figure, claim)
+def _boom_sweeps(
+    frequency: tuple[float, float, str, str], load_block: tuple[str, str], dolly: tuple[float, str, str]
+) -> tuple[SweepSpec, ...]:
+    """The three sweeps of a crane on a walking-beam carrier (report 7.2, 7.3).
+
+    Args:
+        frequency: (lowest Hz, highest Hz, figure, claim) of the boom's first frequency.
+        load_block: (figure, claim) of the load block mass, 0 to 5200 kg.
+        dolly: (nearest position as a fraction of the farthest dolly connection, figure, claim) of the dolly position.
+    """
+    f_lo, f_hi, f_figure, f_claim = frequency
+    fraction, d_figure, d_claim = dolly
+    return (
+        SweepSpec("boom_frequency", "boom.frequency_hz", "boom_frequency", _span(f_lo, f_hi), f_figure, f_claim),
+        SweepSpec("load_block", "boom_params.load_block", "config", _span(0.0, 5200.0), *load_block),
+        SweepSpec("dolly_position", "boom_params.dolly_position", "config", _dolly_span(fraction), d_figure, d_claim),
+    )
+
+
+def _boom_cases(boom: str) -> tuple[tuple[str, CaseFn], ...]:
+    """The four cases of a crane on a walking-beam carrier (report 7.2, 7.3) with a ``boom`` (``"lattice"``, ``"telescoping"``)."""
+    return (("no boom", with_boom("none")), ("rigid boom", with_boom(f"rigid:{boom}")), ("flexible boom", base_case),
+            ("walking-beam dolly", with_suspension("dolly", "3-AD-WB-IR")))
+
+
+#: The cases of a telescoping crane on a hydro-pneumatic carrier (report 7.4.1, 7.4.2) both studies run.
+_HG_CASES: tuple[tuple[str, CaseFn], ...] = (
+    ("no boom", with_boom("none")),
+    ("rigid boom, air-ride dolly", with_boom("rigid:telescoping")),
+    ("flexible boom, leaf-spring dolly", with_suspension("dolly", "3-AD-LS-I", "telescoping-tm9120")),
+    ("flexible boom, air-ride dolly", base_case),
+)
 
 
 def _line_sweep() -> SweepSpec:
@@ -209,21 +239,18 @@ STUDIES: dict[str, Chapter7Study] = {
             ReportPowerTable("7.1", "carrier", 93, (21, 21, 26, 25, 3, 2, 2), (79, 82, 63, 64, 44, 41, 31)),
             "the carrier puts 93 % of the power into the road (front tandem 42 %, rear 51 %); front tandem ~81 % and rear "
             "~64 % of their power in 0-5 Hz; dolly 7 % (tandem 5 %, rear axle 2 %), 43 % and 31 % in 0-5 Hz.",
-            cases=(("no boom", with_boom("none")), ("rigid boom", with_boom("rigid:lattice")), ("flexible boom", base_case),
-                   ("walking-beam dolly", with_suspension("dolly", "3-AD-WB-IR"))),
+            cases=_boom_cases("lattice"),
             case_figures="Figures 7.4-7.5",
             case_claim="no boom: the carrier axles carry the highest dynamic load; a rigid boom lowers the rear carrier "
                        "static and dynamic loads; a flexible boom adds little; a walking-beam dolly raises the rear carrier "
                        "and dolly loads.",
-            sweeps=(
-                SweepSpec("boom_frequency", "boom.frequency_hz", "boom_frequency", _span(4.0, 14.0), "Figure 7.6",
-                          "front carrier axles unchanged, rear carrier loads rise as the boom softens; the dolly axles "
-                          "resonate with the boom between 6 and 10 Hz."),
-                _load_block_sweep("Figure 7.7", "a heavier load block lowers the rear carrier static load a lot and raises "
-                                  "its dynamic load slightly; the dolly loads rise."),
-                SweepSpec("dolly_position", "boom_params.dolly_position", "config", _dolly_span(0.25), "Figure 7.8",
-                          "dolly at 1/4 span: carrier load lowest, dolly load highest; moving it back raises the carrier "
-                          "load, lowers the dolly load; no excessive dynamic load close to the carrier."),
+            sweeps=_boom_sweeps(
+                frequency=(4.0, 14.0, "Figure 7.6", "front carrier axles unchanged, rear carrier loads rise as the boom "
+                           "softens; the dolly axles resonate with the boom between 6 and 10 Hz."),
+                load_block=("Figure 7.7", "a heavier load block lowers the rear carrier static load a lot and raises "
+                            "its dynamic load slightly; the dolly loads rise."),
+                dolly=(0.25, "Figure 7.8", "dolly at 1/4 span: carrier load lowest, dolly load highest; moving it back "
+                       "raises the carrier load, lowers the dolly load; no excessive dynamic load close to the carrier."),
             ),
         ),
         Chapter7Study(
@@ -231,23 +258,20 @@ STUDIES: dict[str, Chapter7Study] = {
             ReportPowerTable("7.2", "carrier", 96, (24, 23, 24, 24, 2, 1, 1), (88, 90, 80, 81, 45, 41, 30)),
             "the carrier puts 96 % of the power into the road (front tandem 47 %, rear 49 %); front tandem 89 % and rear "
             "~81 % of their power in 0-5 Hz; dolly 4 %.",
-            cases=(("no boom", with_boom("none")), ("rigid boom", with_boom("rigid:telescoping")), ("flexible boom", base_case),
-                   ("walking-beam dolly", with_suspension("dolly", "3-AD-WB-IR"))),
+            cases=_boom_cases("telescoping"),
             case_figures="Figures 7.12-7.13",
             case_claim="a rigid boom adds a small static and dynamic load at the carrier pin and slightly raises the carrier "
                        "axle loads; the dolly gains much static and little dynamic load. A flexible boom (2.7 Hz) adds little "
                        "to the connection forces and dolly loads and lowers the carrier dynamic loads. A walking-beam dolly "
                        "raises the rear carrier and dolly loads.",
-            sweeps=(
-                SweepSpec("boom_frequency", "boom.frequency_hz", "boom_frequency", _span(1.0, 10.0), "Figure 7.14",
-                          "between 2 and 3.5 Hz the carrier dynamic loads drop (anti-resonance with the carrier's rigid "
-                          "modes); the dolly axles rise marginally between 2 and 4 Hz."),
-                _load_block_sweep("Figure 7.15", "with no load block the carrier axles carry the highest dynamic load; a "
-                                  "heavier block lowers the carrier static and dynamic loads; the dolly static loads rise with "
-                                  "negligible dynamic change."),
-                SweepSpec("dolly_position", "boom_params.dolly_position", "config", _dolly_span(0.5), "Figure 7.16",
-                          "dolly at 1/2 of the base sleeve: carrier load lowest, dolly load highest; moving it back raises "
-                          "the carrier load, lowers the dolly load; no excessive dynamic load at 1/2."),
+            sweeps=_boom_sweeps(
+                frequency=(1.0, 10.0, "Figure 7.14", "between 2 and 3.5 Hz the carrier dynamic loads drop (anti-resonance "
+                           "with the carrier's rigid modes); the dolly axles rise marginally between 2 and 4 Hz."),
+                load_block=("Figure 7.15", "with no load block the carrier axles carry the highest dynamic load; a heavier "
+                            "block lowers the carrier static and dynamic loads; the dolly static loads rise with negligible "
+                            "dynamic change."),
+                dolly=(0.5, "Figure 7.16", "dolly at 1/2 of the base sleeve: carrier load lowest, dolly load highest; moving "
+                       "it back raises the carrier load, lowers the dolly load; no excessive dynamic load at 1/2."),
             ),
         ),
         Chapter7Study(
@@ -255,11 +279,7 @@ STUDIES: dict[str, Chapter7Study] = {
             ReportPowerTable("7.3", "carrier", 60, (15, 18, 12, 15, 14, 13, 14), (56, 61, 47, 53, 18, 16, 10)),
             "the carrier puts 60 % of the power into the road (walking-beam TM9120: 96 %); front tandem 33 %, rear 27 %; "
             "front ~58 % and rear 50 % in 0-5 Hz; the air-ride dolly 40 %, its tandem 17 % and rear axle 10 % in 0-5 Hz.",
-            cases=(
-                ("no boom", with_boom("none")),
-                ("rigid boom, air-ride dolly", with_boom("rigid:telescoping")),
-                ("flexible boom, leaf-spring dolly", with_suspension("dolly", "3-AD-LS-I", "telescoping-tm9120")),
-                ("flexible boom, air-ride dolly", base_case),
+            cases=_HG_CASES + (
                 ("WB carrier, leaf-spring dolly", compose(with_suspension("carrier", "4-AC-WB", "telescoping-tm9120"),
                                                           with_suspension("dolly", "3-AD-LS-I", "telescoping-tm9120"))),
                 ("WB carrier, air-ride dolly", with_suspension("carrier", "4-AC-WB", "telescoping-tm9120")),
@@ -276,12 +296,7 @@ STUDIES: dict[str, Chapter7Study] = {
             ReportPowerTable("7.4", "carrier", 61, (11, 13, 8, 9, 9, 11, 13, 12, 14), (44, 46, 16, 26, 32, 36, 24, 21, 13)),
             "the carrier puts 61 % of the power into the road, the dolly 39 %; carrier tandems 24 / 17 / 20 %, dolly tandem "
             "25 % and rear axle 14 %; 0-5 Hz shares: carrier tandems ~45 / 21 / 29 %, dolly tandem 23 %, rear axle 13 %.",
-            cases=(
-                ("no boom", with_boom("none")),
-                ("rigid boom, air-ride dolly", with_boom("rigid:telescoping")),
-                ("flexible boom, leaf-spring dolly", with_suspension("dolly", "3-AD-LS-I", "telescoping-tm9120")),
-                ("flexible boom, air-ride dolly", base_case),
-            ),
+            cases=_HG_CASES,
             case_figures="Figures 7.24-7.25",
             case_claim="a rigid boom adds considerable static load, slight dynamic connection load, and no noticeable "
                        "dynamic axle load; rigid -> flexible boom on the air-ride dolly: no noticeable change; a leaf-spring "
