@@ -297,6 +297,11 @@ class BoomFE:
         return self.mass_kg + self.tip_mass_kg + sum(lm.mass_kg for lm in self.lumped)
 
     @property
+    def connection_nodes(self) -> dict[str, int]:
+        """``{"carrier": node, "dolly": node}``: where the carrier pin and the dolly connect (0-based node indices)."""
+        return {"carrier": self.carrier_node, "dolly": self.dolly_node}
+
+    @property
     def length_m(self) -> float:
         """Extent of the boom, max x - min x, m."""
         return max(self.nodes_m) - min(self.nodes_m)

@@ -199,7 +199,7 @@ def _assemble(config: VehicleConfig) -> tuple[Vehicle, list[Group]]:
     comps += [g.component for g in cgroups]
     mass_terms = [("carrier.M", 1.0)] + [(f"{g.component.name}.{n}", m) for g in cgroups for n, m in g.mass_terms]
 
-    modal, fixed_mass, boom_x0, boom_points, connection_outputs = None, 0.0, 0.0, {}, []
+    modal, boom_x0, connection_outputs = None, 0.0, []
     cg_x = {"carrier": cg_c}
     d_groups: list[Group] = []
     if dolly is not None:
@@ -209,14 +209,12 @@ def _assemble(config: VehicleConfig) -> tuple[Vehicle, list[Group]]:
         if boom_code is not None:
             modal = _reduced_boom(config, boom_code, rigid, dolly, d_body)
             fe = modal.boom
-            boom_points = {"carrier": fe.carrier_node, "dolly": fe.dolly_node}
             boom_x0 = float(c_body["pin"]) - fe.nodes_m[fe.carrier_node]
             x_node = boom_x0 + fe.nodes_m[fe.dolly_node]
-            comps.append(build_boom("boom", modal, boom_points))
+            comps.append(build_boom("boom", modal, fe.connection_nodes))
             comps.append(build_pin("carrier_pin", joints=config.joints))
             conns += [("carrier_pin.a", "carrier.pin"), ("carrier_pin.b", "boom.carrier")]
             connection_outputs.append("carrier_pin.force")
-            fixed_mass = fe.total_mass_kg
         else:
             x_node = float(c_body["pin"]) + float(config.boom_params.get("dolly_position", NO_BOOM_DOLLY_POSITION_M))
         x_first = x_node - float(d_body["pin"])
@@ -274,10 +272,8 @@ def _assemble(config: VehicleConfig) -> tuple[Vehicle, list[Group]]:
         connection_outputs=tuple(connection_outputs),
         parameters=params,
         mass_terms=tuple(mass_terms),
-        fixed_mass_kg=fixed_mass,
         modal=modal,
         boom_x0_m=boom_x0,
-        boom_points=boom_points,
         body_cg_x=cg_x,
         config=config,
     )

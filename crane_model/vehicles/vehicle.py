@@ -46,10 +46,9 @@ class Vehicle:
             sized from the statics, its ``[parameters]``). The components keep their declared
             defaults; :meth:`parameter_vector` is how these values reach the model.
         mass_terms: ``(parameter name, multiplier)``; sum of value x multiplier = runtime masses (kg).
-        fixed_mass_kg: mass in the boom's finite-element model (boom, load block, lumped dolly), kg.
-        modal: the boom's modal model (None without a boom).
+        modal: the boom's modal model (None without a boom); :attr:`fixed_mass_kg` and
+            :attr:`boom_points` come from it.
         boom_x0_m: x of boom coordinate 0 behind the front axle (m).
-        boom_points: ``{point: node}`` of the boom component.
         body_cg_x: ``{rigid-body component: x of its CG behind the front axle (m)}``;
             a body point's x is ``body_cg_x[body] + point.x_m``.
         config: the configuration it was built from.
@@ -66,13 +65,21 @@ class Vehicle:
     connection_outputs: tuple[str, ...]
     parameters: dict[str, float]
     mass_terms: tuple[tuple[str, float], ...] = ()
-    fixed_mass_kg: float = 0.0
     modal: ModalBoom | None = field(default=None, repr=False)
     boom_x0_m: float = 0.0
-    boom_points: dict[str, int] = field(default_factory=dict)
     body_cg_x: dict[str, float] = field(default_factory=dict)
     config: object = field(default=None, repr=False)
     base_parameters: dict[str, float] | None = field(default=None, repr=False)
+
+    @property
+    def fixed_mass_kg(self) -> float:
+        """Mass in the boom's finite-element model (boom, load block, lumped dolly), kg; 0 without a boom."""
+        return 0.0 if self.modal is None else self.modal.boom.total_mass_kg
+
+    @property
+    def boom_points(self) -> dict[str, int]:
+        """``{point: node}`` of the boom component (the carrier pin's and the dolly's nodes); empty without a boom."""
+        return {} if self.modal is None else self.modal.boom.connection_nodes
 
     def parameter_vector(self) -> np.ndarray:
         """Runtime parameter vector with the configuration's values (SI)."""
