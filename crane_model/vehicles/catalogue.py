@@ -106,6 +106,12 @@ def _g(kind: str, *axles: int) -> Group:
     return Group(template(kind, "catalogue group kind").name, tuple(axles))
 
 
+def _group_per_axle_dolly(code: str, description: str, kind: str, values: dict, source: str) -> PartEntry:
+    """A 3-axle crane dolly on the Table F.2 body that pivots on a pin, each axle its own ``kind`` group with ``values``."""
+    return PartEntry(code, "dolly", "crane", description, tuple(_g(kind, axle) for axle in (1, 2, 3)), F2_DOLLY,
+                     tuple(dict(values) for _ in range(3)), source=source)
+
+
 CARRIERS: dict[str, PartEntry] = {
     e.code: e
     for e in (
@@ -194,13 +200,8 @@ DOLLIES: dict[str, PartEntry] = {
             ({**WB_STEER, **DOLLY_TIRE}, dict(DOLLY_LEAF)),
             source="report Table F.1 dolly (its suspension line: axles 5-6 walking beam, 7 independent); beam masses E.3 (steering)",
         ),
-        PartEntry(
-            "3-AD-AR", "dolly", "crane", "3 axles, air ride (trailing arm, air bag, damper); pivots on a pin",
-            (_g("air-ride", 1), _g("air-ride", 2), _g("air-ride", 3)),
-            F2_DOLLY,
-            tuple(dict(AR_DOLLY) for _ in range(3)),
-            source="report Table F.2 second table, per side",
-        ),
+        _group_per_axle_dolly("3-AD-AR", "3 axles, air ride (trailing arm, air bag, damper); pivots on a pin", "air-ride", AR_DOLLY,
+                              "report Table F.2 second table, per side"),
         PartEntry(
             "3-AD-HG", "dolly", "crane", "3 axles, hydro-pneumatic: a ram pair on one accumulator and a single rear ram; pivots on a pin",
             (_g("hydro-pneumatic", 1, 2), _g("hydro-pneumatic", 3)),
@@ -215,13 +216,8 @@ DOLLIES: dict[str, PartEntry] = {
                 "statically determinate (three rams on one accumulator would leave its pitch unsupported)"
             ),
         ),
-        PartEntry(
-            "3-AD-LS-I", "dolly", "crane", "3 axles, three independent leaf springs; pivots on a pin",
-            (_g("leaf-spring", 1), _g("leaf-spring", 2), _g("leaf-spring", 3)),
-            F2_DOLLY,
-            tuple(dict(DOLLY_LEAF) for _ in range(3)),
-            source="report Tables F.1 / F.2 (first table) dolly",
-        ),
+        _group_per_axle_dolly("3-AD-LS-I", "3 axles, three independent leaf springs; pivots on a pin", "leaf-spring", DOLLY_LEAF,
+                              "report Tables F.1 / F.2 (first table) dolly"),
         PartEntry(
             "TRAILER", "dolly", "truck", "massless 2-axle walking-beam tandem (plain or spring mounted) under the semi-trailer",
             (_g("spring-mounted-walking-beam", 1, 2),),
