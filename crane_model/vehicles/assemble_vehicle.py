@@ -263,10 +263,6 @@ def _assemble(config: VehicleConfig) -> tuple[Vehicle, list[Group]]:
     for i, (tname, x) in enumerate(zip(tire_names, system.tire_x)):
         axles.append(Axle(i + 1, tname, groups_of_tires[i], (c_labels + d_labels)[i], float(x)))
     vehicle = Vehicle(
-        name=config.name,
-        carrier=carrier.code,
-        dolly=dolly.code if dolly else "none",
-        boom=config.boom if config.boom else "none",
         system=system,
         axles=tuple(axles),
         connection_outputs=tuple(connection_outputs),

@@ -9,6 +9,7 @@ import numpy as np
 from ..assembly import System
 from ..boom import ModalBoom
 from ..core.constants import GRAVITY
+from .config import VehicleConfig
 
 
 @dataclass(frozen=True)
@@ -35,8 +36,6 @@ class Vehicle:
     """A configured vehicle.
 
     Attributes:
-        name, carrier, dolly, boom: configuration name and model codes
-            (``dolly``/``boom`` ``"none"`` when absent).
         system: the assembled system.
         axles: one per tire output, same order as ``system.tire_outputs``.
         connection_outputs: output names of the boom connection forces (pins, or
@@ -51,25 +50,42 @@ class Vehicle:
         boom_x0_m: x of boom coordinate 0 behind the front axle (m).
         body_cg_x: ``{rigid-body component: x of its CG behind the front axle (m)}``;
             a body point's x is ``body_cg_x[body] + point.x_m``.
-        config: the configuration it was built from.
+        config: the configuration it was built from; :attr:`name`, :attr:`carrier`,
+            :attr:`dolly` and :attr:`boom` are read from it.
         base_parameters: ``parameters`` before the configuration's ``[parameters]``
             overrides (None: none were given, the same as ``parameters``).
     """
 
-    name: str
-    carrier: str
-    dolly: str
-    boom: str
     system: System
     axles: tuple[Axle, ...]
     connection_outputs: tuple[str, ...]
     parameters: dict[str, float]
+    config: VehicleConfig = field(repr=False)
     mass_terms: tuple[tuple[str, float], ...] = ()
     modal: ModalBoom | None = field(default=None, repr=False)
     boom_x0_m: float = 0.0
     body_cg_x: dict[str, float] = field(default_factory=dict)
-    config: object = field(default=None, repr=False)
     base_parameters: dict[str, float] | None = field(default=None, repr=False)
+
+    @property
+    def name(self) -> str:
+        """The configuration's name."""
+        return self.config.name
+
+    @property
+    def carrier(self) -> str:
+        """The carrier's catalogue code."""
+        return self.config.carrier
+
+    @property
+    def dolly(self) -> str:
+        """The dolly's catalogue code, ``"none"`` without one."""
+        return self.config.dolly or "none"
+
+    @property
+    def boom(self) -> str:
+        """The boom model code, ``"none"`` without one."""
+        return self.config.boom or "none"
 
     @property
     def fixed_mass_kg(self) -> float:
