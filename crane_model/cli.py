@@ -76,13 +76,14 @@ def _order_and_describe(sub: argparse._SubParsersAction) -> None:
 
 
 def _dispatch(argv: list[str]) -> int:
-    if argv and argv[0] in OWN_PARSER:
-        import importlib
+    """Run the subcommand of ``argv``: ``crane_model.commands.<name>.command(args)`` (``-`` in the name is ``_``), or its own parser."""
+    import importlib
 
+    if argv and argv[0] in OWN_PARSER:
         module, entry, _ = OWN_PARSER[argv[0]]
         return getattr(importlib.import_module(f"crane_model.commands.{module}"), entry)(argv[1:])
     args = build_parser().parse_args(argv)
-    return args.func(args)
+    return importlib.import_module(f"crane_model.commands.{args.command.replace('-', '_')}").command(args)
 
 
 def _one_line_warning(message, category, filename, lineno, line=None) -> str:

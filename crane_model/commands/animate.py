@@ -30,7 +30,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     an.add_argument("--fps", type=float, default=None, help="playback frames per second (default real time)")
     an.add_argument("--scale", type=float, default=20.0, help="exaggeration of the vertical motion (default 20)")
     an.add_argument("--out", metavar="FILE", help="movie.gif (default) or .mp4 (needs ffmpeg)")
-    an.set_defaults(func=command)
     return an
 
 

@@ -19,7 +19,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     cp.add_argument("--strict", action="store_true", help="also require the same suspension groups (tandems)")
     cp.add_argument("--units", choices=UNITS, default="si", help="figure units: si (kN; default) or us (lbf); the table stays SI")
     cp.add_argument("--title", help="text put in every figure title (the data manager's user title)")
-    cp.set_defaults(func=command)
     return cp
 
 

@@ -44,7 +44,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     md.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     md.add_argument("--plot", metavar="FILE", help="mode-shape plot (PNG or SVG)")
     md.add_argument("--freq-file", metavar="FILE", help="tab-separated frequency file with the mode shapes")
-    md.set_defaults(func=command)
     return md
 
 

@@ -53,7 +53,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     add_engine_options(op, rtol=1e-6, atol=1e-8, of="the time-domain check")
     op.add_argument("--out", metavar="DIR", required=True, help="output folder (replaced if it exists)")
     op.add_argument("--json", action="store_true", help="print report.json to stdout")
-    op.set_defaults(func=command)
     return op
 
 

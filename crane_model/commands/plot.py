@@ -22,7 +22,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     pl.add_argument("--modes", action="store_true", help="mark the sprung modes on the PSD (from RUN_DIR/config.toml); "
                     "also writes mode_shapes.png and frequency_out.txt")
     pl.add_argument("--mode-freqs", metavar="F1,F2", help="mark these frequencies (Hz) on the PSD")
-    pl.set_defaults(func=command)
     return pl
 
 

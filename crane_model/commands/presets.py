@@ -24,7 +24,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     pr.add_argument("--write", nargs=2, metavar=("PRESET", "FILE"),
                     help="write PRESET's configuration to FILE (parent folders are created; - writes to stdout)")
     pr.add_argument("--force", action="store_true", help="overwrite FILE")
-    pr.set_defaults(func=command)
     return pr
 
 

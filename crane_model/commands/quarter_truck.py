@@ -35,7 +35,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     q.add_argument("--json", action="store_true", help="print one JSON object")
     q.add_argument("--units", choices=UNITS, default="si", help="units of the printed output: si (kg, kN) or us (lb, lbf); inputs stay SI")
     q.add_argument("--plot", metavar="FILE", help="write the frequency-response plot (PNG or SVG)")
-    q.set_defaults(func=command)
     return q
 
 

@@ -13,7 +13,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     rp.add_argument("--axles", default=None, help="axles for per-axle figures (default all)")
     rp.add_argument("--modes", action="store_true", help="mark the sprung modes on the PSD (from RUN_DIR/config.toml)")
     rp.add_argument("--mode-freqs", metavar="F1,F2", help="mark these frequencies (Hz) on the PSD")
-    rp.set_defaults(func=command)
     return rp
 
 

@@ -14,7 +14,7 @@ from .spectral import add_spectral_parser, check_speed, load_target
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``sensitivity`` and its flags on the CLI's subparsers."""
     return add_spectral_parser(sub, "sensitivity", "exact elasticities of the spectral DLC / std / damage to every parameter, ranked",
-                               command, _own_flags)
+                               _own_flags)
 
 
 def _own_flags(c: argparse.ArgumentParser) -> None:

@@ -28,7 +28,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     sm.add_argument("--units", choices=UNITS, default="si", help=UNITS_HELP)
     sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     add_engine_options(sm)
-    sm.set_defaults(func=command)
     return sm
 
 

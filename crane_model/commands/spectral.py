@@ -16,10 +16,10 @@ from .options import JOINTS_HELP
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``spectral`` and its flags on the CLI's subparsers."""
     return add_spectral_parser(sub, "spectral", "per-axle loads, lift-off and road damage from the road PSD (linearised, no time "
-                               "stepping)", command)
+                               "stepping)")
 
 
-def add_spectral_parser(sub: argparse._SubParsersAction, name: str, text: str, command, own_flags=None) -> argparse.ArgumentParser:
+def add_spectral_parser(sub: argparse._SubParsersAction, name: str, text: str, own_flags=None) -> argparse.ArgumentParser:
     """A subcommand on the linearised vehicle (spectral, sensitivity): its target, ``own_flags(parser)``, then the shared flags."""
     c = sub.add_parser(name, help=text)
     c.add_argument("target", metavar="PRESET_OR_FILE", help="preset, configuration TOML, or quarter-truck:SUSPENSION")
@@ -32,7 +32,6 @@ def add_spectral_parser(sub: argparse._SubParsersAction, name: str, text: str, c
     c.add_argument("--exponent", type=int, default=4, help="road-damage exponent n of E[F^n]/P^n (default 4)")
     c.add_argument("--json", action="store_true", help="print one JSON object")
     c.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
-    c.set_defaults(func=command)
     return c
 
 

@@ -27,7 +27,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     st.add_argument("--out", metavar="DIR", help="study folder (default studies/<name>); a rerun into it continues the study")
     st.add_argument("--max-points", type=int, default=None, metavar="K", help="run at most K of the points not yet done, then stop")
     st.add_argument("--json", action="store_true", help="print the run summary as JSON")
-    st.set_defaults(func=command)
     return st
 
 

@@ -44,7 +44,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     sw.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes of the local dask cluster "
                     "running the points (default: one per core)")
     sw.add_argument("--scheduler", metavar="ADDRESS", help="run the points on an existing dask scheduler tcp://HOST:PORT")
-    sw.set_defaults(func=command)
     return sw
 
 

@@ -16,7 +16,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     ui.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1: this machine only)")
     ui.add_argument("--runs", default="runs", metavar="DIR", help="runs folder: the data manager's run directories (default ./runs)")
     ui.add_argument("--no-browser", action="store_true", help="do not open a browser window")
-    ui.set_defaults(func=command)
     return ui
 
 
