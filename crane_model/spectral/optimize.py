@@ -408,13 +408,11 @@ def describe(problem: Problem, values: np.ndarray) -> dict:
 
 @dataclass(frozen=True)
 class OptimisationResult:
-    """Outcome of :func:`optimise`: baseline and best values (SI), objective at both, convergence, history."""
+    """Outcome of :func:`optimise`: the varied parameters (with their bounds and baseline), best values (SI),
+    objective at both, convergence, history."""
 
-    names: tuple[str, ...]
-    start: np.ndarray
+    variables: tuple[Variable, ...]
     best: np.ndarray
-    lower: np.ndarray
-    upper: np.ndarray
     objective_start: float
     objective_best: float
     converged: bool
@@ -425,6 +423,26 @@ class OptimisationResult:
     max_violation: float
     wall_s: float
     history: list = field(default_factory=list)
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """The varied parameters' labels."""
+        return tuple(v.name for v in self.variables)
+
+    @property
+    def start(self) -> np.ndarray:
+        """The baseline values (SI)."""
+        return np.array([v.start for v in self.variables])
+
+    @property
+    def lower(self) -> np.ndarray:
+        """The lower bounds (SI)."""
+        return np.array([v.lower for v in self.variables])
+
+    @property
+    def upper(self) -> np.ndarray:
+        """The upper bounds (SI)."""
+        return np.array([v.upper for v in self.variables])
 
 
 def optimise(problem: Problem, *, max_iter: int = 60, ftol: float = 1e-6, feasibility_tol: float = 1e-6) -> OptimisationResult:
@@ -472,7 +490,7 @@ def optimise(problem: Problem, *, max_iter: int = 60, ftol: float = 1e-6, feasib
         raise InputError("--constraint", ", ".join(c.text for c in problem.constraints),
                          f"a feasible set within the bounds (no point found meets them; worst: {what} = {worst.constraints[k]:.3g} < 0)")
     best_si = to_si(best["u"])
-    return OptimisationResult(tuple(v.name for v in vs), x0, best_si, lo, hi, f0, float(best["f"]), bool(res.success),
+    return OptimisationResult(tuple(vs), best_si, f0, float(best["f"]), bool(res.success),
                               feasible, str(res.message), int(res.nit), len(problem._cache), float(best["viol"]),
                               time.perf_counter() - t0, history)
 
