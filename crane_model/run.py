@@ -142,7 +142,8 @@ def run(
     """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads.
 
     The wall time is split in ``wall_parts_s``: road (building it), compile (C code
-    generation and build, or loading it from the cache; 0 when this process has it),
+    generation and build of the kernels and of the engine's own library, or loading them from
+    the cache; 0 when this process has them),
     equilibrium, integrate (CVODES/IDAS and the outputs), statistics, and their total.
 
     ``engine`` names the integration engine (:mod:`crane_model.engines`).
@@ -166,6 +167,7 @@ def run(
     warn_outside_operating_range(rd, speed)
     t_road = time.perf_counter()
     model = compiled(system, backend) if model is None else model
+    get_engine(engine).prepare(model)  # the C engine's library: built once, counted as compile time
     t_compile = time.perf_counter()
     sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol, progress=progress, engine=engine)
     t_sim = time.perf_counter()

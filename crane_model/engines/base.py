@@ -75,6 +75,11 @@ class Engine(Protocol):
         """Integrate ``request`` (see :class:`Request`) and return the states and outputs on its grid."""
         ...
 
+    def prepare(self, model: CompiledModel) -> None:
+        """Build whatever :meth:`integrate` needs for ``model`` beyond its kernels (the C engine: its library), so that a
+        run counts that one-time cost as compile time, not as integration; nothing for an engine that needs nothing."""
+        ...
+
     def describe(self, model: CompiledModel, stats: dict) -> dict:
         """What ran, for a run summary's "engine" entry (kernels, integrator, solver, joints, ...); ``stats`` from an Integration."""
         ...

@@ -141,6 +141,10 @@ class CEngine:
         }
         return Integration(xs.T.copy(), ys.T.copy(), info, wall, self.name)
 
+    def prepare(self, model: CompiledModel) -> None:
+        """Build (or load from the cache) ``model``'s engine library; :class:`EngineUnavailable` if it cannot be."""
+        self.library(model)
+
     def describe(self, model: CompiledModel, stats: dict) -> dict:
         """Kernels, CVODES or IDAS, the linear solver, the joints, the engine library."""
         cache = model.solver_cache.get("c", {})
@@ -186,6 +190,10 @@ class AutoEngine:
     def integrate(self, request: Request) -> Integration:
         """Integrate with :meth:`choose`'s engine; the Integration names the engine that ran."""
         return self.choose(request.model).integrate(request)
+
+    def prepare(self, model: CompiledModel) -> None:
+        """The chosen engine's preparation (the C engine's library, or the warning and nothing)."""
+        self.choose(model).prepare(model)
 
     def describe(self, model: CompiledModel, stats: dict) -> dict:
         return self.choose(model).describe(model, stats)

@@ -187,6 +187,9 @@ class CasadiEngine:
                 ys[:, k : k + m] = np.asarray(_output_map(model, m)(xs[:, k : k + m], u_out[:, k : k + m], p))
         return Integration(xs, ys, stats, wall, self.name)
 
+    def prepare(self, model: CompiledModel) -> None:
+        """Nothing to build: CasADi's integrators are made (and cached on the model) per chunk length on first use."""
+
     def describe(self, model: CompiledModel, stats: dict) -> dict:
         """Kernels (compiled C or interpreter), CVODES or IDAS, the solver, the joints and the C build."""
         out = {

@@ -25,6 +25,9 @@ class RecordingEngine:
         r = self._inner.integrate(request)
         return Integration(r.x, r.y, {**r.stats, "solver": "recording: " + r.stats["solver"]}, r.wall_s, self.name)
 
+    def prepare(self, model) -> None:
+        self._inner.prepare(model)
+
     def describe(self, model, stats: dict) -> dict:
         return {"name": self.name, "solver": stats["solver"]}
 
