@@ -47,7 +47,8 @@ def test_console_boom_accepts_a_vehicle_file():
     out = cli("boom", str(VEHICLES / "telescoping-tm9120.toml"), "--json")
     assert out.returncode == 0, out.stderr
     data = json.loads(out.stdout)
-    assert data["boom_frequency_hz"] == pytest.approx(boom_frequency_hz(load_boom("telescoping-tm9120")), rel=1e-12)
+    # rel 1e-9, not 1e-12: the eigen-solve in another process (OpenBLAS threads) differed by 4e-11 on a loaded machine
+    assert data["boom_frequency_hz"] == pytest.approx(boom_frequency_hz(load_boom("telescoping-tm9120")), rel=1e-9)
     assert data["modal"]["cutoff_hz"] == 25.0
 
 
