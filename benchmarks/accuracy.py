@@ -32,9 +32,10 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-#: Issue 13: the default accuracy keeps every tire within this share of its static load.
-ACCURACY = 1e-3
-REFERENCE_TOL = (1e-10, 1e-12)
+from benchmarks.paths import REFERENCE_TOL, max_rel_error
+from benchmarks.workloads import ACCURACY
+
+__all__ = ["ACCURACY", "measure", "targets"]
 
 
 def targets(only: list[str] | None) -> list[tuple[str, str | None]]:
@@ -66,14 +67,14 @@ def measure(target: str, joints: str | None, duration: float, rtol: float | None
     atol = d["atol"] if atol is None else atol
     engine = DEFAULT_ENGINE if engine is None else engine
     p = m.system.parameter_vector(m.base)
-    common = dict(speed=d["speed"], duration=duration, seed=d["seed"], start_time=d["start_time"])
+    common = {"speed": d["speed"], "duration": duration, "seed": d["seed"], "start_time": d["start_time"]}
     t0 = time.perf_counter()
     default = run(m.system, p, d["road"], engine=engine, rtol=rtol, atol=atol, **common)
     wall = time.perf_counter() - t0
     ref = run(m.system, p, d["road"], engine="casadi", rtol=REFERENCE_TOL[0], atol=REFERENCE_TOL[1], **common)
-    static = np.asarray(ref.simulation.equilibrium.tire_forces)
-    err = float(np.max(np.abs(default.simulation.tire_forces - ref.simulation.tire_forces) / static[:, None]))
-    at = int(np.argmax(np.max(np.abs(default.simulation.tire_forces - ref.simulation.tire_forces) / static[:, None], axis=0)))
+    F, F_ref, static = default.simulation.tire_forces, ref.simulation.tire_forces, ref.simulation.equilibrium.tire_forces
+    err = max_rel_error(F, F_ref, static)
+    at = int(np.argmax(np.max(np.abs(F - F_ref) / np.asarray(static)[:, None], axis=0)))  # the sample where it is worst
     return {"target": target, "joints": "exact" if m.system.joints is not None else "stiff", "at_s": float(default.simulation.t[at]),
             "engine": default.engine.get("name"), "rtol": rtol, "atol": atol,
             "max_err_of_static": err, "met": err <= ACCURACY, "wall_s": wall}

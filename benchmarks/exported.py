@@ -66,9 +66,8 @@ def exported_path(system, p, road, t: np.ndarray, speed: float, tol: tuple[float
     Returns the path's entry (wall_s of the binary's run, max_rel_error against ``F_ref`` of ``static``,
     statistics per output interval, export and build times).
     """
-    from codegen.export_c import export_c, read_forces_csv, run_make, write_road_file
-
     from benchmarks.paths import max_rel_error
+    from codegen.export_c import export_c, read_forces_csv, run_make, write_road_file
 
     duration = float(t[-1] - t[0])
     dt = float(t[1] - t[0])
@@ -128,12 +127,19 @@ def add_exported(res: dict, paths: dict, system, p, road, t, speed, tol, F_ref, 
 
 def main(argv: list[str] | None = None) -> int:
     """Workload (b) through the reference, the in-process engine and the exported program only."""
-    from codegen.engine import unavailable as engine_unavailable
-    from codegen.model import compile_system
-
     from benchmarks.measure import progress_log, timed
     from benchmarks.paths import REFERENCE_TOL, run_cvodes
-    from benchmarks.workloads import SPEED, TOLERANCES, Settings, _path_entry, _problem, _road, _vehicle
+    from benchmarks.workloads import (
+        SPEED,
+        TOLERANCES,
+        Settings,
+        _path_entry,
+        _problem,
+        _road,
+        _vehicle,
+    )
+    from codegen.engine import unavailable as engine_unavailable
+    from codegen.model import compile_system
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--quick", action="store_true", help="the quick duration of workload (b)")

@@ -21,14 +21,11 @@ DEFAULT_ENGINE = "auto"
 #: The integrator tolerances a configuration runs at unless it (or ``--rtol``/``--atol``) sets its own: the loosest
 #: pair measured to keep every preset, with its own and with exact joints, within 1e-3 of the static load of a tight
 #: reference run (benchmarks/accuracy.py; docs/performance.md); at 1e-5 / 1e-9 the truck-semi with exact joints
-#: missed (2.1e-3). The quarter trucks run tighter (:data:`QUARTER_TRUCK_RTOL`). The library's own functions
+#: missed (2.1e-3). The quarter trucks run tighter
+#: (:data:`crane_model.studies.quarter_truck.QUARTER_TRUCK_RTOL`). The library's own functions
 #: (``run.run``, ``simulate.simulate``) keep their 1e-8 / 1e-10 defaults.
 DEFAULT_RTOL = 1e-6
 DEFAULT_ATOL = 1e-10
-#: The quarter trucks' default tolerances: the walking-beam quarter truck, whose tire lifts off a fifth of the time,
-#: missed 1e-3 at a lift-off at 1e-6 / 1e-10 with exact joints (3.3e-3); a quarter-truck run takes well under 1 s.
-QUARTER_TRUCK_RTOL = 1e-7
-QUARTER_TRUCK_ATOL = 1e-11
 
 #: name -> factory of the engine (imported on first use).
 _FACTORIES: dict[str, Callable[[], Engine]] = {}
@@ -78,4 +75,4 @@ register("casadi", _casadi)
 register("c", _c)
 register("auto", _auto)
 
-__all__ = ["DEFAULT_ATOL", "DEFAULT_ENGINE", "DEFAULT_RTOL", "QUARTER_TRUCK_ATOL", "QUARTER_TRUCK_RTOL", "Engine", "Integration", "Request", "engine_names", "get_engine", "register"]
+__all__ = ["DEFAULT_ATOL", "DEFAULT_ENGINE", "DEFAULT_RTOL", "Engine", "Integration", "Request", "engine_names", "get_engine", "register"]

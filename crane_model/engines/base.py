@@ -105,11 +105,11 @@ class Problem:
     exact: bool
 
 
-def check_problem(request: Request, exact: bool) -> Problem:
+def check_problem(request: Request) -> Problem:
     """The checks every engine makes on its inputs (InputError naming the field), and B0 / L0 at (x0, p).
 
-    ``exact``: the engine runs the joint forces as algebraic unknowns (the system has exact
-    joints and ``formulation`` is "dae").
+    ``Problem.exact``: the joint forces run as algebraic unknowns (the system has exact joints and
+    ``formulation`` is "dae").
     """
     system = request.model.system
     rtol, atol, max_step, formulation = request.rtol, request.atol, request.max_step, request.formulation
@@ -130,6 +130,7 @@ def check_problem(request: Request, exact: bool) -> Problem:
         raise InputError("x0", "shape" if x0.shape != (system.nx,) else "values", f"{system.nx} finite state values")
     if p.shape != (system.np,):
         raise InputError("p", p.shape, f"{system.np} parameter values")
+    exact = system.joints is not None and formulation == "dae"
     u0 = np.zeros(system.nu)
     B0 = np.ascontiguousarray(system.road_input_jacobian(x0, u0, p), dtype=float)
     L0 = np.ascontiguousarray(system.joint_force_input_jacobian(x0, u0, p), dtype=float) if exact else None

@@ -87,9 +87,8 @@ class CEngine:
         """
         model, road, rtol, atol, progress = request.model, request.road, request.rtol, request.atol, request.progress
         system = model.system
-        exact = system.joints is not None and request.formulation == "dae"
-        pb = check_problem(request, exact)
-        t, x0, p, max_step, B0, L0 = pb.t, pb.x0, pb.p, pb.max_step, pb.B0, pb.L0
+        pb = check_problem(request)
+        t, x0, p, max_step, B0, L0, exact = pb.t, pb.x0, pb.p, pb.max_step, pb.B0, pb.L0, pb.exact
         T = np.ascontiguousarray(road.T, dtype=float)
         Y = np.ascontiguousarray(road.Y, dtype=float)
         if Y.shape != (system.nu, len(T)) or len(T) < 2 or np.any(np.diff(T) <= 0):

@@ -137,8 +137,8 @@ class CasadiEngine:
         """
         model, rtol, atol, progress = request.model, request.rtol, request.atol, request.progress
         system = model.system
-        joints = system.joints if model.dae is not None and request.formulation == "dae" else None
-        pb = check_problem(request, joints is not None)
+        pb = check_problem(request)
+        joints = system.joints if pb.exact else None
         t, dt, max_step, x0, p, B0, L0 = pb.t, pb.dt, pb.max_step, pb.x0, pb.p, pb.B0, pb.L0
         n = len(t) - 1
         if joints is not None:

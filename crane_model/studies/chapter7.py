@@ -245,12 +245,12 @@ STUDIES: dict[str, Chapter7Study] = {
                        "static and dynamic loads; a flexible boom adds little; a walking-beam dolly raises the rear carrier "
                        "and dolly loads.",
             sweeps=_boom_sweeps(
-                frequency=(4.0, 14.0, "Figure 7.6", "front carrier axles unchanged, rear carrier loads rise as the boom "
-                           "softens; the dolly axles resonate with the boom between 6 and 10 Hz."),
-                load_block=("Figure 7.7", "a heavier load block lowers the rear carrier static load a lot and raises "
-                            "its dynamic load slightly; the dolly loads rise."),
-                dolly=(0.25, "Figure 7.8", "dolly at 1/4 span: carrier load lowest, dolly load highest; moving it back "
-                       "raises the carrier load, lowers the dolly load; no excessive dynamic load close to the carrier."),
+                frequency=(4.0, 14.0, "Figure 7.6", ("front carrier axles unchanged, rear carrier loads rise as the boom "
+                           "softens; the dolly axles resonate with the boom between 6 and 10 Hz.")),
+                load_block=("Figure 7.7", ("a heavier load block lowers the rear carrier static load a lot and raises "
+                            "its dynamic load slightly; the dolly loads rise.")),
+                dolly=(0.25, "Figure 7.8", ("dolly at 1/4 span: carrier load lowest, dolly load highest; moving it back "
+                       "raises the carrier load, lowers the dolly load; no excessive dynamic load close to the carrier.")),
             ),
         ),
         Chapter7Study(
@@ -265,13 +265,13 @@ STUDIES: dict[str, Chapter7Study] = {
                        "to the connection forces and dolly loads and lowers the carrier dynamic loads. A walking-beam dolly "
                        "raises the rear carrier and dolly loads.",
             sweeps=_boom_sweeps(
-                frequency=(1.0, 10.0, "Figure 7.14", "between 2 and 3.5 Hz the carrier dynamic loads drop (anti-resonance "
-                           "with the carrier's rigid modes); the dolly axles rise marginally between 2 and 4 Hz."),
-                load_block=("Figure 7.15", "with no load block the carrier axles carry the highest dynamic load; a heavier "
+                frequency=(1.0, 10.0, "Figure 7.14", ("between 2 and 3.5 Hz the carrier dynamic loads drop (anti-resonance "
+                           "with the carrier's rigid modes); the dolly axles rise marginally between 2 and 4 Hz.")),
+                load_block=("Figure 7.15", ("with no load block the carrier axles carry the highest dynamic load; a heavier "
                             "block lowers the carrier static and dynamic loads; the dolly static loads rise with negligible "
-                            "dynamic change."),
-                dolly=(0.5, "Figure 7.16", "dolly at 1/2 of the base sleeve: carrier load lowest, dolly load highest; moving "
-                       "it back raises the carrier load, lowers the dolly load; no excessive dynamic load at 1/2."),
+                            "dynamic change.")),
+                dolly=(0.5, "Figure 7.16", ("dolly at 1/2 of the base sleeve: carrier load lowest, dolly load highest; moving "
+                       "it back raises the carrier load, lowers the dolly load; no excessive dynamic load at 1/2.")),
             ),
         ),
         Chapter7Study(

@@ -44,6 +44,13 @@ def suspensions() -> tuple[str, ...]:
 #: Suspension kind names when this module was loaded (CLI choices read :func:`suspensions`).
 SUSPENSIONS = suspensions()
 
+#: A quarter-truck run's default integrator tolerances (a sweep's; benchmarks/accuracy.py): tighter than a
+#: configuration's (crane_model.engines.DEFAULT_RTOL) because the walking-beam quarter truck, whose tire lifts off
+#: a fifth of the time, missed 1e-3 of the static load at a lift-off at 1e-6 / 1e-10 with exact joints (3.3e-3);
+#: a quarter-truck run takes well under 1 s.
+QUARTER_TRUCK_RTOL = 1e-7
+QUARTER_TRUCK_ATOL = 1e-11
+
 #: Tire per side (report E.1): (stiffness N/m, damping N s/m).
 TIRES = {"wide-single": (1.225e6, 1.05e3), "dual": (1.64e6, 2.10e3)}
 #: Unsprung mass per axle (report E.1), kg; walking beams per tandem: crane_model.suspensions.walking_beam.BEAMS.

@@ -81,7 +81,7 @@ def resolve_target(spec: str, joints: str | None = None) -> ResolvedTarget:
     ``spectral``, ``sensitivity``, ``export-c``, ``export-fmu``). ``joints`` (``"stiff"`` / ``"exact"``, None: the
     configuration's; a quarter truck's default is stiff) sets the joint mode. A quarter truck's ``base`` holds the
     Chapter 6 case's values (:func:`~crane_model.studies.quarter_truck.case_overrides`); a vehicle's, its configuration's
-    overrides. ``defaults`` holds the run settings (road, speed m/s, duration s, seed, start_time s).
+    overrides. ``defaults`` holds the run settings (road, speed m/s, duration s, seed, start_time s, rtol, atol).
     """
     if spec.startswith(QUARTER_TRUCK):
         suspension = spec[len(QUARTER_TRUCK):]
@@ -93,12 +93,16 @@ def resolve_target(spec: str, joints: str | None = None) -> ResolvedTarget:
 
 
 def _quarter_truck_model(suspension: str, joints: str | None) -> BuiltModel:
-    from .quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+    from .quarter_truck import (
+        QUARTER_TRUCK_ATOL,
+        QUARTER_TRUCK_RTOL,
+        QuarterTruckCase,
+        build_quarter_truck,
+        case_overrides,
+    )
 
     system = build_quarter_truck(suspension, joints or "stiff")
     base = case_overrides(system, QuarterTruckCase(suspension))
-    from ..engines import QUARTER_TRUCK_ATOL, QUARTER_TRUCK_RTOL
-
     defaults = {"road": "average", "speed": 20.0, "duration": 10.0, "seed": 1, "start_time": 1.0,
                 "rtol": QUARTER_TRUCK_RTOL, "atol": QUARTER_TRUCK_ATOL}
     return BuiltModel(f"quarter-truck-{suspension}", system, ("quarter truck",) * 2, ("front axle", "rear axle"), base, defaults)

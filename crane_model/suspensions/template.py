@@ -188,8 +188,8 @@ def tire_parameters(k_t: float, b_t: float, where: str) -> dict[str, dict]:
     """The parameter-table rows of a suspension's tires: stiffness ``k_t`` (N/m) and damping ``b_t`` (N s/m) defaults;
     ``where`` says which tires they stand for, e.g. ``"(one side)"``, ``"of the axle (both sides)"``."""
     return {
-        "k_t": dict(unit="N/m", default=k_t, description=f"tire stiffness {where}", positive=True),
-        "b_t": dict(unit="N*s/m", default=b_t, description=f"tire damping {where}", nonnegative=True),
+        "k_t": {"unit": "N/m", "default": k_t, "description": f"tire stiffness {where}", "positive": True},
+        "b_t": {"unit": "N*s/m", "default": b_t, "description": f"tire damping {where}", "nonnegative": True},
     }
 
 

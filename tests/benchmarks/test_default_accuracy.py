@@ -17,9 +17,9 @@ ROOT = Path(__file__).resolve().parents[2]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from benchmarks.accuracy import ACCURACY, measure  # noqa: E402
-from codegen.engine import unavailable  # noqa: E402
-from crane_model.engines import DEFAULT_ENGINE  # noqa: E402
+from benchmarks.accuracy import ACCURACY, measure
+from codegen.engine import unavailable
+from crane_model.engines import DEFAULT_ENGINE
 
 C_ENGINE = unavailable() is None
 

@@ -9,7 +9,7 @@ from crane_model.core.toml_file import read_toml
 
 
 class _NotToml(Exception):
-    pass
+    """The caller's own error type for a file that is not TOML."""
 
 
 def test_reads_the_document(tmp_path):

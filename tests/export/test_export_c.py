@@ -3,15 +3,21 @@
 from __future__ import annotations
 
 import filecmp
-import re
 import os
+import re
 import subprocess
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
-from export_helpers import SPEED, engine_available, needs_sundials, python_path, seeded_road
+from export_helpers import (
+    SPEED,
+    engine_available,
+    needs_sundials,
+    python_path,
+    seeded_road,
+)
 
 from codegen.export_c import (
     ExportError,
@@ -22,7 +28,6 @@ from codegen.export_c import (
 )
 from crane_model.core.errors import InputError
 from crane_model.studies.quarter_truck import SUSPENSIONS, build_quarter_truck
-
 
 #: The in-process engines the program is compared with (the C engine where it can be built).
 ENGINES_AVAILABLE = ("casadi", "c") if engine_available() is None else ("casadi",)
@@ -305,7 +310,7 @@ def test_one_kernel_set_one_naming(joints):
     fmu_files, _ = model_files(em, fmu=True)
     m = em.model
     for text in (files["model_engine.c"], fmu_files["model_kernels.c"]):
-        defined = set(re.findall(r"^CASADI_SYMBOL_EXPORT int (\w+)\(const casadi_real\*\* arg", text, re.M))
+        defined = set(re.findall(r"^CASADI_SYMBOL_EXPORT int (\w+)\(const casadi_real\*\* arg", text, re.MULTILINE))
         assert set(engine_names) <= defined
         assert {f"{m}_road_input_jac", f"{m}_static", f"{m}_equilibrium"} <= defined
         assert f"{m}_jac" not in defined and f"{m}_static_jac" not in defined

@@ -28,7 +28,8 @@ def sim(tmp_path_factory) -> Path:
 
 
 def _run(exe: Path, road: str, out: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([str(exe), road, "-o", str(out), "--speed", repr(V), *TIGHT], capture_output=True, text=True, timeout=300)
+    return subprocess.run([str(exe), road, "-o", str(out), "--speed", repr(V), *TIGHT], capture_output=True, text=True, timeout=300,
+                          check=False)
 
 
 def _forces(exe: Path, road: str, tmp_path: Path) -> np.ndarray:

@@ -65,8 +65,8 @@ def test_preset_agrees_with_run(tmp_path, preset, joints):
 
 def _info_vectors(text: str) -> tuple[np.ndarray, np.ndarray]:
     """Start state and parameters printed by ``--info``."""
-    x = [float(v) for v in re.findall(r"^  x\[\d+\] \S+ \[[^\]]*\] = (\S+)", text, re.M)]
-    p = [float(v) for v in re.findall(r"^  p\[\d+\] \S+ \[[^\]]*\] = (\S+)", text, re.M)]
+    x = [float(v) for v in re.findall(r"^  x\[\d+\] \S+ \[[^\]]*\] = (\S+)", text, re.MULTILINE)]
+    p = [float(v) for v in re.findall(r"^  p\[\d+\] \S+ \[[^\]]*\] = (\S+)", text, re.MULTILINE)]
     return np.array(x), np.array(p)
 
 

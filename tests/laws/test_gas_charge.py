@@ -7,7 +7,13 @@ import pytest
 
 from crane_model.core.errors import InputError
 from crane_model.core.params import make_parameters
-from crane_model.laws.gas import GAS_CHARGES, charge_constant, charge_parameters, check_gas_charge, gas_pressure
+from crane_model.laws.gas import (
+    GAS_CHARGES,
+    charge_constant,
+    charge_parameters,
+    check_gas_charge,
+    gas_pressure,
+)
 
 P_ATM = 101325.0
 
