@@ -25,6 +25,7 @@ if str(ROOT) not in sys.path:
 from benchmarks.measure import progress_log
 from benchmarks.workloads import (
     ACCURACY,
+    ENGINE_REALTIME_TARGETS,
     TOLERANCES,
     Settings,
     workload_a,
@@ -92,7 +93,7 @@ def targets(results: dict) -> list[dict]:
                 f"{v:.2f}x real time ({b['duration_s']:g} s simulated in {px['wall_s']:.2f} s at rtol {px['rtol']:g}, error {px['max_rel_error']:.1e} of static "
                 f"against the stiff reference, of which the model difference {b['model_difference_exact_vs_stiff']:.1e}; "
                 f"{px['numerical_error_own_reference']:.1e} against its own reference)")
-    for key, name, floor in (("b", "engine", 20.0), ("b", "engine_exact", 100.0), ("a", "engine_exact", 500.0)):
+    for key, name, floor in ENGINE_REALTIME_TARGETS:
         r = results.get(key)
         if r and f"realtime_factor_{name}" in r:
             v, pe = r[f"realtime_factor_{name}"], r["paths"][name]

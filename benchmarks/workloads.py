@@ -51,6 +51,8 @@ MATCHED_TOL = (1e-5, 1e-9)
 #: hydro-pneumatic quarter truck exact 5.4e-3 at (1e-3, 1e-7), 1.4e-3 at (1e-4, 1e-8), 2.4e-4 at (1e-5, 1e-9).
 ENGINE_TOL = (1e-4, 1e-8)
 ENGINE_TOL_QUARTER_TRUCK_EXACT = (1e-5, 1e-9)
+#: Issue 13's real-time targets of the C engine: (workload, path, real-time factor).
+ENGINE_REALTIME_TARGETS = (("b", "engine", 20.0), ("b", "engine_exact", 100.0), ("a", "engine_exact", 500.0))
 TOLERANCES = {
     "a": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL, "compiled_exact": MATCHED_TOL,
           "engine": ENGINE_TOL, "engine_exact": ENGINE_TOL_QUARTER_TRUCK_EXACT},

@@ -50,7 +50,7 @@ import numpy as np
 
 from crane_model import __version__
 from crane_model.assembly import System
-from crane_model.core.constants import LIFT_OFF
+from crane_model.core.constants import DEFAULT_ATOL, DEFAULT_RTOL, LIFT_OFF
 from crane_model.core.errors import CraneSimError, InputError
 from crane_model.results.files import new_directory
 
@@ -80,6 +80,7 @@ class ExportModel:
         p: full runtime parameter vector (derived parameters filled in).
         speed: forward speed for the baked-in tire delays (m/s).
         codes: configuration codes (free text; empty if none).
+        rtol, atol: the exported program's default integrator tolerances (the target's own defaults).
     """
 
     system: System
@@ -90,9 +91,12 @@ class ExportModel:
     codes: str = ""
     lift_off_index: int = -1
     static_fixed: tuple[tuple[int, float], ...] = field(default=())
+    rtol: float = DEFAULT_RTOL
+    atol: float = DEFAULT_ATOL
 
 
-def prepare(system: System, p: np.ndarray | None, *, x0: np.ndarray | None = None, speed: float = 20.0, codes: str = "") -> ExportModel:
+def prepare(system: System, p: np.ndarray | None, *, x0: np.ndarray | None = None, speed: float = 20.0, codes: str = "",
+            rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL) -> ExportModel:
     """Solve the static equilibrium for ``p`` (defaults if None) and collect the export data."""
     from crane_model.equilibrium import solve_equilibrium
 
@@ -100,6 +104,9 @@ def prepare(system: System, p: np.ndarray | None, *, x0: np.ndarray | None = Non
         raise InputError("system", type(system).__name__, "an assembled crane_model.assembly.System")
     if not (np.isfinite(speed) and speed > 0):
         raise InputError("speed", speed, "a finite speed > 0 m/s")
+    for name, v in (("rtol", rtol), ("atol", atol)):
+        if not (np.isfinite(v) and 0 < v < 0.1):
+            raise InputError(name, v, "a tolerance in (0, 0.1)")
     eq = solve_equilibrium(system, p)
     x = eq.x if x0 is None else np.array(x0, dtype=float).ravel()
     if x.shape != (system.nx,) or not np.all(np.isfinite(x)):
@@ -108,7 +115,8 @@ def prepare(system: System, p: np.ndarray | None, *, x0: np.ndarray | None = Non
         lift = system.parameter_index(LIFT_OFF.name)
     except InputError:
         lift = -1
-    return ExportModel(system, c_identifier(system.name), x, np.asarray(eq.p, dtype=float), float(speed), codes, lift, tuple(system.static_fixed))
+    return ExportModel(system, c_identifier(system.name), x, np.asarray(eq.p, dtype=float), float(speed), codes, lift, tuple(system.static_fixed),
+                       float(rtol), float(atol))
 
 
 def kernel_set(em: ExportModel, *, fmu: bool = False) -> list[ca.Function]:
@@ -253,6 +261,8 @@ def model_header(em: ExportModel, guid: str, *, guard: str = "CRANE_MODEL_H") ->
              f"#define NDERIVED {len(derived):>2}  /* parameters solved at static equilibrium */",
              f"#define P_LIFT_OFF_INDEX {em.lift_off_index}  /* tire lift-off switch, set to 0 while solving statics (-1: none) */",
              f"#define DEFAULT_SPEED {c_double(em.speed)}  /* m/s: forward speed for the tire delays tire_x / speed */",
+             f"#define DEFAULT_RTOL {c_double(em.rtol)}  /* the simulator's default tolerances: the target's own */",
+             f"#define DEFAULT_ATOL {c_double(em.atol)}",
              "", "/* ---- states x[NX] (initial value MODEL_X0[], the static equilibrium) ---- */",
              _table([(xs[i], str(i), v.unit, f"{v.name}: {v.description}; x0 = {em.x0[i]:.10g}") for i, v in enumerate(s.states)]),
              "", "/* ---- inputs u[NU]: road velocity under each tire; tire_x = distance behind the front axle ---- */",
@@ -424,7 +434,7 @@ def c_project_files(em: ExportModel, *, linsol: str = "auto") -> dict[str, str]:
     files["README.md"] = render(
         "README_c.md.in", MODEL=em.model, NAME=s.name, VERSION=__version__, CODES=em.codes or "(none)",
         NX=str(s.nx), NU=str(s.nu), NP=str(s.np), NY=str(len(s.outputs)), SPEED=f"{em.speed:g}",
-        LINSOL=default_linsol,
+        RTOL=f"{em.rtol:g}", ATOL=f"{em.atol:g}", LINSOL=default_linsol,
         TIRES="\n".join(f"| {i} | `{v.name}` | {s.tire_x[i]:g} | `{s.outputs[s.tire_outputs[i]].name}` |" for i, v in enumerate(s.inputs)),
         PARAMS="\n".join(f"| `{n}` | {q.unit} | {em.p[i]:.10g} | {q.description}{' (derived: solved at equilibrium)' if q.derived else ''} |"
                          for i, (n, q) in enumerate(zip(s.parameter_names, s.parameters))),
@@ -440,6 +450,8 @@ def export_c(
     x0: np.ndarray | None = None,
     speed: float = 20.0,
     codes: str = "",
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
     linsol: str = "auto",
     overwrite: bool = False,
     build: bool = False,
@@ -455,6 +467,9 @@ def export_c(
         speed: forward speed baked in for the tire delays (m/s); the driver's
             ``--speed`` overrides it.
         codes: configuration codes recorded in the files.
+        rtol, atol: the program's default tolerances (its ``--rtol`` / ``--atol``
+            override them): the library's configuration default unless the
+            target has its own (a quarter truck's, see ``crane-sim export-c``).
         linsol: ``"dense"``, ``"klu"`` (sparse, SuiteSparse) or ``"auto"``
             (the engine's rule: dense LU above 25 % non-zeros of the
             Jacobian, else KLU) as the Makefile's default.
@@ -467,7 +482,7 @@ def export_c(
         ExportError: ``make`` failed (nothing written).
     """
     final = check_target(Path(out_dir), kind="directory", overwrite=overwrite)
-    em = prepare(system, p, x0=x0, speed=speed, codes=codes)
+    em = prepare(system, p, x0=x0, speed=speed, codes=codes, rtol=rtol, atol=atol)
     files = c_project_files(em, linsol=linsol)
     exe = None
     with new_directory(final) as tmp:

@@ -30,9 +30,10 @@
  * --dt DT    output every DT seconds from the first sample time (default:
  *            at every road sample time).
  * --t-end T  stop time, s (default: the last road sample time).
- * --rtol R, --atol A   integrator tolerances (default 1e-6, 1e-9: within
- *            2.2e-4 of the static tire load of a tight reference on the
- *            quarter trucks, see docs/export.md).
+ * --rtol R, --atol A   integrator tolerances (default DEFAULT_RTOL,
+ *            DEFAULT_ATOL of model.h: the exported target's own defaults,
+ *            measured to keep it within 1e-3 of the static tire load of a
+ *            tight reference, see docs/export.md).
  * --formulation dae|ode   exports with exact joints: dae (default) runs IDAS
  *            on the DAE (joint forces algebraic), ode CVODES on the
  *            eliminated ODE. Stiff-joint exports: ode only.
@@ -584,7 +585,7 @@ static double num_arg(int argc, char **argv, int *i) {
 
 int main(int argc, char **argv) {
     const char *road_path = NULL, *out_path = "tire_forces.csv", *param_path = NULL, *sets[MAX_SETS];
-    double speed = DEFAULT_SPEED, dt_out = 0.0, t_end = NAN, rtol = 1e-6, atol = 1e-9;
+    double speed = DEFAULT_SPEED, dt_out = 0.0, t_end = NAN, rtol = DEFAULT_RTOL, atol = DEFAULT_ATOL;
     int all_outputs = 0, interval_mean = 0, info = 0, n_sets = 0, dae = NZ > 0, i, k, nout, ncol, *cols, n_knots, status;
     double p[NP], x0[NX], tau[NU > 0 ? NU : 1], B0[NX * (NU > 0 ? NU : 1)], L0[(NZ > 0 ? NZ : 1) * (NU > 0 ? NU : 1)];
     double mu0[NZ > 0 ? NZ : 1], zeros[NU > 0 ? NU : 1];

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.constants import DEFAULT_ATOL, DEFAULT_RTOL
 from ..core.errors import CraneSimError, InputError
 
 
@@ -29,6 +30,8 @@ class Target:
     p: np.ndarray
     codes: str
     speed: float | None = None
+    rtol: float = DEFAULT_RTOL  # the exported program's default tolerances: the target's own
+    atol: float = DEFAULT_ATOL
 
 
 def resolve_target(target: str, overrides: dict[str, float] | None = None) -> Target:
@@ -41,13 +44,14 @@ def resolve_target(target: str, overrides: dict[str, float] | None = None) -> Ta
 
     resolved = resolve(target)
     system = resolved.model.system
+    tol = {k: float(resolved.model.defaults[k]) for k in ("rtol", "atol")}
     if resolved.vehicle is None:
-        return Target(system, system.parameter_vector(overrides or {}), codes=target)
+        return Target(system, system.parameter_vector(overrides or {}), codes=target, **tol)
     vehicle = resolved.vehicle
     p = system.parameter_vector(overrides or {}, base=vehicle.parameter_vector())
     parts = [f"{role}={getattr(vehicle, role)}" for role in ("carrier", "dolly", "boom") if getattr(vehicle, role) not in (None, "", "none")]
     codes = f"{vehicle.name}: {' '.join(parts)}" if parts else vehicle.name
-    return Target(system, np.asarray(p, dtype=float), codes, float(resolved.config.speed_m_s))
+    return Target(system, np.asarray(p, dtype=float), codes, float(resolved.config.speed_m_s), **tol)
 
 
 def _overrides(items: Sequence[str]) -> dict[str, float]:
@@ -87,7 +91,7 @@ def run_export_c(argv: Sequence[str] | None = None) -> int:
     def action(args, tgt, speed):
         from codegen.export_c import export_c
 
-        r = export_c(tgt.system, tgt.p, args.out, speed=speed, codes=tgt.codes, linsol=args.linsol, overwrite=args.force, build=args.build)
+        r = export_c(tgt.system, tgt.p, args.out, speed=speed, codes=tgt.codes, rtol=tgt.rtol, atol=tgt.atol, linsol=args.linsol, overwrite=args.force, build=args.build)
         run = f"{r.path}/{r.model}_sim" if args.build else f"make -C {r.path} && {r.path}/{r.model}_sim"
         return f"wrote {r.path} ({len(r.files)} files); run: {run} road.csv -o tire_forces.csv"
 

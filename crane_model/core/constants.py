@@ -24,3 +24,12 @@ LIFT_OFF = param(
 JOINT_RATE = param("joint_rate", "1/s", 200.0, "decay rate of an exact joint's gap error (Baumgarte stabilisation)", positive=True)
 
 SHARED = (GRAVITY, P_ATM, LIFT_OFF, JOINT_RATE)
+
+#: The integrator tolerances (relative; absolute, in each state's SI unit) a configuration and an exported C
+#: simulator run at unless it (or ``--rtol``/``--atol``) sets its own: the loosest pair measured to keep every preset, with its own and with exact joints, within 1e-3 of the static load of a tight
+#: reference run (benchmarks/accuracy.py; docs/performance.md); at 1e-5 / 1e-9 the truck-semi with exact joints
+#: missed (2.1e-3). The quarter trucks run tighter
+#: (:data:`crane_model.studies.quarter_truck.QUARTER_TRUCK_RTOL`). The library's own functions
+#: (``run.run``, ``simulate.simulate``) keep their 1e-8 / 1e-10 defaults.
+DEFAULT_RTOL = 1e-6
+DEFAULT_ATOL = 1e-10

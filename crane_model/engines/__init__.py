@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from ..core.constants import DEFAULT_ATOL, DEFAULT_RTOL  # the default tolerances (re-exported: simulate, sweep, config)
 from ..core.errors import InputError
 from .base import Engine, Integration, Request
 
@@ -18,14 +19,6 @@ from .base import Engine, Integration, Request
 #: built, else the CasADi path with one warning.
 DEFAULT_ENGINE = "auto"
 
-#: The integrator tolerances a configuration runs at unless it (or ``--rtol``/``--atol``) sets its own: the loosest
-#: pair measured to keep every preset, with its own and with exact joints, within 1e-3 of the static load of a tight
-#: reference run (benchmarks/accuracy.py; docs/performance.md); at 1e-5 / 1e-9 the truck-semi with exact joints
-#: missed (2.1e-3). The quarter trucks run tighter
-#: (:data:`crane_model.studies.quarter_truck.QUARTER_TRUCK_RTOL`). The library's own functions
-#: (``run.run``, ``simulate.simulate``) keep their 1e-8 / 1e-10 defaults.
-DEFAULT_RTOL = 1e-6
-DEFAULT_ATOL = 1e-10
 
 #: name -> factory of the engine (imported on first use).
 _FACTORIES: dict[str, Callable[[], Engine]] = {}

@@ -65,7 +65,7 @@ def test_c_matches_python_path(tmp_path, road_file, suspension):
         assert err.max() < 1e-6, f"{suspension} vs engine {engine}: max tire-force error {err.max():.3g} of static load"
     # the default tolerances are the safe pair: within 1e-3 of the static load of the tight reference
     proc = _run(r.executable, str(path), "-o", str(out))
-    assert proc.returncode == 0 and "rtol=1e-06 atol=1e-09" in proc.stderr, proc.stderr
+    assert proc.returncode == 0 and "rtol=1e-06 atol=1e-10" in proc.stderr, proc.stderr
     err = np.abs(read_forces_csv(out)[1][:, 1:].T - ref.tire_forces) / ref.equilibrium.tire_forces[:, None]
     assert err.max() < 1e-3, f"{suspension} at the default tolerances: {err.max():.3g} of static load"
 

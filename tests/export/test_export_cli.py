@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import re
+import subprocess
 
 import numpy as np
 import pytest
@@ -12,7 +14,9 @@ from codegen.export_c import write_road_file
 from crane_model.assembly import assemble
 from crane_model.bodies.rigid_body import build_rigid_body
 from crane_model.commands import export as export_cli
+from crane_model.studies.quarter_truck import QUARTER_TRUCK_ATOL, QUARTER_TRUCK_RTOL
 from crane_model.suspensions.leaf_spring import build_leaf_spring
+from crane_model.vehicles import load_config
 
 
 def test_export_c_cli_writes_project(tmp_path, capsys):
@@ -29,9 +33,27 @@ def test_export_c_cli_writes_project(tmp_path, capsys):
 
 @needs_sundials
 def test_export_c_cli_build(tmp_path):
+    """The built program runs at its target's own default tolerances (a quarter truck's: QUARTER_TRUCK_RTOL/ATOL)."""
     out = tmp_path / "qt"
     assert export_cli.run_export_c(["quarter-truck:walking-beam", "--out", str(out), "--build"]) == 0
-    assert (out / "qt_walking_beam_sim").exists()
+    exe = out / "qt_walking_beam_sim"
+    assert exe.exists()
+    road = tmp_path / "road.csv"
+    t = np.linspace(0.0, 0.2, 201)
+    write_road_file(road, t, 0.01 * np.sin(2 * np.pi * 5 * t))
+    proc = subprocess.run([str(exe), str(road), "-o", str(tmp_path / "f.csv")], capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert f"rtol={QUARTER_TRUCK_RTOL:g} atol={QUARTER_TRUCK_ATOL:g}" in proc.stderr, proc.stderr
+
+
+def test_export_c_cli_preset_tolerances(tmp_path):
+    """A preset's export defaults to its configuration's tolerances, in model.h and the README."""
+    out = tmp_path / "ts"
+    assert export_cli.run_export_c(["truck-semi", "--out", str(out)]) == 0
+    config = load_config("truck-semi")
+    header = (out / "model.h").read_text()
+    assert re.search(rf"#define DEFAULT_RTOL {config.rtol!r}\b", header) and re.search(rf"#define DEFAULT_ATOL {config.atol!r}\b", header), header[:3000]
+    assert f"--rtol` (default {config.rtol:g})" in (out / "README.md").read_text()
 
 
 @pytest.mark.parametrize("argv, message", [
