@@ -33,7 +33,13 @@ if str(ROOT) not in sys.path:
 
 import numpy as np
 
-from benchmarks.workloads import ENGINE_REALTIME_TARGETS, TOLERANCES, Settings, _problem, _vehicle
+from benchmarks.workloads import (
+    ENGINE_REALTIME_TARGETS,
+    TOLERANCES,
+    Settings,
+    benchmark_problem,
+    preset_vehicle,
+)
 from codegen.engine import unavailable
 from codegen.model import compile_system
 from crane_model.simulate import integrate
@@ -43,12 +49,16 @@ def _case(key: str, path: str):
     """(label, system, parameters) of a benchmark path: workload a's quarter truck or b's GMK6250."""
     joints = "exact" if path.endswith("exact") else "stiff"
     if key == "a":
-        from crane_model.studies.quarter_truck import QuarterTruckCase, build_quarter_truck, case_overrides
+        from crane_model.studies.quarter_truck import (
+            QuarterTruckCase,
+            build_quarter_truck,
+            case_overrides,
+        )
 
         system = build_quarter_truck("hydro-pneumatic", joints)
         return f"(a) hydro-pneumatic quarter truck, {joints} joints", system, system.parameter_vector(
             case_overrides(system, QuarterTruckCase("hydro-pneumatic")))
-    v = _vehicle("telescoping-gmk6250", joints)
+    v = preset_vehicle("telescoping-gmk6250", joints)
     return f"(b) GMK6250, {joints} joints", v.system, v.parameter_vector()
 
 
@@ -57,7 +67,7 @@ def measure(key: str, path: str, target: float, s: Settings, repeats: int) -> di
     label, system, p = _case(key, path)
     duration = s.a_duration if key == "a" else s.b_duration
     rtol, atol = TOLERANCES[key][path]
-    eq, t, u = _problem(system, p, duration)
+    eq, t, u = benchmark_problem(system, p, duration)
     model = compile_system(system)
     runs = {}
     for name, road, max_step in (("road", u, None), ("flat", np.zeros_like(u), None), ("outputs", np.zeros_like(u), duration)):

@@ -134,9 +134,9 @@ def main(argv: list[str] | None = None) -> int:
         TOLERANCES,
         Settings,
         _path_entry,
-        _problem,
         _road,
-        _vehicle,
+        benchmark_problem,
+        preset_vehicle,
     )
     from codegen.engine import unavailable as engine_unavailable
     from codegen.model import compile_system
@@ -149,10 +149,10 @@ def main(argv: list[str] | None = None) -> int:
 
     log = progress_log()
 
-    v = _vehicle("telescoping-gmk6250")
+    v = preset_vehicle("telescoping-gmk6250")
     system, p, duration = v.system, v.parameter_vector(), s.b_duration
     tol = TOLERANCES["b"]["engine"]
-    eq, t, u = _problem(system, p, duration)
+    eq, t, u = benchmark_problem(system, p, duration)
     compiled = compile_system(system)
     ref = run_cvodes(compiled, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
     res: dict = {"workload": "b", "label": "GMK6250 preset, average road, 20 m/s, 1 kHz", "system": system.summary(), "duration_s": duration}

@@ -89,7 +89,8 @@ def _road(duration: float):
     return make_road("average", speed=SPEED, duration=duration, seed=SEED, start_time=ROAD_START)
 
 
-def _problem(system, p, duration: float):
+def benchmark_problem(system, p, duration: float):
+    """The static equilibrium, the 1 kHz grid (s) and the seeded road's interval inputs (m/s) every path of a workload runs."""
     eq = solve_equilibrium(system, p)
     t = time_grid(duration, DT)
     u = road_inputs(system, _road(duration), t, SPEED)
@@ -133,7 +134,7 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
     res: dict = {"workload": key, "label": label, "system": system.summary(), "duration_s": duration}
     res.update(compile_times(system))
     log(f"({key}) compile cold {res['compile_cold_s']:.2f} s, warm {res['compile_warm_s']:.3f} s")
-    eq, t, u = _problem(system, p, duration)
+    eq, t, u = benchmark_problem(system, p, duration)
     static = eq.tire_forces
     compiled = compile_system(system)
     interp = compile_system(system, backend="interpreter")
@@ -237,7 +238,8 @@ def workload_a(s: Settings, log) -> dict:
                                s.a_duration, s.a_scipy_duration, s, log, exact=(systems["exact"], ps["exact"]))
 
 
-def _vehicle(name: str, joints: str = "stiff"):
+def preset_vehicle(name: str, joints: str = "stiff"):
+    """The built vehicle of preset ``name`` with ``joints`` ("stiff" or "exact")."""
     import dataclasses
 
     from crane_model.vehicles import build_vehicle, load_config
@@ -246,8 +248,8 @@ def _vehicle(name: str, joints: str = "stiff"):
 
 
 def workload_b(s: Settings, log) -> dict:
-    v = _vehicle("telescoping-gmk6250")
-    vx = _vehicle("telescoping-gmk6250", "exact")
+    v = preset_vehicle("telescoping-gmk6250")
+    vx = preset_vehicle("telescoping-gmk6250", "exact")
     return simulation_workload("b", "GMK6250 preset, average road, 20 m/s, 1 kHz", v.system, v.parameter_vector(), s.b_duration, s.b_scipy_duration, s, log,
                                exact=(vx.system, vx.parameter_vector()))
 
@@ -259,7 +261,7 @@ def workload_c(s: Settings, log) -> dict:
     """100 runs of the TM9120 preset, one runtime parameter swept, one compilation."""
     from crane_model import run as run_module
 
-    v = _vehicle("telescoping-tm9120")
+    v = preset_vehicle("telescoping-tm9120")
     system = v.system
     p0 = v.parameter_vector()
     i = system.parameter_index(SWEEP_PARAMETER)
@@ -293,7 +295,7 @@ def workload_c(s: Settings, log) -> dict:
     p = p0.copy()
     p[i] = values[len(values) // 2]
     d = s.c_baseline_duration
-    eq, t, u = _problem(system, p, d)
+    eq, t, u = benchmark_problem(system, p, d)
     compiled = compile_system(system)
     ref = run_cvodes(compiled, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
     tol = TOLERANCES["c"]
@@ -319,7 +321,7 @@ def workload_d(s: Settings, log) -> dict:
     """Eigenvalues and every tire force's frequency response of the GMK6250 at 2,000 frequencies."""
     from crane_model.linear import linearize, modes, road_response, transfer
 
-    v = _vehicle("telescoping-gmk6250")
+    v = preset_vehicle("telescoping-gmk6250")
     system = v.system
     p = v.parameter_vector()
     freqs = np.linspace(0.1, 50.0, N_FREQ)

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from ..core.constants import DEFAULT_ATOL, DEFAULT_RTOL  # the default tolerances (re-exported: simulate, sweep, config)
+# the default tolerances, re-exported (simulate, sweep, the configurations)
+from ..core.constants import DEFAULT_ATOL, DEFAULT_RTOL
 from ..core.errors import InputError
 from .base import Engine, Integration, Request
 

@@ -28,7 +28,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from benchmarks.paths import REFERENCE_TOL, max_rel_error, run_cvodes, run_scipy
-from benchmarks.workloads import ACCURACY, SPEED, TOLERANCES, _problem, _road
+from benchmarks.workloads import ACCURACY, SPEED, TOLERANCES, _road, benchmark_problem
 from codegen import compile_system
 from crane_model.equilibrium import solve_equilibrium
 from crane_model.simulate import road_inputs
@@ -66,7 +66,7 @@ def window_error(system, eq, t, u, ref, path, tol, k, n, model=None):
 @pytest.fixture(scope="module")
 def qt_problem():
     s, p = quarter_truck()
-    eq, t, u = _problem(s, p, 0.4)
+    eq, t, u = benchmark_problem(s, p, 0.4)
     model = compile_system(s)
     ref = run_cvodes(model, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
     return s, model, eq, t, u, ref
@@ -110,7 +110,7 @@ def test_quarter_truck_paths_within_accuracy(qt_problem, path):
 @pytest.fixture(scope="module")
 def gmk_problem():
     s, p = gmk6250()
-    eq, t, u = _problem(s, p, 0.95)  # every axle is on the road after 17.3 m / 20 m/s = 0.86 s
+    eq, t, u = benchmark_problem(s, p, 0.95)  # every axle is on the road after 17.3 m / 20 m/s = 0.86 s
     model = compile_system(s)
     ref = run_cvodes(model, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
     return s, model, eq, t, u, ref
@@ -151,7 +151,7 @@ def test_quarter_truck_exact_joints_within_accuracy_of_the_stiff_reference(qt_pr
 
     s_stiff, _, eq, t, u, ref = qt_problem
     s = build_quarter_truck("hydro-pneumatic", "exact")
-    eq_x, _, ux = _problem(s, s.parameter_vector(case_overrides(s, QuarterTruckCase("hydro-pneumatic"))), float(t[-1]))
+    eq_x, _, ux = benchmark_problem(s, s.parameter_vector(case_overrides(s, QuarterTruckCase("hydro-pneumatic"))), float(t[-1]))
     np.testing.assert_array_equal(ux, u)
     model = compile_system(s)
     run = run_cvodes(model, t, ux, eq_x.x, eq_x.p, *TOLERANCES["a"]["compiled_exact"], "compiled_exact")
