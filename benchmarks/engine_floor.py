@@ -4,7 +4,7 @@
 
 For each real-time target of benchmarks/run.py (:data:`benchmarks.workloads.ENGINE_REALTIME_TARGETS`:
 the GMK6250 with stiff and with exact joints, the hydro-pneumatic quarter truck with exact joints) the
-same model, grid, start state and tolerances as that benchmark run three ways on the C engine:
+same model, grid, start state, tolerances and BDF order limit as that benchmark run three ways on the C engine:
 
 * **road**: the benchmark's run (the seeded average road);
 * **flat**: no road input, the same step bound (the output interval): the cheapest steps the engine
@@ -35,6 +35,7 @@ import numpy as np
 
 from benchmarks.workloads import (
     ENGINE_REALTIME_TARGETS,
+    MAX_ORDER,
     TOLERANCES,
     Settings,
     benchmark_problem,
@@ -67,21 +68,23 @@ def measure(key: str, path: str, target: float, s: Settings, repeats: int) -> di
     label, system, p = _case(key, path)
     duration = s.a_duration if key == "a" else s.b_duration
     rtol, atol = TOLERANCES[key][path]
+    order = MAX_ORDER.get(key, {}).get(path)
     eq, t, u = benchmark_problem(system, p, duration)
     model = compile_system(system)
     runs = {}
     for name, road, max_step in (("road", u, None), ("flat", np.zeros_like(u), None), ("outputs", np.zeros_like(u), duration)):
-        integrate(model, t, road, eq.x, eq.p, rtol=rtol, atol=atol, max_step=max_step, engine="c")  # builds the engine, untimed
+        integrate(model, t, road, eq.x, eq.p, rtol=rtol, atol=atol, max_step=max_step, max_order=order, engine="c")  # builds the engine, untimed
         walls = []
         for _ in range(repeats):
             t0 = time.perf_counter()
-            r = integrate(model, t, road, eq.x, eq.p, rtol=rtol, atol=atol, max_step=max_step, engine="c")
+            r = integrate(model, t, road, eq.x, eq.p, rtol=rtol, atol=atol, max_step=max_step, max_order=order, engine="c")
             walls.append(time.perf_counter() - t0)
         runs[name] = {"wall_s": statistics.median(walls), "steps": int(r.stats["nsteps"]), "residuals": int(r.stats["nfevals"]),
                       "error_test_failures": int(r.stats["netfails"])}
     road, flat, out = runs["road"], runs["flat"], runs["outputs"]
     budget = duration / target
     res = {"label": label, "key": key, "path": path, "target_realtime": target, "duration_s": duration, "rtol": rtol, "atol": atol,
+           "max_order": order or 5,
            "runs": runs, "budget_s": budget, "realtime_factor": duration / road["wall_s"],
            "realtime_factor_flat": duration / flat["wall_s"], "realtime_factor_outputs_only": duration / out["wall_s"],
            "road_steps_per_ms": road["steps"] / duration / 1e3,
@@ -109,7 +112,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     for r in results:
         road, flat, out = (r["runs"][k] for k in ("road", "flat", "outputs"))
-        print(f"{r['label']}: {r['duration_s']:g} s at rtol {r['rtol']:g}, atol {r['atol']:g}; target {r['target_realtime']:g}x "
+        print(f"{r['label']}: {r['duration_s']:g} s at rtol {r['rtol']:g}, atol {r['atol']:g}, BDF order <= {r['max_order']}; target {r['target_realtime']:g}x "
               f"real time = {1e3 * r['budget_s']:.1f} ms")
         print(f"  road     {1e3 * road['wall_s']:8.1f} ms  {r['realtime_factor']:7.1f}x  {road['steps']:7d} steps "
               f"({r['road_steps_per_ms']:.2f} per ms, {road['error_test_failures']} failed), {r['us_per_road_step']:.1f} us per step")

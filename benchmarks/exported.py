@@ -60,8 +60,9 @@ def _stats(stderr: str) -> dict:
 
 
 def exported_path(system, p, road, t: np.ndarray, speed: float, tol: tuple[float, float], F_ref: np.ndarray, static: np.ndarray,
-                  repeats: int, log) -> dict:
-    """Export ``system`` at ``p``, build it, run it on ``road`` over the grid ``t`` (s) at ``tol`` = (rtol, atol).
+                  repeats: int, log, max_order: int | None = None) -> dict:
+    """Export ``system`` at ``p``, build it, run it on ``road`` over the grid ``t`` (s) at ``tol`` = (rtol, atol) and
+    ``max_order`` (the BDF order limit; None: the program's default, 5).
 
     Returns the path's entry (wall_s of the binary's run, max_rel_error against ``F_ref`` of ``static``,
     statistics per output interval, export and build times).
@@ -84,7 +85,8 @@ def exported_path(system, p, road, t: np.ndarray, speed: float, tol: tuple[float
         log(f"(b) exported: export-c {t_export:.1f} s, make {t_build:.1f} s")
         exe = r.path / f"{r.model}_sim"
         cmd = [str(exe), str(d / "road.csv"), "--dt", repr(dt), "--t-end", repr(float(t[-1])), "--inputs", "interval-mean",
-               "--rtol", repr(tol[0]), "--atol", repr(tol[1]), "-o", str(d / "forces.csv")]
+               "--rtol", repr(tol[0]), "--atol", repr(tol[1]), "-o", str(d / "forces.csv"),
+               *(["--max-order", str(max_order)] if max_order else [])]
         times = []
         for _ in range(max(1, repeats)):
             t0 = time.perf_counter()
@@ -102,21 +104,22 @@ def exported_path(system, p, road, t: np.ndarray, speed: float, tol: tuple[float
     wall = statistics.median(times)
     return {
         "wall_s": wall, "wall_times_s": times, "simulated_s": duration, "wall_per_simulated_s": wall / duration,
-        "max_rel_error": err, "accuracy_met": bool(err <= 1e-3), "rtol": tol[0], "atol": tol[1],
+        "max_rel_error": err, "accuracy_met": bool(err <= 1e-3), "rtol": tol[0], "atol": tol[1], "max_order": st.get("max_order"),
         "stats": {"intervals": n_int, "nsteps": st.get("steps"), "nfevals": st.get("rhs"), "nlinsetups": st.get("lin_setups"),
                   "linear_solver": st.get("linsol"), "integrator": st.get("integrator")},
         "export_s": t_export, "build_s": t_build, "timed": "the binary's run only (read the road, crane_run, write the CSV)",
     }
 
 
-def add_exported(res: dict, paths: dict, system, p, road, t, speed, tol, F_ref, static, repeats: int, log) -> None:
+def add_exported(res: dict, paths: dict, system, p, road, t, speed, tol, F_ref, static, repeats: int, log,
+                 max_order: int | None = None) -> None:
     """Workload (b): add the "exported" path and ``exported_vs_engine_wall_ratio`` to ``res``, or the reason it did not run."""
     why = unavailable()
     if why is not None:
         res["exported_unavailable"] = why
         log(f"(b) exported program skipped: {why}")
         return
-    pe = exported_path(system, p, road, t, speed, tol, F_ref, static, repeats, log)
+    pe = exported_path(system, p, road, t, speed, tol, F_ref, static, repeats, log, max_order)
     paths["exported"] = pe
     res["exported_max_rel_error"] = pe["max_rel_error"]
     if "engine" in paths:
@@ -130,6 +133,7 @@ def main(argv: list[str] | None = None) -> int:
     from benchmarks.measure import progress_log, timed
     from benchmarks.paths import REFERENCE_TOL, run_cvodes
     from benchmarks.workloads import (
+        MAX_ORDER,
         SPEED,
         TOLERANCES,
         Settings,
@@ -151,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
 
     v = preset_vehicle("telescoping-gmk6250")
     system, p, duration = v.system, v.parameter_vector(), s.b_duration
-    tol = TOLERANCES["b"]["engine"]
+    tol, order = TOLERANCES["b"]["engine"], MAX_ORDER["b"].get("engine")
     eq, t, u = benchmark_problem(system, p, duration)
     compiled = compile_system(system)
     ref = run_cvodes(compiled, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
@@ -159,12 +163,12 @@ def main(argv: list[str] | None = None) -> int:
     paths: dict = {}
     why = engine_unavailable()
     if why is None:
-        te = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol, "engine", engine="c"), s.repeats)
+        te = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol, "engine", engine="c", max_order=order), s.repeats)
         paths["engine"] = _path_entry(te.result, ref.tire_forces, eq.tire_forces, duration, tol, te)
         log(f"(b) C engine {paths['engine']['wall_s']:.2f} s, error {paths['engine']['max_rel_error']:.2e}")
     else:
         res["engine_unavailable"] = why
-    add_exported(res, paths, system, p, _road(duration), t, SPEED, tol, ref.tire_forces, eq.tire_forces, s.repeats, log)
+    add_exported(res, paths, system, p, _road(duration), t, SPEED, tol, ref.tire_forces, eq.tire_forces, s.repeats, log, order)
     res["paths"] = paths
     for name, pth in paths.items():
         print(f"{name:<10} wall {pth['wall_s']:.3f} s for {duration:g} s simulated, error {pth['max_rel_error']:.1e} of static "

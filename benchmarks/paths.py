@@ -53,10 +53,11 @@ class PathRun:
 
 
 def run_cvodes(model: CompiledModel, t: np.ndarray, u: np.ndarray, x0: np.ndarray, p: np.ndarray, rtol: float, atol: float, name: str,
-               engine: str = "casadi") -> PathRun:
-    """Compiled or interpreter path (the backend is the model's); ``engine`` "casadi" or "c" (crane_model.engines)."""
+               engine: str = "casadi", max_order: int | None = None) -> PathRun:
+    """Compiled or interpreter path (the backend is the model's); ``engine`` "casadi" or "c" (crane_model.engines);
+    ``max_order`` the BDF order limit (None: 5)."""
     t0 = time.perf_counter()
-    run = integrate(model, t, u, x0, p, rtol=rtol, atol=atol, engine=engine)
+    run = integrate(model, t, u, x0, p, rtol=rtol, atol=atol, engine=engine, max_order=max_order)
     x, y, stats = run.x, run.y, run.stats
     wall = time.perf_counter() - t0
     return PathRun(name, y[list(model.system.tire_outputs)], wall, dict(stats), x)

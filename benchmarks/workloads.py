@@ -50,6 +50,12 @@ MATCHED_TOL = (1e-5, 1e-9)
 #: GMK6250 stiff joints 6.9e-4 at (1e-4, 1e-8), 8.5e-3 at (1e-3, 1e-6); GMK6250 exact 2.6e-4 at (1e-4, 1e-7);
 #: hydro-pneumatic quarter truck exact 5.4e-3 at (1e-3, 1e-7), 1.4e-3 at (1e-4, 1e-8), 2.4e-4 at (1e-5, 1e-9).
 ENGINE_TOL = (1e-4, 1e-8)
+#: BDF order limit per workload and path (None elsewhere: SUNDIALS' 5). With stiff joints the joints' lightly damped
+#: kHz modes sit near the imaginary axis, outside the stability region of BDF orders 3-5 (A(alpha)-stable only), so
+#: CVODES at its default order limit holds the step to ~19 per ms whatever the tolerance; BDF2 is A-stable: 4.9 steps
+#: per ms and half the error at rtol 1e-4 on the GMK6250 (docs/performance.md). IDAS on the exact joints takes more
+#: steps at order <= 2 (4.1 against 2.7 per ms), so it keeps 5.
+MAX_ORDER = {"a": {"engine": 2}, "b": {"engine": 2}}
 ENGINE_TOL_QUARTER_TRUCK_EXACT = (1e-5, 1e-9)
 #: Issue 13's real-time targets of the C engine: (workload, path, real-time factor).
 ENGINE_REALTIME_TARGETS = (("b", "engine", 20.0), ("b", "engine_exact", 100.0), ("a", "engine_exact", 500.0))
@@ -112,6 +118,7 @@ def _path_entry(run, F_ref, static, duration, tol, timed_run=None) -> dict:
         "accuracy_met": bool(err <= ACCURACY),
         "rtol": tol[0],
         "atol": tol[1],
+        "max_order": run.stats.get("max_order"),
         "stats": run.stats,
     }
     if timed_run is not None:
@@ -170,7 +177,8 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
 
     engine_missing = unavailable()
     if engine_missing is None:  # the C engine (issue 13): same problem, same tolerances, against the same reference
-        te = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol["engine"], "engine", engine="c"), s.repeats)
+        order = MAX_ORDER.get(key, {}).get("engine")
+        te = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol["engine"], "engine", engine="c", max_order=order), s.repeats)
         paths["engine"] = _path_entry(te.result, F_ref, static, duration, tol["engine"], te)
         res["realtime_factor_engine"] = duration / paths["engine"]["wall_s"]
         res["engine_speedup_vs_casadi"] = paths["compiled"]["wall_s"] / paths["engine"]["wall_s"]
@@ -181,7 +189,8 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
     if key == "b":  # the exported program (issue 13): export-c, make, the binary on the engine path's road, grid and tolerances
         from .exported import add_exported
 
-        add_exported(res, paths, system, p, _road(duration), t, SPEED, tol["engine"], F_ref, static, s.repeats, log)
+        add_exported(res, paths, system, p, _road(duration), t, SPEED, tol["engine"], F_ref, static, s.repeats, log,
+                     max_order=MAX_ORDER.get(key, {}).get("engine"))
     if exact is not None:
         xs, xp = exact
         res_exact = compile_times(xs)
@@ -197,7 +206,9 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
         res["model_difference_exact_vs_stiff"] = max_rel_error(ref_x.tire_forces, F_ref, static)
         res["realtime_factor_exact"] = duration / paths["compiled_exact"]["wall_s"]
         if engine_missing is None:
-            tex = timed(lambda: run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *tol["engine_exact"], "engine_exact", engine="c"), s.repeats)
+            order_x = MAX_ORDER.get(key, {}).get("engine_exact")
+            tex = timed(lambda: run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *tol["engine_exact"], "engine_exact", engine="c", max_order=order_x),
+                        s.repeats)
             paths["engine_exact"] = _path_entry(tex.result, F_ref, static, duration, tol["engine_exact"], tex)
             paths["engine_exact"]["numerical_error_own_reference"] = max_rel_error(tex.result.tire_forces, ref_x.tire_forces, eq_x.tire_forces)
             res["realtime_factor_engine_exact"] = duration / paths["engine_exact"]["wall_s"]

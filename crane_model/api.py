@@ -106,14 +106,15 @@ def check_tolerance(name: str, value: float | None) -> float | None:
 
 
 def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=None, settle=None,
-                     progress=True, engine: str | None = None, rtol: float | None = None, atol: float | None = None) -> RunResult:
+                     progress=True, engine: str | None = None, rtol: float | None = None, atol: float | None = None,
+                     max_order: int | None = None) -> RunResult:
     """Run a vehicle with the config's road/speed/duration/seed/dt/settling time/tolerances unless given.
 
     ``overrides``: runtime parameters {full name: SI value} on top of the vehicle's.
     ``progress``: True draws a bar on stderr, False none; a callable is called with the fraction of the run done (0..1).
     ``engine``: the integration engine (:mod:`crane_model.engines`: "auto", "c", "casadi"; None:
     ``engines.DEFAULT_ENGINE``); ``rtol``/``atol``
-    replace the configuration's integrator tolerances.
+    replace the configuration's integrator tolerances; ``max_order`` limits the BDF order (1-5, None: 5).
     """
     from .engines import DEFAULT_ENGINE
 
@@ -131,7 +132,7 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
         vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, settle=settle, dt=dt,
         groups=[a.group for a in vehicle.axles], suspension_groups=[a.suspension for a in vehicle.axles], progress=bar,
         rtol=config.rtol if rtol is None else rtol, atol=config.atol if atol is None else atol,
-        engine=DEFAULT_ENGINE if engine is None else engine,
+        engine=DEFAULT_ENGINE if engine is None else engine, max_order=max_order,
     )
 
 

@@ -138,6 +138,7 @@ def run(
     progress: Callable[[float], None] | None = None,
     engine: str | Engine = "casadi",
     model: CompiledModel | None = None,
+    max_order: int | None = None,
 ) -> RunResult:
     """Simulate ``system`` with parameters ``p`` over ``road`` and summarise the axle loads.
 
@@ -146,7 +147,8 @@ def run(
     the cache; 0 when this process has them),
     equilibrium, integrate (CVODES/IDAS and the outputs), statistics, and their total.
 
-    ``engine`` names the integration engine (:mod:`crane_model.engines`).
+    ``engine`` names the integration engine (:mod:`crane_model.engines`); ``max_order`` limits
+    its BDF order (1-5, None: 5; :func:`crane_model.simulate.integrate`).
 
     Each tire's statistics, PSD and power share cover the samples from when it meets
     the road, ``start_time + system.tire_x[i] / speed``, plus ``settle`` s (>= 0).
@@ -169,7 +171,8 @@ def run(
     model = compiled(system, backend) if model is None else model
     get_engine(engine).prepare(model)  # the C engine's library: built once, counted as compile time
     t_compile = time.perf_counter()
-    sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol, progress=progress, engine=engine)
+    sim = simulate(model, rd, speed=speed, duration=duration, dt=dt, p=p, rtol=rtol, atol=atol, progress=progress, engine=engine,
+                   max_order=max_order)
     t_sim = time.perf_counter()
     names = system.tire_names
     groups = groups or ["vehicle"] * len(names)

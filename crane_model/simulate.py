@@ -198,6 +198,7 @@ def integrate(
     rtol: float = 1e-8,
     atol: float = 1e-10,
     max_step: float | None = None,
+    max_order: int | None = None,
     progress: Callable[[float], None] | None = None,
     road: RoadTable | None = None,
     formulation: str = "dae",
@@ -210,11 +211,12 @@ def integrate(
     velocity just after t_k. ``engine`` names the integration engine
     (:mod:`crane_model.engines`; "casadi": CVODES, or IDAS on the exact-joint
     DAE with ``formulation="dae"``). ``max_step`` (s) defaults to the output
-    interval. Returns an :class:`~crane_model.engines.Integration` (x, y, stats, wall_s).
+    interval; ``max_order`` limits the BDF order (1-5, None: 5; 2 is A-stable,
+    see docs/performance.md). Returns an :class:`~crane_model.engines.Integration` (x, y, stats, wall_s).
     """
     table = grid_road_table(t, u) if road is None else road
     return get_engine(engine).integrate(Request(model, t, x0, p, table, rtol=rtol, atol=atol, max_step=max_step,
-                                                formulation=formulation, progress=progress))
+                                                max_order=max_order, formulation=formulation, progress=progress))
 
 
 def simulate(
@@ -229,12 +231,13 @@ def simulate(
     atol: float = 1e-10,
     progress: Callable[[float], None] | None = None,
     engine: str | Engine = "casadi",
+    max_order: int | None = None,
 ) -> SimulationResult:
     """Drive ``model`` at ``speed`` (m/s) for ``duration`` (s) over a road.
 
     Starts at rest in static equilibrium for parameters ``p`` (defaults if
     None). ``road`` (a Road, or a function elevation(t) under the front axle,
-    m) must be 0 while the vehicle stands still.
+    m) must be 0 while the vehicle stands still. ``max_order``: as :func:`integrate`.
     """
     system = model.system
     t0 = time.perf_counter()
@@ -243,5 +246,5 @@ def simulate(
     t = time_grid(duration, dt)
     table = road_table(system, road, t, speed)
     u = table.interval_means(t)
-    r = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol, progress=progress, road=table, engine=engine)
+    r = integrate(model, t, u, eq.x, eq.p, rtol=rtol, atol=atol, max_order=max_order, progress=progress, road=table, engine=engine)
     return SimulationResult(system, t, r.x, r.y, u, eq.p, eq, r.stats, r.wall_s, model.backend, t_eq, r.engine)

@@ -31,7 +31,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
-#define CRANE_ENGINE_ABI 1
+#define CRANE_ENGINE_ABI 2
 
 /* Above this share of non-zeros the Jacobian is factorised dense (as the CasADi path's rule). */
 #ifndef DENSE_JACOBIAN
@@ -456,6 +456,7 @@ static int grid_outputs(Engine *e, double t, const double *z, double *x_out, dou
  * One run. Arrays: p (np), x0 (nx), mu0 (nz, exact joints), T (n_knots), Y (nu x n_knots),
  * B0 (nx x nu), L0 (nz x nu), t_grid (n_out); x_out (n_out x nx), y_out (n_out x ny), all
  * row-major. formulation: 0 = ODE (CVODES), 1 = DAE (IDAS, needs the DAE kernels).
+ * max_step: the step bound (s, 0: none); max_order: the BDF order limit, 1-5 (0: the solver's own, 5).
  * stats (9): steps, rhs/residual evaluations, linear-solver setups, error-test failures,
  * nonlinear iterations, nonlinear convergence failures, Jacobian evaluations, output times reached,
  * 1 if dense LU ran (dense < 0: dense LU when more than DENSE_JACOBIAN of the Jacobian is non-zero, else KLU).
@@ -464,7 +465,7 @@ static int grid_outputs(Engine *e, double t, const double *z, double *x_out, dou
 CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double *p, const double *x0, const double *mu0,
                                    int n_knots, const double *T, const double *Y, const double *B0, const double *L0,
                                    int formulation, int n_out, const double *t_grid, double rtol, double atol,
-                                   double max_step, int dense, int progress_every, crane_progress_fn progress,
+                                   double max_step, int max_order, int dense, int progress_every, crane_progress_fn progress,
                                    double *x_out, double *y_out, long *stats, char *msg, int msg_len) {
     Engine e;
     SUNContext ctx = NULL;
@@ -534,6 +535,7 @@ CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double 
         flag = flag || CVodeSetLinSysFn(mem, cv_linsys);
         flag = flag || CVodeSetMaxNumSteps(mem, 10000000L);
         if (max_step > 0) flag = flag || CVodeSetMaxStep(mem, max_step);
+        if (max_order > 0) flag = flag || CVodeSetMaxOrd(mem, max_order);
         if (flag) { snprintf(msg, (size_t)msg_len, "CVODES set-up failed: %s", e.err); status = -1; goto done; }
     }
 #ifdef CRANE_HAS_DAE
@@ -558,6 +560,7 @@ CASADI_SYMBOL_EXPORT int crane_run(int nx, int nu, int nz, int ny, const double 
         flag = flag || IDASetId(mem, id);
         flag = flag || IDASetSuppressAlg(mem, SUNTRUE);
         if (max_step > 0) flag = flag || IDASetMaxStep(mem, max_step);
+        if (max_order > 0) flag = flag || IDASetMaxOrd(mem, max_order);
         if (flag) { snprintf(msg, (size_t)msg_len, "IDAS set-up failed: %s", e.err); status = -1; goto done; }
         flag = IDACalcIC(mem, IDA_YA_YDP_INIT, t_grid[1]);
         if (flag < 0) { snprintf(msg, (size_t)msg_len, "IDAS found no consistent start (%s): %s", IDAGetReturnFlagName(flag), e.err); status = -1; goto done; }

@@ -34,6 +34,9 @@
  *            DEFAULT_ATOL of model.h: the exported target's own defaults,
  *            measured to keep it within 1e-3 of the static tire load of a
  *            tight reference, see docs/export.md).
+ * --max-order Q  the BDF order limit, 1-5 (default 5, the solver's own);
+ *            2 (A-stable) outruns 3-5 with stiff joints at loose
+ *            tolerances, see docs/performance.md.
  * --formulation dae|ode   exports with exact joints: dae (default) runs IDAS
  *            on the DAE (joint forces algebraic), ode CVODES on the
  *            eliminated ODE. Stiff-joint exports: ode only.
@@ -79,7 +82,7 @@ typedef int (*crane_progress_fn)(double fraction);
 int crane_run(int nx, int nu, int nz, int ny, const double *p, const double *x0, const double *mu0,
               int n_knots, const double *T, const double *Y, const double *B0, const double *L0,
               int formulation, int n_out, const double *t_grid, double rtol, double atol,
-              double max_step, int dense, int progress_every, crane_progress_fn progress,
+              double max_step, int max_order, int dense, int progress_every, crane_progress_fn progress,
               double *x_out, double *y_out, long *stats, char *msg, int msg_len);
 
 static void die(const char *fmt, const char *a) {
@@ -587,6 +590,7 @@ int main(int argc, char **argv) {
     const char *road_path = NULL, *out_path = "tire_forces.csv", *param_path = NULL, *sets[MAX_SETS];
     double speed = DEFAULT_SPEED, dt_out = 0.0, t_end = NAN, rtol = DEFAULT_RTOL, atol = DEFAULT_ATOL;
     int all_outputs = 0, interval_mean = 0, info = 0, n_sets = 0, dae = NZ > 0, i, k, nout, ncol, *cols, n_knots, status;
+    double max_order = 0.0; /* 0: the solver's own (5) */
     double p[NP], x0[NX], tau[NU > 0 ? NU : 1], B0[NX * (NU > 0 ? NU : 1)], L0[(NZ > 0 ? NZ : 1) * (NU > 0 ? NU : 1)];
     double mu0[NZ > 0 ? NZ : 1], zeros[NU > 0 ? NU : 1];
     double t0, tol, *tout, *T, *Y, *xs, *ys, max_step;
@@ -609,6 +613,7 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--t-end")) t_end = num_arg(argc, argv, &i);
         else if (!strcmp(a, "--rtol")) rtol = num_arg(argc, argv, &i);
         else if (!strcmp(a, "--atol")) atol = num_arg(argc, argv, &i);
+        else if (!strcmp(a, "--max-order")) max_order = num_arg(argc, argv, &i);
         else if (!strcmp(a, "--all-outputs")) all_outputs = 1;
         else if (!strcmp(a, "--stats")) {}
         else if (!strcmp(a, "--formulation")) {
@@ -628,7 +633,7 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--info")) info = 1;
         else if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
             printf("usage: %s ROAD_FILE [-o OUT.csv] [-p PARAMS_FILE] [--set NAME=VALUE ...] [--speed V] [--dt DT]\n"
-                   "       [--t-end T] [--rtol R] [--atol A] [--formulation dae|ode] [--all-outputs]\n"
+                   "       [--t-end T] [--rtol R] [--atol A] [--max-order Q] [--formulation dae|ode] [--all-outputs]\n"
                    "       [--inputs exact|interval-mean] [--stats] [--info]\n", argv[0]);
             return 0;
         }
@@ -640,6 +645,8 @@ int main(int argc, char **argv) {
     if (dt_out < 0) die("%s", "--dt must be >= 0 s");
     if (!(rtol > 0 && rtol < 0.1)) die("%s", "--rtol must be in (0, 0.1)");
     if (!(atol > 0 && atol < 0.1)) die("%s", "--atol must be in (0, 0.1)");
+    if (max_order != 0.0 && !(max_order >= 1 && max_order <= 5 && max_order == floor(max_order)))
+        die("%s", "--max-order must be an integer from 1 to 5");
 
     /* parameters and start state: the exported equilibrium, or the generated solver's for overrides */
     memcpy(p, MODEL_P, sizeof(p));
@@ -702,7 +709,7 @@ int main(int argc, char **argv) {
     ys = (double *)malloc(sizeof(double) * (size_t)nout * NY);
     if (!xs || !ys) die("%s", "out of memory (outputs)");
     status = crane_run(NX, NU, dae ? NZ : 0, NY, p, x0, mu0, n_knots, T, Y, B0, L0, dae, nout, tout, rtol, atol, max_step,
-                       CRANE_LINSOL, 0, NULL, xs, ys, stats, msg, (int)sizeof msg);
+                       (int)max_order, CRANE_LINSOL, 0, NULL, xs, ys, stats, msg, (int)sizeof msg);
     if (status != 0) {
         fprintf(stderr, "%s_sim: error: %s\n", MODEL_NAME, msg);
         return 3;
@@ -734,8 +741,8 @@ int main(int argc, char **argv) {
         }
     }
     fprintf(stderr, "stats: integrator=%s steps=%ld rhs=%ld lin_setups=%ld err_fails=%ld newton_iters=%ld conv_fails=%ld jac=%ld "
-            "knots=%d outputs=%d linsol=%s rtol=%g atol=%g\n", dae ? "idas" : "cvodes", stats[0], stats[1], stats[2], stats[3], stats[4],
-            stats[5], stats[6], n_knots, nout, stats[8] ? "dense" : "klu", rtol, atol);
+            "knots=%d outputs=%d linsol=%s rtol=%g atol=%g max_order=%d\n", dae ? "idas" : "cvodes", stats[0], stats[1], stats[2], stats[3],
+            stats[4], stats[5], stats[6], n_knots, nout, stats[8] ? "dense" : "klu", rtol, atol, max_order > 0 ? (int)max_order : 5);
     free(cols); free(road.t); free(road.z); free(tout); free(T); free(Y); free(xs); free(ys);
     return 0;
 }

@@ -28,6 +28,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     sm.add_argument("--units", choices=UNITS, default="si", help=UNITS_HELP)
     sm.add_argument("--joints", choices=("stiff", "exact"), default=None, help=JOINTS_HELP)
     add_engine_options(sm)
+    sm.add_argument("--max-order", type=int, choices=range(1, 6), default=None, metavar="Q",
+                    help="BDF order limit of the integrator, 1-5 (default 5): 2, A-stable, is several times faster with "
+                    "stiff joints at rtol 1e-4, 5 faster at the default rtol; docs/performance.md")
     return sm
 
 
@@ -52,7 +55,8 @@ def command(args: argparse.Namespace) -> int:
     config = effective_config(config, vehicle, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed, dt=args.dt,
                               settle=args.settle, overrides=parse_set(args.set, vehicle.system))
     res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=not args.json, engine=args.engine or DEFAULT_ENGINE,
-                           rtol=check_tolerance("--rtol", args.rtol), atol=check_tolerance("--atol", args.atol))
+                           rtol=check_tolerance("--rtol", args.rtol), atol=check_tolerance("--atol", args.atol),
+                           max_order=args.max_order)
     summary = vehicle_summary(vehicle, res)
     out_dir = args.out or str(Path("runs") / vehicle.name)
     kept = write_keeping_earlier(vehicle, config, res, out_dir, summary) if args.out is None else None

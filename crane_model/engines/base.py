@@ -49,8 +49,9 @@ class Request:
     """What an engine is asked to integrate: from ``x0`` at ``t[0]`` over grid ``t`` (s) with parameters ``p`` on ``road``.
 
     ``formulation`` is "dae" (exact joints as algebraic unknowns, when the system has them)
-    or "ode"; ``max_step`` (s) bounds the step (None: the output interval);
-    ``progress(fraction)`` is called as the run advances.
+    or "ode"; ``max_step`` (s) bounds the step (None: the output interval); ``max_order`` limits
+    the BDF order (1-5; None: the integrator's own limit, 5); ``progress(fraction)`` is called as
+    the run advances.
     """
 
     model: CompiledModel
@@ -61,6 +62,7 @@ class Request:
     rtol: float = 1e-8
     atol: float = 1e-10
     max_step: float | None = None
+    max_order: int | None = None
     formulation: str = "dae"
     progress: Callable[[float], None] | None = None
 
@@ -90,7 +92,8 @@ class Problem:
     """One engine call's inputs, checked, with the road-shift matrices of :mod:`.casadi_sundials`.
 
     Attributes:
-        t: the evenly spaced grid (s); dt its step; max_step the step bound (s, default dt).
+        t: the evenly spaced grid (s); dt its step; max_step the step bound (s, default dt);
+            max_order the BDF order limit (0: the integrator's own, 5).
         x0, p: start state and parameters as flat float arrays.
         B0: df/du at x0 (nx x nu); L0: d lam/du (joint forces, nz x nu) when ``exact``, else None.
     """
@@ -103,6 +106,7 @@ class Problem:
     B0: np.ndarray
     L0: np.ndarray | None
     exact: bool
+    max_order: int = 0
 
 
 def check_problem(request: Request) -> Problem:
@@ -124,6 +128,9 @@ def check_problem(request: Request) -> Problem:
     for name, v in (("rtol", rtol), ("atol", atol)):
         if not (np.isfinite(v) and v > 0):
             raise InputError(name, v, "a finite tolerance > 0")
+    max_order = request.max_order
+    if max_order is not None and (isinstance(max_order, bool) or not isinstance(max_order, (int, np.integer)) or not 1 <= max_order <= 5):
+        raise InputError("max_order", max_order, "an integer BDF order limit from 1 to 5 (None: the integrator's own, 5)")
     x0 = np.asarray(request.x0, dtype=float).ravel()
     p = np.asarray(request.p, dtype=float).ravel()
     if x0.shape != (system.nx,) or not np.all(np.isfinite(x0)):
@@ -134,4 +141,4 @@ def check_problem(request: Request) -> Problem:
     u0 = np.zeros(system.nu)
     B0 = np.ascontiguousarray(system.road_input_jacobian(x0, u0, p), dtype=float)
     L0 = np.ascontiguousarray(system.joint_force_input_jacobian(x0, u0, p), dtype=float) if exact else None
-    return Problem(t, dt, dt if max_step is None else float(max_step), x0, p, B0, L0, exact)
+    return Problem(t, dt, dt if max_step is None else float(max_step), x0, p, B0, L0, exact, int(max_order or 0))

@@ -69,7 +69,7 @@ class CEngine:
             raise
         f = dll.crane_run
         i, d, dp = ctypes.c_int, ctypes.c_double, _DOUBLE_P
-        f.argtypes = [i, i, i, i, dp, dp, dp, i, dp, dp, dp, dp, i, i, dp, d, d, d, i, i, _PROGRESS, dp, dp,
+        f.argtypes = [i, i, i, i, dp, dp, dp, i, dp, dp, dp, dp, i, i, dp, d, d, d, i, i, i, _PROGRESS, dp, dp,
                       ctypes.POINTER(ctypes.c_long), ctypes.c_char_p, i]
         f.restype = i
         cache["lib"] = dll
@@ -121,7 +121,7 @@ class CEngine:
             t0 = time.perf_counter()
             status = lib.crane_run(system.nx, system.nu, nz, ny, _array(p), _array(x0), _array(mu0), len(T), _array(T), _array(Y),
                                    _array(B0), _array(L0), 1 if exact else 0, n, _array(t), float(rtol), float(atol), max_step,
-                                   dense, max(1, (n - 1) // PROGRESS_STEPS), callback, xs.ctypes.data_as(_DOUBLE_P),
+                                   pb.max_order, dense, max(1, (n - 1) // PROGRESS_STEPS), callback, xs.ctypes.data_as(_DOUBLE_P),
                                    ys.ctypes.data_as(_DOUBLE_P), stats, msg, len(msg))
         wall = time.perf_counter() - t0
         text = msg.value.decode(errors="replace")
@@ -129,14 +129,15 @@ class CEngine:
             raise Interrupted(text)
         if status != 0:
             raise SolverError(f"{system.name}: {text}")
-        integrator = "idas (BDF, Newton), exact joints as algebraic unknowns" if exact else "cvodes (BDF, Newton)"
+        bdf = f"BDF order <= {pb.max_order}" if pb.max_order else "BDF"
+        integrator = f"idas ({bdf}, Newton), exact joints as algebraic unknowns" if exact else f"cvodes ({bdf}, Newton)"
         linsol = "dense LU" if stats[8] else "KLU sparse LU"
         info = {
             "intervals": n - 1,
             "solver": f"{integrator}, road-shifted states, one run in generated C, {linsol}",
             "nsteps": int(stats[0]), "nfevals": int(stats[1]), "nlinsetups": int(stats[2]), "netfails": int(stats[3]),
             "nniters": int(stats[4]), "nncfails": int(stats[5]), "njevals": int(stats[6]), "linear_solver": linsol,
-            "rtol": float(rtol), "atol": float(atol), "max_step": max_step,
+            "rtol": float(rtol), "atol": float(atol), "max_step": max_step, "max_order": pb.max_order or 5,
         }
         return Integration(xs.T.copy(), ys.T.copy(), info, wall, self.name)
 

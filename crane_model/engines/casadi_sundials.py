@@ -34,14 +34,14 @@ DENSE_JACOBIAN = 0.25
 
 
 def _chunk_integrator(model: CompiledModel, road, dt: float, m: int, rtol: float, atol: float,
-                      max_step: float | None, B0: np.ndarray, L0: np.ndarray | None) -> ca.Function:
+                      max_step: float | None, max_order: int, B0: np.ndarray, L0: np.ndarray | None) -> ca.Function:
     """CVODES (or IDAS, with exact joints) over m output intervals of length dt on ``road``, cached on the model.
 
     Inputs: x0 = z at the chunk start, p = [parameters; chunk start time (s, the time of road.T)];
     IDAS also z0 = the shifted joint forces mu at the chunk start (see :func:`integrate`).
     """
     cache = model_cache(model)
-    key = ("chunk", road.key, dt, m, rtol, atol, max_step, hash(B0.tobytes()), None if L0 is None else hash(L0.tobytes()))
+    key = ("chunk", road.key, dt, m, rtol, atol, max_step, max_order, hash(B0.tobytes()), None if L0 is None else hash(L0.tobytes()))
     F = cache.get(key)
     if F is None:
         old = [k for k in cache if k[0] == "chunk"]
@@ -67,6 +67,8 @@ def _chunk_integrator(model: CompiledModel, road, dt: float, m: int, rtol: float
         opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 10**7}
         if max_step:
             opts["max_step_size"] = max_step
+        if max_order:  # CasADi 3.8's CVodeSetMaxOrd / IDASetMaxOrd option ("max_multistep_order" is not passed on)
+            opts["max_order"] = max_order
         grid = list(dt * np.arange(1, m + 1))
         if L0 is None:
             ode = model.ode(x, u_t, pp[: system.np]) - ca.mtimes(B, u_t)
@@ -147,16 +149,17 @@ class CasadiEngine:
         Y = table.at(t)
         xs = np.empty((system.nx, n + 1))
         xs[:, 0] = x0
-        solver = ("idas (BDF, Newton), exact joints as algebraic unknowns" if joints is not None else "cvodes (BDF, Newton)")
+        bdf = f"BDF order <= {pb.max_order}" if pb.max_order else "BDF"
+        solver = (f"idas ({bdf}, Newton), exact joints as algebraic unknowns" if joints is not None else f"cvodes ({bdf}, Newton)")
         stats = {"intervals": n, "solver": solver + ", road-shifted states, one run per chunk",
-                 "nsteps": 0, "nfevals": 0, "nlinsetups": 0, "netfails": 0, "nniters": 0}
+                 "nsteps": 0, "nfevals": 0, "nlinsetups": 0, "netfails": 0, "nniters": 0, "max_order": pb.max_order or 5}
         t0 = time.perf_counter()
         k = 0
         z = x0.copy()
         try:
             while k < n:
                 m = min(CHUNK, n - k)
-                F = _chunk_integrator(model, table, dt, m, rtol, atol, max_step, B0, L0)
+                F = _chunk_integrator(model, table, dt, m, rtol, atol, max_step, pb.max_order, B0, L0)
                 args = {"x0": z, "p": np.append(p, t[k])}
                 if joints is not None:  # consistent joint forces at the chunk start
                     u_k = table.slope_after(np.array([t[k]]))[:, 0]

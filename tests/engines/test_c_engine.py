@@ -73,7 +73,8 @@ def test_c_engine_reports_solver_and_statistics() -> None:
 
 
 @needs_c
-@pytest.mark.parametrize(("option", "value"), [("rtol", -1.0), ("atol", float("nan")), ("formulation", "euler")])
+@pytest.mark.parametrize(("option", "value"), [("rtol", -1.0), ("atol", float("nan")), ("formulation", "euler"), ("max_order", 0),
+                                               ("max_order", 6), ("max_order", 2.5), ("max_order", True)])
 def test_bad_input_is_named(option: str, value) -> None:
     system = build_quarter_truck("leaf-spring")
     model = compiled(system)
@@ -84,6 +85,25 @@ def test_bad_input_is_named(option: str, value) -> None:
         get_engine("c").integrate(Request(model, t, x0, p, table, **{option: value}))
     with pytest.raises(InputError, match="x0"):
         get_engine("c").integrate(Request(model, t, x0[:-1], p, table))
+
+
+@needs_c
+@pytest.mark.parametrize("engine", ["c", "casadi"])
+def test_bdf2_outruns_bdf5_with_stiff_joints(engine: str) -> None:
+    """The stiff joints' lightly damped fast modes lie outside the stability region of BDF orders 3-5, which holds
+    CVODES to small steps at a loose tolerance; order <= 2 (A-stable) takes far fewer, and stays as accurate.
+    Both engines must pass the limit to CVODES (else the step counts would match)."""
+    _, vehicle = load_vehicle("telescoping-gmk6250")
+    model = compiled(vehicle.system)
+    p = vehicle.parameter_vector()
+    road = make_road("average", speed=20.0, duration=1.5, seed=1, start_time=0.5)
+    ref = simulate(model, road, speed=20.0, duration=1.5, p=p, engine="c", **TIGHT)
+    runs = {q: simulate(model, road, speed=20.0, duration=1.5, p=p, engine=engine, rtol=1e-4, atol=1e-8, max_order=q) for q in (None, 2)}
+    assert runs[2].stats["max_order"] == 2 and runs[None].stats["max_order"] == 5 and "BDF order <= 2" in runs[2].stats["solver"]
+    assert runs[2].stats["nsteps"] < 0.5 * runs[None].stats["nsteps"], {q: r.stats["nsteps"] for q, r in runs.items()}
+    static = ref.equilibrium.tire_forces[:, None]
+    for q, r in runs.items():
+        assert np.max(np.abs(r.tire_forces - ref.tire_forces) / static) < 1e-3, q
 
 
 def test_auto_falls_back_with_one_warning(monkeypatch) -> None:

@@ -251,7 +251,9 @@ def test_c_driver_input_errors(tmp_path):
         assert proc.returncode == 2 and says in proc.stderr and proc.stderr.count("\n") == 1, (arg, proc.stderr)
     # options of the engine: a stiff-joint export has no DAE; tolerances in (0, 0.1)
     for args, says in ((("--formulation", "dae"), "--formulation must be ode for this export"), (("--formulation", "bdf"), "dae or ode"),
-                       (("--rtol", "0"), "--rtol must be in (0, 0.1)"), (("--atol", "0.5"), "--atol must be in (0, 0.1)")):
+                       (("--rtol", "0"), "--rtol must be in (0, 0.1)"), (("--atol", "0.5"), "--atol must be in (0, 0.1)"),
+                       (("--max-order", "6"), "--max-order must be an integer from 1 to 5"),
+                       (("--max-order", "2.5"), "--max-order must be an integer from 1 to 5")):
         proc = _run(r.executable, str(good), *args, "-o", str(tmp_path / "o.csv"))
         assert proc.returncode == 2 and says in proc.stderr, (args, proc.stderr)
     assert not (tmp_path / "o.csv").exists()
