@@ -55,7 +55,11 @@ ENGINE_TOL = (1e-4, 1e-8)
 #: CVODES at its default order limit holds the step to ~19 per ms whatever the tolerance; BDF2 is A-stable: 4.9 steps
 #: per ms and half the error at rtol 1e-4 on the GMK6250 (docs/performance.md). IDAS on the exact joints takes more
 #: steps at order <= 2 (4.1 against 2.7 per ms), so it keeps 5.
-MAX_ORDER = {"a": {"engine": 2}, "b": {"engine": 2}}
+MAX_ORDER = {"b": {"engine": 2}}
+#: The GMK6250's stiff-joint engine path at BDF order <= 2: the loosest pair measured to meet ACCURACY over 60 s
+#: (numerical error against the same model at rtol 1e-9): 5.4e-4 at (1e-4, 1e-8), 8.3e-4 at (1e-4, 5e-8), 1.16e-3 at
+#: (1e-4, 1e-7), 7.6e-4 at (2e-4, 1e-8), 1.0e-3 at (3e-4, 1e-8).
+ENGINE_TOL_BDF2 = (1e-4, 5e-8)
 ENGINE_TOL_QUARTER_TRUCK_EXACT = (1e-5, 1e-9)
 #: Issue 13's real-time targets of the C engine: (workload, path, real-time factor).
 ENGINE_REALTIME_TARGETS = (("b", "engine", 20.0), ("b", "engine_exact", 100.0), ("a", "engine_exact", 500.0))
@@ -63,7 +67,7 @@ TOLERANCES = {
     "a": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL, "compiled_exact": MATCHED_TOL,
           "engine": ENGINE_TOL, "engine_exact": ENGINE_TOL_QUARTER_TRUCK_EXACT},
     "b": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL, "compiled_exact": MATCHED_TOL,
-          "engine": ENGINE_TOL, "engine_exact": ENGINE_TOL},
+          "engine": ENGINE_TOL_BDF2, "engine_exact": ENGINE_TOL},
     "c": {"compiled": MATCHED_TOL, "interpreter": MATCHED_TOL, "scipy": MATCHED_TOL},
 }
 

@@ -43,7 +43,15 @@ def test_export_c_cli_build(tmp_path):
     write_road_file(road, t, 0.01 * np.sin(2 * np.pi * 5 * t))
     proc = subprocess.run([str(exe), str(road), "-o", str(tmp_path / "f.csv")], capture_output=True, text=True, check=False)
     assert proc.returncode == 0, proc.stderr
-    assert f"rtol={QUARTER_TRUCK_RTOL:g} atol={QUARTER_TRUCK_ATOL:g}" in proc.stderr, proc.stderr
+    assert f"rtol={QUARTER_TRUCK_RTOL:g} atol={QUARTER_TRUCK_ATOL:g}" in proc.stderr and "max_order=5" in proc.stderr, proc.stderr
+    # --max-order reaches CVODES: another step count, the same forces to well within the accuracy rule
+    limited = subprocess.run([str(exe), str(road), "--max-order", "2", "-o", str(tmp_path / "f2.csv")], capture_output=True, text=True,
+                             check=False)
+    assert limited.returncode == 0 and "max_order=2" in limited.stderr, limited.stderr
+    steps = [re.search(r"steps=(\d+)", x.stderr).group(1) for x in (proc, limited)]
+    assert steps[0] != steps[1], steps
+    f5, f2 = (np.loadtxt(tmp_path / f, delimiter=",", skiprows=1) for f in ("f.csv", "f2.csv"))
+    assert np.max(np.abs(f5[:, 1:] - f2[:, 1:])) < 1e-4 * np.max(np.abs(f5[:, 1:]))
 
 
 def test_export_c_cli_preset_tolerances(tmp_path):
