@@ -74,8 +74,10 @@ def load_vehicle(target: str, joints: str | None = None):
     return config, build_vehicle(config)
 
 
-def effective_config(config, vehicle=None, *, road=None, speed=None, duration=None, seed=None, dt=None, settle=None, overrides=None):
-    """``config`` with the run's settings given on the command line (None: the configuration's).
+def effective_config(config, vehicle=None, *, road=None, speed=None, duration=None, seed=None, dt=None, settle=None, overrides=None,
+                     rtol=None, atol=None, max_order=None):
+    """``config`` with the run's settings given on the command line (None: the configuration's), the integrator's
+    (``rtol``, ``atol``, ``max_order``) too.
 
     ``overrides`` (SI, from :func:`parse_set` with the system) join the configuration's
     ``[parameters]`` (converted to SI with ``vehicle``'s units), so the result records the
@@ -95,6 +97,7 @@ def effective_config(config, vehicle=None, *, road=None, speed=None, duration=No
         config, road=pick(road, config.road), speed_m_s=float(pick(speed, config.speed_m_s)),
         duration_s=float(pick(duration, config.duration_s)), seed=int(pick(seed, config.seed)), dt_s=float(pick(dt, config.dt_s)),
         settle_s=float(pick(settle, config.settle_s)), parameters={**params, **(overrides or {})},
+        rtol=float(pick(rtol, config.rtol)), atol=float(pick(atol, config.atol)), max_order=pick(max_order, config.max_order),
     )
 
 
@@ -114,7 +117,8 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
     ``progress``: True draws a bar on stderr, False none; a callable is called with the fraction of the run done (0..1).
     ``engine``: the integration engine (:mod:`crane_model.engines`: "auto", "c", "casadi"; None:
     ``engines.DEFAULT_ENGINE``); ``rtol``/``atol``
-    replace the configuration's integrator tolerances; ``max_order`` limits the BDF order (1-5, None: 5).
+    replace the configuration's integrator tolerances; ``max_order`` its BDF order limit (1-5; None: the
+    configuration's, whose default is none, i.e. 5).
     """
     from .engines import DEFAULT_ENGINE
 
@@ -132,7 +136,7 @@ def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, s
         vehicle.system, p, road, speed=speed, duration=duration, seed=seed, start_time=config.start_time_s, settle=settle, dt=dt,
         groups=[a.group for a in vehicle.axles], suspension_groups=[a.suspension for a in vehicle.axles], progress=bar,
         rtol=config.rtol if rtol is None else rtol, atol=config.atol if atol is None else atol,
-        engine=DEFAULT_ENGINE if engine is None else engine, max_order=max_order,
+        engine=DEFAULT_ENGINE if engine is None else engine, max_order=config.max_order if max_order is None else max_order,
     )
 
 

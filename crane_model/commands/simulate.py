@@ -53,10 +53,9 @@ def command(args: argparse.Namespace) -> int:
         check_run_dir(args.out)  # before the run, not after it
     config, vehicle = load_vehicle(args.target, args.joints)
     config = effective_config(config, vehicle, road=args.road, speed=args.speed, duration=args.duration, seed=args.seed, dt=args.dt,
-                              settle=args.settle, overrides=parse_set(args.set, vehicle.system))
-    res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=not args.json, engine=args.engine or DEFAULT_ENGINE,
-                           rtol=check_tolerance("--rtol", args.rtol), atol=check_tolerance("--atol", args.atol),
-                           max_order=args.max_order)
+                              settle=args.settle, overrides=parse_set(args.set, vehicle.system),
+                              rtol=check_tolerance("--rtol", args.rtol), atol=check_tolerance("--atol", args.atol), max_order=args.max_order)
+    res = simulate_vehicle(vehicle, config, overrides=config.parameters, progress=not args.json, engine=args.engine or DEFAULT_ENGINE)
     summary = vehicle_summary(vehicle, res)
     out_dir = args.out or str(Path("runs") / vehicle.name)
     kept = write_keeping_earlier(vehicle, config, res, out_dir, summary) if args.out is None else None

@@ -18,6 +18,7 @@ File schema (``kind = "vehicle"``, ``schema_version = 1``; see docs/vehicles.md)
     settle = "0 s"                 # left out after each tire meets the road, from its statistics
     rtol = 1e-6                    # integrator tolerances (the defaults)
     atol = 1e-10
+    # max_order = 2                # BDF order limit 1-5 (left out: none, i.e. 5; docs/performance.md)
 
     [parameters]                   # runtime parameter overrides, as `crane-sim simulate --set`
     "boom.stiffness_scale" = 2.0
@@ -65,7 +66,7 @@ RUN_DEFAULTS = {"speed": 20.0, "duration": 60.0, "start_time": 1.0, "dt": 1e-3, 
 TOLERANCES = {"rtol": DEFAULT_RTOL, "atol": DEFAULT_ATOL}
 TOP_KEYS = {
     "kind", "schema_version", "name", "description", "carrier", "dolly", "boom", "joints", "road", "seed", *RUN_UNITS,
-    *TOLERANCES, "carrier_params", "dolly_params", "boom_params", "parameters",
+    *TOLERANCES, "max_order", "carrier_params", "dolly_params", "boom_params", "parameters",
 }
 PART_TABLE_KEYS = {*BODY_UNITS, "axle_spacing", "suspension", "groups", "tandem"}
 
@@ -101,7 +102,8 @@ class VehicleConfig:
             ``crane_model.laws.joint``).
         road, speed_m_s, duration_s, seed, start_time_s: the run.
         dt_s: output sample interval (s); settle_s: time left out of each tire's
-            statistics after it meets the road (s); rtol, atol: integrator tolerances.
+            statistics after it meets the road (s); rtol, atol: integrator tolerances;
+            max_order: the BDF order limit, 1-5 (None: the integrator's own, 5).
         parameters: runtime parameter overrides {full name: SI number or quantity
             string}, applied to the built vehicle as ``--set`` is
             (:mod:`crane_model.vehicles.overrides`).
@@ -126,6 +128,7 @@ class VehicleConfig:
     rtol: float = TOLERANCES["rtol"]
     atol: float = TOLERANCES["atol"]
     parameters: dict = field(default_factory=dict)
+    max_order: int | None = None
 
 
 class _Problems:
@@ -320,6 +323,9 @@ def config_from_dict(doc: dict, source: str = "configuration", base_dir: Path | 
             pr.add(key, v, "a tolerance in (0, 1)")
         else:
             run[key] = float(v)
+    max_order = doc.get("max_order")
+    if max_order is not None and (isinstance(max_order, bool) or not isinstance(max_order, int) or not 1 <= max_order <= 5):
+        pr.add("max_order", max_order, "an integer BDF order limit from 1 to 5 (leave it out for 5)")
     parameters = doc.get("parameters", {})
     if not isinstance(parameters, dict):
         pr.add("parameters", parameters, "a table of runtime parameter overrides: \"name\" = value")
@@ -343,7 +349,7 @@ def config_from_dict(doc: dict, source: str = "configuration", base_dir: Path | 
         carrier_params=carrier_params, dolly_params=dolly_params, boom_params=boom_params, joints=joints,
         road=road, speed_m_s=run["speed"], duration_s=run["duration"], seed=seed,
         start_time_s=run["start_time"], description=str(doc.get("description", "")), dt_s=run["dt"],
-        settle_s=run["settle"], rtol=run["rtol"], atol=run["atol"], parameters=dict(parameters),
+        settle_s=run["settle"], rtol=run["rtol"], atol=run["atol"], parameters=dict(parameters), max_order=max_order,
     )
 
 
@@ -419,6 +425,7 @@ def config_to_toml(config: VehicleConfig) -> str:
         f"settle = {_value(float(config.settle_s))}",
         f"rtol = {_value(float(config.rtol))}",
         f"atol = {_value(float(config.atol))}",
+        *([f"max_order = {int(config.max_order)}"] if config.max_order is not None else []),
         "",
     ]
     if isinstance(config.road, dict):

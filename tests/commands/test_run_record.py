@@ -65,6 +65,22 @@ def test_config_toml_repeats_a_random_road_run_with_set_overrides(tmp_path):
     assert json.loads(proc.stdout)["parameters_changed"] == s["parameters_changed"]
 
 
+def test_config_toml_records_the_integrator_settings(tmp_path):
+    """--rtol, --atol and --max-order are the run's: config.toml records them and repeats the run bit for bit."""
+    r, r2 = tmp_path / "R", tmp_path / "R2"
+    proc = cli("simulate", "truck-semi", "--duration", "3", "--rtol", "1e-5", "--atol", "1e-9", "--max-order", "2", "--out", str(r),
+               "--json")
+    assert proc.returncode == 0, proc.stderr
+    s = json.loads(proc.stdout)
+    assert s["tolerances"] == {"rtol": 1e-5, "atol": 1e-9} and "BDF order <= 2" in s["engine"]["solver"]
+    doc = tomllib.loads((r / "config.toml").read_text())
+    assert (doc["rtol"], doc["atol"], doc["max_order"]) == (1e-5, 1e-9, 2)
+    proc = cli("simulate", str(r / "config.toml"), "--out", str(r2), "--json", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "BDF order <= 2" in json.loads(proc.stdout)["engine"]["solver"]
+    _same_tire_forces(r, r2)
+
+
 def _elevation(x):
     return 0.005 * np.sin(2 * np.pi * x / 3.7) + 0.002 * np.sin(2 * np.pi * x / 0.9)
 

@@ -10,6 +10,7 @@ from crane_model.vehicles import (
     VehicleConfig,
     build_vehicle,
     config_from_dict,
+    config_to_toml,
     load_config,
     preset_names,
     preset_summary,
@@ -112,14 +113,16 @@ def test_joint_mode_is_read_checked_and_written(tmp_path):
 
 
 def test_run_settings_and_parameter_overrides_round_trip(tmp_path):
-    """dt, settle, tolerances and the [parameters] table are read with units, checked, written and read back."""
-    c = config_from_dict({**BASE, "dt": "2 ms", "settle": "0.5 s", "rtol": 1e-6, "atol": 1e-9,
+    """dt, settle, tolerances, the BDF order limit and the [parameters] table are read with units, checked, written and
+    read back."""
+    c = config_from_dict({**BASE, "dt": "2 ms", "settle": "0.5 s", "rtol": 1e-6, "atol": 1e-9, "max_order": 2,
                           "parameters": {"boom.stiffness_scale": 2, "dolly_1.k_s": "600 kN/m"}})
-    assert (c.dt_s, c.settle_s, c.rtol, c.atol) == (0.002, 0.5, 1e-6, 1e-9)
+    assert (c.dt_s, c.settle_s, c.rtol, c.atol, c.max_order) == (0.002, 0.5, 1e-6, 1e-9, 2)
     assert load_config(write_config(c, tmp_path / "c.toml")) == c
+    assert config_from_dict(BASE).max_order is None and "max_order" not in config_to_toml(config_from_dict(BASE))
     with pytest.raises(ConfigError) as e:
-        config_from_dict({**BASE, "dt": 0, "rtol": 2, "parameters": {"boom.stiffness_scale": True}})
-    assert [p[0] for p in e.value.problems] == ["dt", "rtol", "parameters.boom.stiffness_scale"]
+        config_from_dict({**BASE, "dt": 0, "rtol": 2, "max_order": 6, "parameters": {"boom.stiffness_scale": True}})
+    assert [p[0] for p in e.value.problems] == ["dt", "rtol", "max_order", "parameters.boom.stiffness_scale"]
 
 
 def test_parameters_table_is_applied_with_its_units():
