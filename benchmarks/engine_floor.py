@@ -35,10 +35,11 @@ import numpy as np
 
 from benchmarks.workloads import (
     ENGINE_REALTIME_TARGETS,
-    MAX_ORDER,
     TOLERANCES,
     Settings,
     benchmark_problem,
+    benchmark_quarter_truck,
+    path_max_order,
     preset_vehicle,
 )
 from codegen.engine import unavailable
@@ -50,15 +51,7 @@ def _case(key: str, path: str):
     """(label, system, parameters) of a benchmark path: workload a's quarter truck or b's GMK6250."""
     joints = "exact" if path.endswith("exact") else "stiff"
     if key == "a":
-        from crane_model.studies.quarter_truck import (
-            QuarterTruckCase,
-            build_quarter_truck,
-            case_overrides,
-        )
-
-        system = build_quarter_truck("hydro-pneumatic", joints)
-        return f"(a) hydro-pneumatic quarter truck, {joints} joints", system, system.parameter_vector(
-            case_overrides(system, QuarterTruckCase("hydro-pneumatic")))
+        return f"(a) hydro-pneumatic quarter truck, {joints} joints", *benchmark_quarter_truck(joints)
     v = preset_vehicle("telescoping-gmk6250", joints)
     return f"(b) GMK6250, {joints} joints", v.system, v.parameter_vector()
 
@@ -68,7 +61,7 @@ def measure(key: str, path: str, target: float, s: Settings, repeats: int) -> di
     label, system, p = _case(key, path)
     duration = s.a_duration if key == "a" else s.b_duration
     rtol, atol = TOLERANCES[key][path]
-    order = MAX_ORDER.get(key, {}).get(path)
+    order = path_max_order(key, path)
     eq, t, u = benchmark_problem(system, p, duration)
     model = compile_system(system)
     runs = {}

@@ -133,13 +133,13 @@ def main(argv: list[str] | None = None) -> int:
     from benchmarks.measure import progress_log, timed
     from benchmarks.paths import REFERENCE_TOL, run_cvodes
     from benchmarks.workloads import (
-        MAX_ORDER,
         SPEED,
         TOLERANCES,
         Settings,
         _path_entry,
-        _road,
         benchmark_problem,
+        benchmark_road,
+        path_max_order,
         preset_vehicle,
     )
     from codegen.engine import unavailable as engine_unavailable
@@ -155,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
 
     v = preset_vehicle("telescoping-gmk6250")
     system, p, duration = v.system, v.parameter_vector(), s.b_duration
-    tol, order = TOLERANCES["b"]["engine"], MAX_ORDER["b"].get("engine")
+    tol, order = TOLERANCES["b"]["engine"], path_max_order("b", "engine")
     eq, t, u = benchmark_problem(system, p, duration)
     compiled = compile_system(system)
     ref = run_cvodes(compiled, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
@@ -168,7 +168,7 @@ def main(argv: list[str] | None = None) -> int:
         log(f"(b) C engine {paths['engine']['wall_s']:.2f} s, error {paths['engine']['max_rel_error']:.2e}")
     else:
         res["engine_unavailable"] = why
-    add_exported(res, paths, system, p, _road(duration), t, SPEED, tol, ref.tire_forces, eq.tire_forces, s.repeats, log, order)
+    add_exported(res, paths, system, p, benchmark_road(duration), t, SPEED, tol, ref.tire_forces, eq.tire_forces, s.repeats, log, order)
     res["paths"] = paths
     for name, pth in paths.items():
         print(f"{name:<10} wall {pth['wall_s']:.3f} s for {duration:g} s simulated, error {pth['max_rel_error']:.1e} of static "

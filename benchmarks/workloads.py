@@ -72,6 +72,11 @@ TOLERANCES = {
 }
 
 
+def path_max_order(key: str, path: str) -> int | None:
+    """The BDF order limit of workload ``key``'s ``path`` (None: SUNDIALS' 5)."""
+    return MAX_ORDER.get(key, {}).get(path)
+
+
 @dataclass(frozen=True)
 class Settings:
     """Durations (s) and repeats; ``quick`` shortens them to fit 5 minutes on 2 cores."""
@@ -95,7 +100,8 @@ class Settings:
         return cls(False, 60.0, 10.0, 60.0, 5.0, 100, 20.0, 2.0, 3, 1, 1)
 
 
-def _road(duration: float):
+def benchmark_road(duration: float):
+    """The seeded average road every workload runs (front axle, from t = 0)."""
     return make_road("average", speed=SPEED, duration=duration, seed=SEED, start_time=ROAD_START)
 
 
@@ -103,7 +109,7 @@ def benchmark_problem(system, p, duration: float):
     """The static equilibrium, the 1 kHz grid (s) and the seeded road's interval inputs (m/s) every path of a workload runs."""
     eq = solve_equilibrium(system, p)
     t = time_grid(duration, DT)
-    u = road_inputs(system, _road(duration), t, SPEED)
+    u = road_inputs(system, benchmark_road(duration), t, SPEED)
     return eq, t, u
 
 
@@ -181,7 +187,7 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
 
     engine_missing = unavailable()
     if engine_missing is None:  # the C engine (issue 13): same problem, same tolerances, against the same reference
-        order = MAX_ORDER.get(key, {}).get("engine")
+        order = path_max_order(key, "engine")
         te = timed(lambda: run_cvodes(compiled, t, u, eq.x, eq.p, *tol["engine"], "engine", engine="c", max_order=order), s.repeats)
         paths["engine"] = _path_entry(te.result, F_ref, static, duration, tol["engine"], te)
         res["realtime_factor_engine"] = duration / paths["engine"]["wall_s"]
@@ -193,13 +199,13 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
     if key == "b":  # the exported program (issue 13): export-c, make, the binary on the engine path's road, grid and tolerances
         from .exported import add_exported
 
-        add_exported(res, paths, system, p, _road(duration), t, SPEED, tol["engine"], F_ref, static, s.repeats, log,
-                     max_order=MAX_ORDER.get(key, {}).get("engine"))
+        add_exported(res, paths, system, p, benchmark_road(duration), t, SPEED, tol["engine"], F_ref, static, s.repeats, log,
+                     max_order=path_max_order(key, "engine"))
     if exact is not None:
         xs, xp = exact
         res_exact = compile_times(xs)
         eq_x = solve_equilibrium(xs, xp)
-        u_x = road_inputs(xs, _road(duration), t, SPEED)
+        u_x = road_inputs(xs, benchmark_road(duration), t, SPEED)
         cx = compile_system(xs)
         ref_x = run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *REFERENCE_TOL, "reference_exact")
         tx = timed(lambda: run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *tol["compiled_exact"], "compiled_exact"), s.repeats)
@@ -210,7 +216,7 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
         res["model_difference_exact_vs_stiff"] = max_rel_error(ref_x.tire_forces, F_ref, static)
         res["realtime_factor_exact"] = duration / paths["compiled_exact"]["wall_s"]
         if engine_missing is None:
-            order_x = MAX_ORDER.get(key, {}).get("engine_exact")
+            order_x = path_max_order(key, "engine_exact")
             tex = timed(lambda: run_cvodes(cx, t, u_x, eq_x.x, eq_x.p, *tol["engine_exact"], "engine_exact", engine="c", max_order=order_x),
                         s.repeats)
             paths["engine_exact"] = _path_entry(tex.result, F_ref, static, duration, tol["engine_exact"], tex)
@@ -240,17 +246,22 @@ def simulation_workload(key: str, label: str, system, p, duration: float, scipy_
     return res
 
 
-def workload_a(s: Settings, log) -> dict:
+def benchmark_quarter_truck(joints: str = "stiff"):
+    """Workload (a)'s model: the hydro-pneumatic quarter truck of report Chapter 6 with ``joints``, and its parameters."""
     from crane_model.studies.quarter_truck import (
         QuarterTruckCase,
         build_quarter_truck,
         case_overrides,
     )
 
-    systems = {j: build_quarter_truck("hydro-pneumatic", j) for j in ("stiff", "exact")}
-    ps = {j: sy.parameter_vector(case_overrides(sy, QuarterTruckCase("hydro-pneumatic"))) for j, sy in systems.items()}
-    return simulation_workload("a", "hydro-pneumatic quarter truck, average road, 20 m/s", systems["stiff"], ps["stiff"],
-                               s.a_duration, s.a_scipy_duration, s, log, exact=(systems["exact"], ps["exact"]))
+    system = build_quarter_truck("hydro-pneumatic", joints)
+    return system, system.parameter_vector(case_overrides(system, QuarterTruckCase("hydro-pneumatic")))
+
+
+def workload_a(s: Settings, log) -> dict:
+    (stiff, p), exact = benchmark_quarter_truck("stiff"), benchmark_quarter_truck("exact")
+    return simulation_workload("a", "hydro-pneumatic quarter truck, average road, 20 m/s", stiff, p,
+                               s.a_duration, s.a_scipy_duration, s, log, exact=exact)
 
 
 def preset_vehicle(name: str, joints: str = "stiff"):

@@ -50,7 +50,12 @@ import numpy as np
 
 from crane_model import __version__
 from crane_model.assembly import System
-from crane_model.core.constants import DEFAULT_ATOL, DEFAULT_RTOL, LIFT_OFF
+from crane_model.core.constants import (
+    DEFAULT_ATOL,
+    DEFAULT_RTOL,
+    LIFT_OFF,
+    check_tolerance,
+)
 from crane_model.core.errors import CraneSimError, InputError
 from crane_model.results.files import new_directory
 
@@ -104,9 +109,8 @@ def prepare(system: System, p: np.ndarray | None, *, x0: np.ndarray | None = Non
         raise InputError("system", type(system).__name__, "an assembled crane_model.assembly.System")
     if not (np.isfinite(speed) and speed > 0):
         raise InputError("speed", speed, "a finite speed > 0 m/s")
-    for name, v in (("rtol", rtol), ("atol", atol)):
-        if not (np.isfinite(v) and 0 < v < 0.1):
-            raise InputError(name, v, "a tolerance in (0, 0.1)")
+    check_tolerance("rtol", rtol)
+    check_tolerance("atol", atol)
     eq = solve_equilibrium(system, p)
     x = eq.x if x0 is None else np.array(x0, dtype=float).ravel()
     if x.shape != (system.nx,) or not np.all(np.isfinite(x)):

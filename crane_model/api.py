@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .core.constants import check_tolerance  # noqa: F401  (part of the API the commands use)
 from .core.errors import InputError
 from .progress import ProgressBar
 from .results.run_files import write_run_dir
@@ -99,13 +100,6 @@ def effective_config(config, vehicle=None, *, road=None, speed=None, duration=No
         settle_s=float(pick(settle, config.settle_s)), parameters={**params, **(overrides or {})},
         rtol=float(pick(rtol, config.rtol)), atol=float(pick(atol, config.atol)), max_order=pick(max_order, config.max_order),
     )
-
-
-def check_tolerance(name: str, value: float | None) -> float | None:
-    """``value`` of an integrator tolerance option ``name`` if it is finite and in (0, 0.1) (None stays None); else InputError."""
-    if value is not None and not (np.isfinite(value) and 0 < value < 0.1):
-        raise InputError(name, value, "a tolerance in (0, 0.1)")
-    return value
 
 
 def simulate_vehicle(vehicle, config, *, road=None, speed=None, duration=None, seed=None, overrides=None, dt=None, settle=None,

@@ -6,6 +6,10 @@ gravity uses the same runtime parameter ``g``.
 
 from __future__ import annotations
 
+import math
+import numbers
+
+from .errors import InputError
 from .variables import param
 
 GRAVITY = param("g", "m/s^2", 9.81, "gravitational acceleration", positive=True)
@@ -33,3 +37,18 @@ SHARED = (GRAVITY, P_ATM, LIFT_OFF, JOINT_RATE)
 #: (``run.run``, ``simulate.simulate``) keep their 1e-8 / 1e-10 defaults.
 DEFAULT_RTOL = 1e-6
 DEFAULT_ATOL = 1e-10
+
+
+def check_tolerance(name: str, value: float | None) -> float | None:
+    """``value`` of an integrator tolerance option ``name`` if it is finite and in (0, 0.1) (None stays None); else InputError."""
+    if value is not None and not (math.isfinite(value) and 0 < value < 0.1):
+        raise InputError(name, value, "a tolerance in (0, 0.1)")
+    return value
+
+
+def check_max_order(name: str, value: int | None) -> int | None:
+    """``value`` of a BDF order limit ``name`` if it is an integer from 1 to 5 (None stays None: the integrator's own,
+    5); else InputError."""
+    if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Integral) or not 1 <= value <= 5):
+        raise InputError(name, value, "an integer BDF order limit from 1 to 5 (none: the integrator's own, 5)")
+    return value

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
+from ..core.constants import check_max_order
 from ..core.errors import InputError
 
 if TYPE_CHECKING:
@@ -108,6 +109,16 @@ class Problem:
     exact: bool
     max_order: int = 0
 
+    @property
+    def order_limit(self) -> int:
+        """The BDF order limit the integrator runs at (SUNDIALS' own, 5, unless ``max_order`` sets one)."""
+        return self.max_order or 5
+
+    @property
+    def method(self) -> str:
+        """The multistep method as the run's solver line names it: "BDF" or "BDF order <= Q"."""
+        return f"BDF order <= {self.max_order}" if self.max_order else "BDF"
+
 
 def check_problem(request: Request) -> Problem:
     """The checks every engine makes on its inputs (InputError naming the field), and B0 / L0 at (x0, p).
@@ -128,9 +139,7 @@ def check_problem(request: Request) -> Problem:
     for name, v in (("rtol", rtol), ("atol", atol)):
         if not (np.isfinite(v) and v > 0):
             raise InputError(name, v, "a finite tolerance > 0")
-    max_order = request.max_order
-    if max_order is not None and (isinstance(max_order, bool) or not isinstance(max_order, (int, np.integer)) or not 1 <= max_order <= 5):
-        raise InputError("max_order", max_order, "an integer BDF order limit from 1 to 5 (None: the integrator's own, 5)")
+    max_order = check_max_order("max_order", request.max_order)
     x0 = np.asarray(request.x0, dtype=float).ravel()
     p = np.asarray(request.p, dtype=float).ravel()
     if x0.shape != (system.nx,) or not np.all(np.isfinite(x0)):

@@ -129,15 +129,14 @@ class CEngine:
             raise Interrupted(text)
         if status != 0:
             raise SolverError(f"{system.name}: {text}")
-        bdf = f"BDF order <= {pb.max_order}" if pb.max_order else "BDF"
-        integrator = f"idas ({bdf}, Newton), exact joints as algebraic unknowns" if exact else f"cvodes ({bdf}, Newton)"
+        integrator = f"idas ({pb.method}, Newton), exact joints as algebraic unknowns" if exact else f"cvodes ({pb.method}, Newton)"
         linsol = "dense LU" if stats[8] else "KLU sparse LU"
         info = {
             "intervals": n - 1,
             "solver": f"{integrator}, road-shifted states, one run in generated C, {linsol}",
             "nsteps": int(stats[0]), "nfevals": int(stats[1]), "nlinsetups": int(stats[2]), "netfails": int(stats[3]),
             "nniters": int(stats[4]), "nncfails": int(stats[5]), "njevals": int(stats[6]), "linear_solver": linsol,
-            "rtol": float(rtol), "atol": float(atol), "max_step": max_step, "max_order": pb.max_order or 5,
+            "rtol": float(rtol), "atol": float(atol), "max_step": max_step, "max_order": pb.order_limit,
         }
         return Integration(xs.T.copy(), ys.T.copy(), info, wall, self.name)
 

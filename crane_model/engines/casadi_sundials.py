@@ -149,10 +149,9 @@ class CasadiEngine:
         Y = table.at(t)
         xs = np.empty((system.nx, n + 1))
         xs[:, 0] = x0
-        bdf = f"BDF order <= {pb.max_order}" if pb.max_order else "BDF"
-        solver = (f"idas ({bdf}, Newton), exact joints as algebraic unknowns" if joints is not None else f"cvodes ({bdf}, Newton)")
+        solver = (f"idas ({pb.method}, Newton), exact joints as algebraic unknowns" if joints is not None else f"cvodes ({pb.method}, Newton)")
         stats = {"intervals": n, "solver": solver + ", road-shifted states, one run per chunk",
-                 "nsteps": 0, "nfevals": 0, "nlinsetups": 0, "netfails": 0, "nniters": 0, "max_order": pb.max_order or 5}
+                 "nsteps": 0, "nfevals": 0, "nlinsetups": 0, "netfails": 0, "nniters": 0, "max_order": pb.order_limit}
         t0 = time.perf_counter()
         k = 0
         z = x0.copy()

@@ -47,9 +47,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..core.constants import DEFAULT_ATOL, DEFAULT_RTOL, check_max_order
 from ..core.errors import InputError
 from ..core.toml_file import read_toml
-from ..engines import DEFAULT_ATOL, DEFAULT_RTOL
 from ..laws.joint import JOINT_MODES
 from ..suspensions.registry import canonical, template
 from .booms import BOOM_KEYS
@@ -324,8 +324,10 @@ def config_from_dict(doc: dict, source: str = "configuration", base_dir: Path | 
         else:
             run[key] = float(v)
     max_order = doc.get("max_order")
-    if max_order is not None and (isinstance(max_order, bool) or not isinstance(max_order, int) or not 1 <= max_order <= 5):
-        pr.add("max_order", max_order, "an integer BDF order limit from 1 to 5 (leave it out for 5)")
+    try:
+        check_max_order("max_order", max_order)
+    except InputError as exc:
+        pr.add(exc.field, exc.value, exc.allowed)
     parameters = doc.get("parameters", {})
     if not isinstance(parameters, dict):
         pr.add("parameters", parameters, "a table of runtime parameter overrides: \"name\" = value")

@@ -28,22 +28,18 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from benchmarks.paths import REFERENCE_TOL, max_rel_error, run_cvodes, run_scipy
-from benchmarks.workloads import ACCURACY, SPEED, TOLERANCES, _road, benchmark_problem
+from benchmarks.workloads import (
+    ACCURACY,
+    SPEED,
+    TOLERANCES,
+    benchmark_problem,
+    benchmark_quarter_truck,
+    benchmark_road,
+)
 from codegen import compile_system
 from crane_model.equilibrium import solve_equilibrium
 from crane_model.simulate import road_inputs
 from crane_model.vehicles import build_vehicle, load_config
-
-
-def quarter_truck():
-    from crane_model.studies.quarter_truck import (
-        QuarterTruckCase,
-        build_quarter_truck,
-        case_overrides,
-    )
-
-    s = build_quarter_truck("hydro-pneumatic")
-    return s, s.parameter_vector(case_overrides(s, QuarterTruckCase("hydro-pneumatic")))
 
 
 def gmk6250():
@@ -65,7 +61,7 @@ def window_error(system, eq, t, u, ref, path, tol, k, n, model=None):
 
 @pytest.fixture(scope="module")
 def qt_problem():
-    s, p = quarter_truck()
+    s, p = benchmark_quarter_truck()
     eq, t, u = benchmark_problem(s, p, 0.4)
     model = compile_system(s)
     ref = run_cvodes(model, t, u, eq.x, eq.p, *REFERENCE_TOL, "reference")
@@ -73,7 +69,7 @@ def qt_problem():
 
 
 def test_reference_agrees_with_independent_radau(qt_problem):
-    s, model, eq, t, u, ref = qt_problem
+    s, _, eq, t, u, ref = qt_problem
     n = 60  # first 60 ms: Radau at rtol 1e-9 is slow in Python
     # restarted per interval: the independent check shares nothing with the compiled path's road shift
     rad = run_scipy(s, t[: n + 1], u[:, :n], eq.x, eq.p, 1e-9, 1e-12, method="Radau", road_shift=False)
@@ -84,7 +80,7 @@ def test_reference_agrees_with_independent_radau(qt_problem):
 
 def test_road_shifted_scipy_agrees_with_the_reference_on_a_steady_window(qt_problem):
     # both axles on the road (the rear one since 0.076 s): the shift removes every input jump
-    s, model, eq, t, u, ref = qt_problem
+    s, _, eq, t, u, ref = qt_problem
     k, n = 300, 40
     run = run_scipy(s, t[k : k + n + 1], u[:, k : k + n], ref.x[:, k], eq.p, 1e-9, 1e-12, method="Radau", road_shift=True)
     assert run.stats["solver"].endswith("road-shifted states, one solve")
@@ -94,7 +90,7 @@ def test_road_shifted_scipy_agrees_with_the_reference_on_a_steady_window(qt_prob
 
 
 def test_quarter_truck_compiled_whole_run_within_accuracy(qt_problem):
-    s, model, eq, t, u, ref = qt_problem
+    _, model, eq, t, u, ref = qt_problem
     run = run_cvodes(model, t, u, eq.x, eq.p, *TOLERANCES["a"]["compiled"], "compiled")
     assert max_rel_error(run.tire_forces, ref.tire_forces, eq.tire_forces) <= ACCURACY
 
@@ -128,12 +124,12 @@ def test_gmk6250_exact_joints_within_accuracy_of_the_stiff_reference(gmk_problem
     """Same tolerances as the stiff paths; error against the stiff reference (the model difference counts)."""
     import dataclasses
 
-    s, _, eq, t, u, ref = gmk_problem
+    _, _, eq, t, u, ref = gmk_problem
     assert TOLERANCES["b"]["compiled_exact"] == TOLERANCES["b"]["compiled"]
     v = build_vehicle(dataclasses.replace(load_config("telescoping-gmk6250"), joints="exact"))
     sx = v.system
     eq_x = solve_equilibrium(sx, v.parameter_vector())
-    ux = road_inputs(sx, _road(0.95), t, SPEED)
+    ux = road_inputs(sx, benchmark_road(0.95), t, SPEED)
     np.testing.assert_array_equal(ux, u)  # the same road under the same tires
     model = compile_system(sx)
     run = run_cvodes(model, t, ux, eq_x.x, eq_x.p, *TOLERANCES["b"]["compiled_exact"], "compiled_exact")
@@ -143,15 +139,9 @@ def test_gmk6250_exact_joints_within_accuracy_of_the_stiff_reference(gmk_problem
 
 
 def test_quarter_truck_exact_joints_within_accuracy_of_the_stiff_reference(qt_problem):
-    from crane_model.studies.quarter_truck import (
-        QuarterTruckCase,
-        build_quarter_truck,
-        case_overrides,
-    )
-
-    s_stiff, _, eq, t, u, ref = qt_problem
-    s = build_quarter_truck("hydro-pneumatic", "exact")
-    eq_x, _, ux = benchmark_problem(s, s.parameter_vector(case_overrides(s, QuarterTruckCase("hydro-pneumatic"))), float(t[-1]))
+    _, _, eq, t, u, ref = qt_problem
+    s, p = benchmark_quarter_truck("exact")
+    eq_x, _, ux = benchmark_problem(s, p, float(t[-1]))
     np.testing.assert_array_equal(ux, u)
     model = compile_system(s)
     run = run_cvodes(model, t, ux, eq_x.x, eq_x.p, *TOLERANCES["a"]["compiled_exact"], "compiled_exact")
